@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include "core/error.hpp"
 #include "io/case.hpp"
 #include "io/csv.hpp"
 #include "io/output.hpp"
+#include "io/vtu.hpp"
 #include "model/shell_model.hpp"
 #include "solver/static_problem.hpp"
 
@@ -84,24 +86,56 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   StaticProblem pb = make_problem(model, c);
   log(fmt::format("solving with {} ...", c.solver.type));
   std::vector<HistoryRow> history;
+  const fs::path dir = c.output.dir;
+  // Quasi-static series: written into series.tmp/ as the run goes, renamed to series/ (with
+  // result.pvd) only when the run completes, so a failed run leaves nothing that looks complete.
+  const fs::path tmp = dir / "series.tmp";
+  std::vector<std::pair<double, std::string>> series;
+  std::vector<std::pair<double, std::string>> snaps;  // (time, csv in tmp)
+  StepFn on_step;
+  if (c.solver.type == "quasi_static") {
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    const int every = c.output.series_every > 0 ? c.output.series_every
+                                                 : std::max(1, c.quasi_static.steps / 50);
+    on_step = [&, every, next_snap = std::size_t{0}](const HistoryRow& row,
+                                                     const std::vector<double>& q) mutable {
+      if (c.output.vtu && (row.step % every == 0 || row.step == c.quasi_static.steps)) {
+        const std::string name = fmt::format("step_{:06d}.vtu", row.step);
+        write_result_vtu(tmp / name, model, q);
+        series.push_back({row.time, "series/" + name});
+      }
+      const auto& st = c.output.snapshots;
+      if (next_snap < st.size() && row.time >= st[next_snap] * (1 - 1e-12)) {
+        while (next_snap < st.size() && row.time >= st[next_snap] * (1 - 1e-12)) ++next_snap;
+        const std::string name = fmt::format("snapshot_{:06d}.csv", row.step);
+        write_points_csv(tmp / name, model, q);
+        snaps.push_back({row.time, name});
+      }
+    };
+  }
   SolveResult res = c.solver.type == "quasi_static"
-                        ? solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history)
+                        ? solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history,
+                                             on_step)
                         : solve_static(pb, c.solver, log);
   log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
                   res.iterations, res.residual, res.wall_s));
 
   fs::create_directories(c.output.dir);
-  const fs::path dir = c.output.dir;
   write_points_csv(dir / "points.csv", model, res.q);
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
                                      "max_damage", "applied_x", "applied_y", "applied_z",
-                                     "reaction_x", "reaction_y", "reaction_z"};
+                                     "reaction_x", "reaction_y", "reaction_z", "crack_extension",
+                                     "crack_length", "tip_x", "tip_y", "tip_z"};
     std::vector<std::vector<double>> v(cols.size());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (const auto& r : history) {
       const double row[] = {double(r.step), r.time, r.factor, double(r.broken),
                             double(r.new_broken), r.max_damage, r.applied[0], r.applied[1],
-                            r.applied[2], r.reaction[0], r.reaction[1], r.reaction[2]};
+                            r.applied[2], r.reaction[0], r.reaction[1], r.reaction[2],
+                            r.crack_extension, r.crack_length, r.has_tip ? r.tip[0] : nan,
+                            r.has_tip ? r.tip[1] : nan, r.has_tip ? r.tip[2] : nan};
       for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
     }
     std::vector<const std::vector<double>*> data;
@@ -109,6 +143,19 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     write_csv(dir / "history.csv", cols, data);
   }
   if (c.output.vtu) write_result_vtu(dir / "result.vtu", model, res.q);
+  if (c.solver.type == "quasi_static") {
+    if (c.output.plots && !snaps.empty()) {
+      std::vector<fs::path> csvs;
+      std::vector<double> times;
+      for (const auto& [t, f] : snaps) csvs.push_back(tmp / f), times.push_back(t);
+      const std::string note = make_damage_maps(csvs, times, dir, c.name, c.output.damage_range);
+      if (!note.empty()) log(note);
+    }
+    for (const auto& [t, f] : snaps) fs::remove(tmp / f);
+    fs::remove_all(dir / "series");
+    fs::rename(tmp, dir / "series");
+    if (!series.empty()) write_pvd(dir / "result.pvd", series);
+  }
   RunInfo info{c.name, c.file,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
   if (c.output.plots) {

@@ -457,10 +457,32 @@ struct Reader {
     return name;
   }
 
-  // Points selected by `set`, `at` (nearest real point) or `box` ([min, max] corners).
+  // Points selected by `set`, `at` (nearest real point), `box` ([min, max] corners) or `where`
+  // (a muParser expression of x, y, z, non-zero where selected).
   std::vector<Index> select(YamlMap& m, const std::string& default_set) {
-    const int given = m.has("set") + m.has("at") + m.has("box");
-    if (given > 1) m.fail("", "give only one of set, at, box");
+    const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where");
+    if (given > 1) m.fail("", "give only one of set, at, box, where");
+    if (m.has("where")) {
+      const std::string expr = m.require_string("where");
+      std::vector<Index> out;
+      try {
+        mu::Parser parser;
+        double x = 0, y = 0, z = 0;
+        parser.DefineVar("x", &x);
+        parser.DefineVar("y", &y);
+        parser.DefineVar("z", &z);
+        parser.DefineConst("pi", 3.14159265358979323846);
+        parser.SetExpr(expr);
+        for (Index p = 0; p < c.cloud.n_points(); ++p) {
+          x = c.cloud.x[p][0], y = c.cloud.x[p][1], z = c.cloud.x[p][2];
+          if (parser.Eval() != 0.0) out.push_back(p);
+        }
+      } catch (const mu::Parser::exception_type& e) {
+        m.fail("where", "cannot evaluate '" + expr + "': " + e.GetMsg());
+      }
+      if (out.empty()) m.fail("where", "'" + expr + "' selects no points");
+      return out;
+    }
     if (m.has("at")) {
       const Vec3 at = m.require_vec3("at");
       Index best = -1;
@@ -544,6 +566,56 @@ struct Reader {
       for (int id : ids) {
         c.fixed[kDofsPerPoint * p + id] = 1;
         c.prescribed[kDofsPerPoint * p + id] = value;
+      }
+    m.finish();
+  }
+
+  // A region overrides the thickness (or scales it) and/or the material of the owners of the
+  // selected points, optionally only those of one part: grooves, notches, stiffer patches.
+  void read_region(YamlMap m) {
+    const std::vector<Index> pts = select(m, "");
+    const bool has_h = m.has("thickness"), has_f = m.has("thickness_factor");
+    if (has_h && has_f) m.fail("thickness_factor", "give thickness or thickness_factor, not both");
+    const double h = has_h ? m.require_double("thickness") : 0.0;
+    if (has_h && !(h > 0.0)) m.fail("thickness", "thickness must be positive");
+    const double f = has_f ? m.require_double("thickness_factor") : 1.0;
+    if (has_f && !(f > 0.0)) m.fail("thickness_factor", "must be positive");
+    Index mat = -1;
+    if (m.has("material")) {
+      const std::string name = m.require_string("material");
+      if (!material_ids.count(name)) m.fail("material", "no material named '" + name + "'");
+      mat = material_ids.at(name);
+    }
+    Index part = -1;
+    if (m.has("part")) {
+      const std::string name = m.require_string("part");
+      for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
+        if (c.cloud.parts[i].name == name) part = static_cast<Index>(i);
+      if (part < 0) m.fail("part", "no part named '" + name + "'");
+    }
+    const bool no_fail = !m.get_bool("breakable", true);
+    if (!has_h && !has_f && mat < 0 && !no_fail)
+      m.fail("", "give thickness, thickness_factor, material or breakable: false");
+    // breakable: false — a no-fail zone (around point loads and supports, where a lattice
+    // concentrates strain): the owners get a copy of their material without Gc. A bond breaks
+    // only if one of its ends can, so bonds inside the zone never break.
+    auto no_fail_copy = [&](Index id) {
+      const std::string name = c.cloud.materials[id].name + " (no fail)";
+      for (std::size_t i = 0; i < c.cloud.materials.size(); ++i)
+        if (c.cloud.materials[i].name == name) return static_cast<Index>(i);
+      Material copy = c.cloud.materials[id];
+      copy.name = name;
+      copy.Gc = 0.0;
+      c.cloud.materials.push_back(copy);
+      return static_cast<Index>(c.cloud.materials.size() - 1);
+    };
+    for (Index p : pts)
+      for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o) {
+        if (part >= 0 && c.cloud.owner_part[o] != part) continue;
+        if (has_h) c.cloud.owner_thickness[o] = h;
+        c.cloud.owner_thickness[o] *= f;
+        if (mat >= 0) c.cloud.owner_material[o] = mat;
+        if (no_fail) c.cloud.owner_material[o] = no_fail_copy(c.cloud.owner_material[o]);
       }
     m.finish();
   }
@@ -664,6 +736,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   for (const auto& g : c.cloud.ghosts)  // dependent DOFs: not unknowns of the solvers
     for (int a = 0; a < kDofsPerPoint; ++a) c.fixed[kDofsPerPoint * g.point + a] = 1;
 
+  if (YAML::Node rg = root.raw("regions"); rg && !rg.IsNull()) {
+    if (!rg.IsSequence()) root.fail("regions", "expected a list of {set|at|box|where, thickness}");
+    for (std::size_t i = 0; i < rg.size(); ++i)
+      r.read_region(YamlMap(rg[i], file, "regions." + std::to_string(i)));
+  }
   r.read_temperature(root.raw("temperature"), root);
   if (YAML::Node cr = root.raw("cracks"); cr && !cr.IsNull()) {
     if (!cr.IsSequence()) root.fail("cracks", "expected a list of {from: [x, y, z], to: [x, y, z]}");
@@ -733,6 +810,18 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.output.dir = out.get_string("dir", "");
   c.output.plots = out.get_bool("plots", true);
   c.output.vtu = out.get_bool("vtu", true);
+  c.output.series_every = static_cast<int>(out.get_int("series_every", 0));
+  if (c.output.series_every < 0) out.fail("series_every", "must not be negative (0: automatic)");
+  c.output.damage_range = out.get_double("damage_range", 0.37);
+  if (!(c.output.damage_range > 0.0 && c.output.damage_range <= 1.0))
+    out.fail("damage_range", "must be in (0, 1]");
+  if (YAML::Node sn = out.raw("snapshots"); sn && !sn.IsNull()) {
+    if (!sn.IsSequence()) out.fail("snapshots", "expected a list of times");
+    for (std::size_t i = 0; i < sn.size(); ++i)
+      c.output.snapshots.push_back(YamlMap::to_double(sn[i], out.where("snapshots")));
+    if (!std::is_sorted(c.output.snapshots.begin(), c.output.snapshots.end()))
+      out.fail("snapshots", "times must increase");
+  }
   out.finish();
   if (c.output.dir.empty()) c.output.dir = std::filesystem::path("out") / c.name;
 

@@ -14,6 +14,11 @@ struct OutputSettings {
   std::filesystem::path dir;  // default out/<case name>
   bool plots = true;
   bool vtu = true;
+  // Quasi-static runs: a VTU every `series_every` steps (0: about 50 over the run) listed in
+  // result.pvd, and damage maps (PNG, φ in [0, damage_range]) after the steps at `snapshots`.
+  int series_every = 0;
+  std::vector<double> snapshots;
+  double damage_range = 0.37;
 };
 
 struct Case {

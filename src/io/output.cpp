@@ -98,6 +98,7 @@ void write_summary(const std::filesystem::path& path, const ShellModel& model,
       .add("solve_wall_s", result.wall_s)
       .add("setup_wall_s", result.setup_s)
       .add("total_wall_s", info.total_wall_s)
+      .add("stop_reason", result.stop_reason)
       .add("points", static_cast<std::int64_t>(pts.size()))
       .add("fictitious_points", static_cast<std::int64_t>(model.n_points() - pts.size()))
       .add("bonds", static_cast<std::int64_t>(model.bonds().n_bonds()))
@@ -109,15 +110,16 @@ void write_summary(const std::filesystem::path& path, const ShellModel& model,
   write_file_atomic(path, [&](std::ostream& os) { os << text; });
 }
 
-std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
-                       const std::string& title) {
+namespace {
+
+// Runs `/usr/bin/python3 tools/<script> <args>`; returns its output as a note ("" on success).
+std::string run_tool(const std::string& script_name, const std::string& args) {
   const char* env = std::getenv("PDSHELL_TOOLS");
   const std::filesystem::path tools = env ? env : std::filesystem::path(PDSHELL_SOURCE_DIR) / "tools";
-  const auto script = tools / "plot_fields.py";
+  const auto script = tools / script_name;
   if (!std::filesystem::exists("/usr/bin/python3")) return "plots skipped: /usr/bin/python3 not found";
   if (!std::filesystem::exists(script)) return "plots skipped: " + script.string() + " not found";
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}' --title '{}' 2>&1",
-                                      script.string(), points_csv.string(), dir.string(), title);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' {} 2>&1", script.string(), args);
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return "plots skipped: cannot start python";
   std::string out;
@@ -127,6 +129,23 @@ std::string make_plots(const std::filesystem::path& points_csv, const std::files
   while (!out.empty() && out.back() == '\n') out.pop_back();
   if (rc != 0) return "plots failed: " + out;
   return out;  // the script prints a note when matplotlib is missing
+}
+
+}  // namespace
+
+std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
+                       const std::string& title) {
+  return run_tool("plot_fields.py", fmt::format("'{}' '{}' --title '{}'", points_csv.string(),
+                                                dir.string(), title));
+}
+
+std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
+                             const std::vector<double>& times, const std::filesystem::path& dir,
+                             const std::string& title, double range) {
+  std::string args = fmt::format("'{}' --title '{}' --range {}", dir.string(), title, range);
+  for (std::size_t i = 0; i < csvs.size(); ++i)
+    args += fmt::format(" '{}={:.6g}'", csvs[i].string(), times[i]);
+  return run_tool("plot_damage.py", args);
 }
 
 }  // namespace pdshell

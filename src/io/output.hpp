@@ -26,5 +26,10 @@ void write_summary(const std::filesystem::path& path, const ShellModel& model,
 // Runs the plot script; returns a one-line note (empty on success).
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
                        const std::string& title);
+// Damage maps (φ in [0, range]) of quasi-static snapshots: one damage_t<time>.png per CSV and
+// damage_maps.png with all of them (tools/plot_damage.py); returns a note (empty on success).
+std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
+                             const std::vector<double>& times, const std::filesystem::path& dir,
+                             const std::string& title, double range);
 
 }  // namespace pdshell

@@ -83,15 +83,27 @@ SolveResult solve_implicit(const StaticProblem& problem, const SolverSettings& s
   // The sparsified preconditioner is cheap and good for shells thick relative to the spacing;
   // when the spacing is many thicknesses (transverse shear dominates) it may not be. Then fall
   // back to the whole-family preconditioner rather than fail.
-  try {
-    return solve_implicit_once(problem, settings, progress);
-  } catch (const Error& e) {
-    if (e.where() != "solver.max_iterations") throw;
-    if (progress)
-      progress("implicit: the sparsified preconditioner stalled; retrying with the whole family");
-    SolverSettings full = settings;
-    full.preconditioner_radius = 0.0;
-    return solve_implicit_once(problem, full, progress);
+  // Broken bonds can also make the sparsified matrix indefinite (ν < 1/3: the dilatation terms
+  // of a cut family are no longer balanced by the dropped long bonds); then widen it.
+  SolverSettings s = settings;
+  for (;;) {
+    try {
+      return solve_implicit_once(problem, s, progress);
+    } catch (const Error& e) {
+      const bool stalled = e.where() == "solver.max_iterations";
+      const bool indefinite = e.where() == "solver.preconditioner";
+      if (s.preconditioner_radius <= 0.0 || !(stalled || indefinite)) {
+        if (indefinite)  // the whole family failed too: the structure itself is singular
+          throw Error("constraints", e.reason());
+        throw;
+      }
+      const double next = indefinite && s.preconditioner_radius < 2.5 ? 2.5 : 0.0;
+      if (progress)
+        progress(fmt::format("implicit: the sparsified preconditioner {}; retrying with {}",
+                             stalled ? "stalled" : "is not positive definite",
+                             next > 0 ? fmt::format("radius {}", next) : "the whole family"));
+      s.preconditioner_radius = next;
+    }
   }
 }
 
@@ -155,7 +167,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
                          std::chrono::duration<double>(Clock::now() - t0).count()));
   llt.factorize(M);
   if (llt.info() != Eigen::Success)
-    throw Error("constraints",
+    throw Error(settings.preconditioner_radius > 0.0 ? "solver.preconditioner" : "constraints",
                 "the stiffness matrix is singular: the structure is not sufficiently constrained "
                 "(add clamped edges or constraints that remove every rigid-body motion)");
   if (progress && settings.progress_interval_s > 0.0)

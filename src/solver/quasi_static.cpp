@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "model/damage.hpp"
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
@@ -21,11 +22,94 @@ double history_factor(const std::vector<std::pair<double, double>>& h, double t)
   return h.back().second;
 }
 
+// Pieces that broken bonds have cut loose from everything constrained (single detached points,
+// fragments) carry no load: their DOFs are held where they are, which keeps the equilibrium
+// problem well posed. A piece is held if any of its DOFs is prescribed in `problem` (fixed and
+// mirrored layers count: they are supports); a point that has lost every bond is always held.
+void hold_free_pieces(const ShellModel& model, const StaticProblem& problem,
+                      const std::vector<double>& q, StaticProblem& pb) {
+  const auto& cl = model.cloud();
+  const auto& bd = model.bonds();
+  const Index n = model.n_points();
+  std::vector<Index> parent(n);
+  for (Index p = 0; p < n; ++p) parent[p] = p;
+  auto root = [&](Index p) {
+    while (parent[p] != p) p = parent[p] = parent[parent[p]];
+    return p;
+  };
+  for (Index k = 0; k < cl.n_owners(); ++k)
+    for (BondIndex i = bd.offset[k]; i < bd.offset[k + 1]; ++i) {
+      if (!bd.intact[i]) continue;
+      const Index a = root(cl.owner_point[k]), b = root(cl.owner_point[bd.nbr[i]]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  for (const auto& g : cl.ghosts) {  // a mirrored point moves with its partner
+    const Index a = root(g.point), b = root(g.partner);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::uint8_t> held(n, 0), bonded(n, 0);
+  for (Index p = 0; p < n; ++p)
+    for (int a = 0; a < kDofsPerPoint; ++a)
+      if (problem.fixed[std::int64_t{kDofsPerPoint} * p + a]) held[root(p)] = 1;
+  for (Index k = 0; k < cl.n_owners(); ++k)
+    for (BondIndex i = bd.offset[k]; i < bd.offset[k + 1] && !bonded[cl.owner_point[k]]; ++i)
+      bonded[cl.owner_point[k]] = bd.intact[i];
+  for (const auto& g : cl.ghosts) bonded[g.point] = 1;  // moves with its partner
+  for (Index p = 0; p < n; ++p) {
+    // A point without bonds has no stiffness in its unprescribed DOFs either: hold them all.
+    if (held[root(p)] && bonded[p]) continue;
+    for (int a = 0; a < kDofsPerPoint; ++a) {
+      const std::int64_t d = std::int64_t{kDofsPerPoint} * p + a;
+      pb.fixed[d] = 1;
+      pb.prescribed[d] = q.empty() ? 0.0 : q[d];
+    }
+  }
+}
+
+// Crack extension and tip from the bonds broken since the start (see HistoryRow).
+class CrackTracker {
+ public:
+  explicit CrackTracker(const ShellModel& model) : model_(model) {
+    const auto& cracks = model.options().cracks;
+    for (const auto& seg : cracks) initial_length_ += (seg[1] - seg[0]).norm();
+    if (!cracks.empty()) ref_ = 0.5 * (cracks[0][0] + cracks[0][1]), has_ref_ = true;
+    for (const auto& part : model.cloud().parts)
+      dx_over_nc_.push_back(part.spacing / crack_interaction_count(part.horizon_factor));
+  }
+
+  void update(const std::vector<std::uint8_t>& intact0, HistoryRow& row) {
+    const auto& cl = model_.cloud();
+    const auto& bd = model_.bonds();
+    double ext = 0.0, best = -1.0;
+    for (Index k = 0; k < cl.n_owners(); ++k)
+      for (BondIndex i = bd.offset[k]; i < bd.offset[k + 1]; ++i) {
+        if (bd.intact[i] || !intact0[i]) continue;
+        ext += dx_over_nc_[cl.owner_part[k]];
+        const Vec3 mid = 0.5 * (cl.x[cl.owner_point[k]] + cl.x[cl.owner_point[bd.nbr[i]]]);
+        if (!has_ref_) ref_ = mid, has_ref_ = true;
+        const double d = (mid - ref_).squaredNorm();
+        if (d > best) best = d, tip_ = mid;
+      }
+    row.crack_extension = ext;
+    row.crack_length = initial_length_ + ext;
+    row.has_tip = best >= 0.0;
+    for (int a = 0; a < 3; ++a) row.tip[a] = row.has_tip ? tip_[a] : 0.0;
+  }
+
+ private:
+  const ShellModel& model_;
+  double initial_length_ = 0.0;
+  std::vector<double> dx_over_nc_;
+  Vec3 ref_ = Vec3::Zero(), tip_ = Vec3::Zero();
+  bool has_ref_ = false;
+};
+
 }  // namespace
 
 SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                                const SolverSettings& inner, const QuasiStaticSettings& qs,
-                               const ProgressFn& progress, std::vector<HistoryRow>* rows) {
+                               const ProgressFn& progress, std::vector<HistoryRow>* rows,
+                               const StepFn& on_step) {
   if (problem.model != &model) throw Error("solver", "internal: quasi-static model mismatch");
   if (qs.history.size() < 2 || qs.steps < 1)
     throw Error("solver.history", "needs at least two (time, factor) points and one step");
@@ -37,6 +121,9 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   SolveResult res;
   std::int64_t broken = 0;
   for (auto s : model.bonds().intact) broken += s == 0;
+  const std::int64_t broken0 = broken;
+  const std::vector<std::uint8_t> intact0 = model.bonds().intact;
+  CrackTracker tracker(model);
   const std::int64_t n = problem.n_dofs();
   for (int step = 1; step <= qs.steps; ++step) {
     const double t = ta + (tb - ta) * step / qs.steps;
@@ -49,28 +136,26 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     std::int64_t new_broken = 0;
     long iterations = 0;
     for (int round = 0; round < qs.max_rounds; ++round) {
-      // A point that has lost every bond is detached material: its DOFs are held where they are
-      // (it carries no load), which keeps the equilibrium problem well posed.
-      const auto& cl = model.cloud();
-      const auto& bd = model.bonds();
-      for (Index p = 0; p < model.n_points(); ++p) {
-        bool any = false;
-        for (Index k = cl.owner_offset[p]; k < cl.owner_offset[p + 1] && !any; ++k)
-          for (BondIndex i = bd.offset[k]; i < bd.offset[k + 1] && !any; ++i) any = bd.intact[i];
-        if (any) continue;
-        for (int a = 0; a < kDofsPerPoint; ++a) {
-          const std::int64_t d = std::int64_t{kDofsPerPoint} * p + a;
-          if (!pb.fixed[d]) pb.fixed[d] = 1, pb.prescribed[d] = res.q.empty() ? 0.0 : res.q[d];
-        }
-      }
+      hold_free_pieces(model, problem, res.q, pb);
+      SolveResult trial;
       try {
-        res = solve_static(pb, in, nullptr);
+        trial = solve_static(pb, in, nullptr);
       } catch (const Error& e) {
+        // Bonds broken in this run: the specimen has failed (come apart into pieces the
+        // constraints no longer hold). That ends the load history, not the run.
+        if (broken + new_broken > broken0 && !res.q.empty()) {
+          res.stop_reason = fmt::format(
+              "stopped at step {} (factor {:.4g}): no equilibrium after {} broken bonds — the "
+              "cracked structure has come apart ({})",
+              step, lam, broken + new_broken - broken0, e.reason());
+          break;
+        }
         throw Error(e.where(), fmt::format("{} — at quasi-static step {} (factor {:.4g}) with {} "
-                                           "broken bonds: the cracked structure may have come "
-                                           "apart into pieces that nothing holds",
+                                           "broken bonds",
                                            e.reason(), step, lam, broken + new_broken));
       }
+      trial.stop_reason = res.stop_reason;
+      res = std::move(trial);
       iterations += res.iterations;
       const std::int64_t nb = model.break_overstressed_bonds(res.q.data());
       new_broken += nb;
@@ -80,6 +165,10 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                              qs.max_rounds));
     }
     broken += new_broken;
+    if (!res.stop_reason.empty()) {
+      if (progress) progress("quasi-static: " + res.stop_reason);
+      break;
+    }
     HistoryRow row;
     row.step = step;
     row.time = t;
@@ -97,11 +186,14 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       if (problem.fixed[i] && problem.prescribed[i] != 0.0) row.reaction[i % kDofsPerPoint] -= f[i];
       row.applied[i % kDofsPerPoint] += pb.f_ext[i];
     }
+    tracker.update(intact0, row);
     if (rows) rows->push_back(row);
+    if (on_step) on_step(row, res.q);
     if (progress)
       progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  broken bonds {} (+{})  "
-                           "max damage {:.3f}  {} iterations",
-                           step, qs.steps, lam, broken, new_broken, row.max_damage, iterations));
+                           "max damage {:.3f}  crack +{:.4g} m  {} iterations",
+                           step, qs.steps, lam, broken, new_broken, row.max_damage,
+                           row.crack_extension, iterations));
   }
   res.solver = "quasi_static/" + qs.inner;
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

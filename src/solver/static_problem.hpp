@@ -50,6 +50,7 @@ struct SolveResult {
   double wall_s = 0.0;
   double setup_s = 0.0;             // implicit: assembly + factorisation
   std::vector<double> q;
+  std::string stop_reason;          // quasi-static: why the history ended early ("" if it did not)
 };
 
 using ProgressFn = std::function<void(const std::string&)>;
@@ -71,13 +72,24 @@ struct HistoryRow {
   double max_damage = 0.0;
   double reaction[3] = {0, 0, 0};  // Σ −f_int on the driven DOFs (prescribed ≠ 0) [N]
   double applied[3] = {0, 0, 0};   // Σ of the applied nodal forces [N]
+  // Crack growth from the bonds broken during the run (not the pre-existing ones): a straight
+  // crack of length Δx cuts Nc directed bonds, so extension ≈ (new broken) Δx / Nc. The length
+  // adds the pre-existing segments; the tip is the broken bond (midpoint) farthest from the
+  // first crack segment's centre (or from the first bond that broke).
+  double crack_extension = 0.0, crack_length = 0.0;
+  double tip[3] = {0, 0, 0};
+  bool has_tip = false;
 };
+
+// Called after every load step with its row and the equilibrium state.
+using StepFn = std::function<void(const HistoryRow&, const std::vector<double>& q)>;
 
 // Runs the history; `model` is the problem's model (its bond states change). Returns the final
 // state; fills `rows` with one row per step.
 SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                                const SolverSettings& inner, const QuasiStaticSettings& qs,
-                               const ProgressFn& progress, std::vector<HistoryRow>* rows);
+                               const ProgressFn& progress, std::vector<HistoryRow>* rows,
+                               const StepFn& on_step = nullptr);
 
 SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settings,
                       const ProgressFn& progress);
