@@ -33,12 +33,14 @@ add_library(pdshell_lib STATIC
   src/solver/adr.cpp
   src/solver/implicit.cpp
   src/solver/quasi_static.cpp
+  src/solver/explicit.cpp
   src/io/atomic_file.cpp
   src/io/csv.cpp
   src/io/vtu.cpp
   src/io/yaml_node.cpp
   src/io/case.cpp
   src/io/output.cpp
+  src/io/checkpoint.cpp
 )
 target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})

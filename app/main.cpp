@@ -9,9 +9,12 @@
 
 #include "core/error.hpp"
 #include "io/case.hpp"
+#include "io/checkpoint.hpp"
 #include "io/csv.hpp"
 #include "io/output.hpp"
+#include "io/vtu.hpp"
 #include "model/shell_model.hpp"
+#include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
 
 namespace fs = std::filesystem;
@@ -75,7 +78,47 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   return 0;
 }
 
-int cmd_run(const std::string& file, const std::string& outdir, const std::vector<std::string>& sets) {
+// Explicit dynamics: a PVD series (one VTU per output under DIR/series/), energy.csv and
+// checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run.
+SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& model,
+                         const fs::path& dir, const std::string& restart) {
+  ExplicitState st;
+  if (!restart.empty()) {
+    st = read_checkpoint(restart, model.n_dofs(), model.bonds().n_bonds());
+    log(fmt::format("restarting from {} at step {} (t = {:.6g} s)", restart, st.step, st.time));
+  } else {
+    st = initial_explicit_state(pb, {}, c.initial_velocity);
+  }
+  fs::create_directories(dir / "series");
+  auto frame_name = [](long step) { return fmt::format("series/step_{:08d}.vtu", step); };
+  ExplicitCallbacks cb;
+  cb.progress = log;
+  cb.output = [&](const ExplicitState& s) {
+    if (c.output.vtu) {
+      write_result_vtu(dir / frame_name(s.step), model, s.q);
+      std::vector<std::pair<double, std::string>> frames;
+      for (long k : s.output_steps) frames.push_back({k * s.dt, frame_name(k)});
+      write_pvd(dir / "series.pvd", frames);
+    }
+  };
+  cb.checkpoint = [&](const ExplicitState& s) { write_checkpoint(dir / "checkpoint.bin", s); };
+  SolveResult res = solve_explicit(pb, model, c.explicit_dynamics, st, cb);
+  write_checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
+  const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "external_work",
+                                         "total"};
+  std::vector<std::vector<double>> v(cols.size());
+  for (const auto& e : st.energy) {
+    const double row[] = {double(e.step), e.time, e.kinetic, e.strain, e.external_work, e.total()};
+    for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
+  }
+  std::vector<const std::vector<double>*> data;
+  for (auto& col : v) data.push_back(&col);
+  write_csv(dir / "energy.csv", cols, data);
+  return res;
+}
+
+int cmd_run(const std::string& file, const std::string& outdir, const std::vector<std::string>& sets,
+            const std::string& restart) {
   const auto t0 = std::chrono::steady_clock::now();
   Case c = read_case(file, sets);
   if (!outdir.empty()) c.output.dir = outdir;
@@ -83,15 +126,23 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   describe(c, model);
   StaticProblem pb = make_problem(model, c);
   log(fmt::format("solving with {} ...", c.solver.type));
+  if (!restart.empty() && c.solver.type != "explicit")
+    throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
+  const fs::path dir = c.output.dir;
   std::vector<HistoryRow> history;
-  SolveResult res = c.solver.type == "quasi_static"
-                        ? solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history)
-                        : solve_static(pb, c.solver, log);
-  log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
-                  res.iterations, res.residual, res.wall_s));
+  SolveResult res;
+  if (c.solver.type == "explicit") {
+    res = run_explicit(c, pb, model, dir, restart);
+    log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
+  } else {
+    res = c.solver.type == "quasi_static"
+              ? solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history)
+              : solve_static(pb, c.solver, log);
+    log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
+                    res.iterations, res.residual, res.wall_s));
+  }
 
   fs::create_directories(c.output.dir);
-  const fs::path dir = c.output.dir;
   write_points_csv(dir / "points.csv", model, res.q);
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
@@ -125,19 +176,21 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
 int main(int argc, char** argv) {
   CLI::App app{"pdshell: peridynamic shell solver (6-DOF ordinary state-based shells)"};
   app.require_subcommand(1);
-  std::string file, outdir;
+  std::string file, outdir, restart;
   std::vector<std::string> sets;
   auto* run = app.add_subcommand("run", "solve a case and write results");
   run->add_option("case", file, "case file (YAML)")->required();
   run->add_option("-o,--output", outdir, "output folder (default: out/<case name>)");
   run->add_option("--set", sets, "override a case key: --set shell.thickness=0.01")
       ->expected(1, 1000);
+  run->add_option("--restart", restart,
+                  "continue an explicit run from a checkpoint (DIR/checkpoint.bin)");
   auto* check = app.add_subcommand("check", "validate a case and print the model size");
   check->add_option("case", file, "case file (YAML)")->required();
   check->add_option("--set", sets, "override a case key")->expected(1, 1000);
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return cmd_run(file, outdir, sets);
+    if (run->parsed()) return cmd_run(file, outdir, sets, restart);
     if (check->parsed()) return cmd_check(file, sets);
   } catch (const pdshell::Error& e) {
     std::cerr << "pdshell: error: " << e.what() << std::endl;

@@ -11,12 +11,14 @@ add_executable(pdshell_tests
   test_joints.cpp
   test_damage.cpp
   test_t_joint_fea.cpp
+  test_explicit.cpp
 )
 target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
+add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
 
 # Every example runs at coarse resolution (STYLE.md "Examples").
 add_test(NAME example_01_flat_shell

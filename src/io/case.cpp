@@ -507,7 +507,7 @@ struct Reader {
 
   void read_load(YamlMap m) {
     static const std::vector<std::string> types = {"edge_load", "pressure", "point_force",
-                                                   "body_force"};
+                                                   "body_force", "gravity"};
     const std::string type = m.require_string("type");
     if (type == "edge_load") {
       const std::string edge = m.require_string("edge");
@@ -525,6 +525,14 @@ struct Reader {
       for (Index p : select(m, "all"))
         for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
           add_force(p, b * c.cloud.owner_area[o], Vec3::Zero());
+    } else if (type == "gravity") {
+      const Vec3 g = m.require_vec3("acceleration");  // [m/s²]: force ρ A h g per owner
+      for (Index p : select(m, "all"))
+        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o) {
+          const double rho = c.cloud.materials[c.cloud.owner_material[o]].rho;
+          if (!(rho > 0.0)) m.fail("acceleration", "gravity needs a positive material density rho");
+          add_force(p, rho * c.cloud.owner_area[o] * c.cloud.owner_thickness[o] * g, Vec3::Zero());
+        }
     } else if (type == "point_force") {
       const Vec3 f = m.get_vec3("force", Vec3::Zero());
       const Vec3 mom = m.get_vec3("moment", Vec3::Zero());
@@ -585,6 +593,23 @@ struct Reader {
     m.finish();
   }
 };
+
+// solver.history: [[time, factor], ...] with increasing times; leaves `h` as is when absent.
+void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h_out) {
+  YAML::Node h = solver.raw("history");
+  if (!h || h.IsNull()) return;
+  if (!h.IsSequence() || h.size() < 2)
+    solver.fail("history", "expected a list of at least two [time, factor] pairs");
+  h_out.clear();
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    if (!h[i].IsSequence() || h[i].size() != 2)
+      solver.fail("history", "expected [time, factor] pairs");
+    const double t = YamlMap::to_double(h[i][0], solver.where("history"));
+    const double f = YamlMap::to_double(h[i][1], solver.where("history"));
+    if (!h_out.empty() && !(t > h_out.back().first)) solver.fail("history", "times must increase");
+    h_out.push_back({t, f});
+  }
+}
 
 Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::path& path,
                 const std::vector<std::string>& overrides) {
@@ -688,10 +713,28 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     }
   }
 
+  if (YAML::Node iv = root.raw("initial_velocity"); iv && !iv.IsNull()) {
+    if (!iv.IsSequence()) root.fail("initial_velocity", "expected a list of {set|at|box, velocity, angular}");
+    c.initial_velocity.assign(nd, 0.0);
+    for (std::size_t i = 0; i < iv.size(); ++i) {
+      YamlMap m(iv[i], file, "initial_velocity." + std::to_string(i));
+      const Vec3 v = m.get_vec3("velocity", Vec3::Zero());      // [m/s]
+      const Vec3 w = m.get_vec3("angular", Vec3::Zero());       // [rad/s]
+      if (!m.has("velocity") && !m.has("angular")) m.fail("velocity", "give velocity and/or angular");
+      for (Index p : r.select(m, "all"))
+        for (int a = 0; a < 3; ++a) {
+          c.initial_velocity[kDofsPerPoint * p + a] = v[a];
+          c.initial_velocity[kDofsPerPoint * p + 3 + a] = w[a];
+        }
+      m.finish();
+    }
+  }
+
   YamlMap solver = root.get_map("solver");
   c.solver.type = solver.get_string("type", "implicit");
-  if (c.solver.type != "implicit" && c.solver.type != "adr" && c.solver.type != "quasi_static")
-    solver.fail("type", "unknown solver '" + c.solver.type + "' (known: implicit, adr, quasi_static)");
+  static const std::vector<std::string> solvers = {"implicit", "adr", "quasi_static", "explicit"};
+  if (std::find(solvers.begin(), solvers.end(), c.solver.type) == solvers.end())
+    solver.fail("type", "unknown solver '" + c.solver.type + "' (known: " + join(solvers) + ")");
   if (c.solver.type == "quasi_static") {
     auto& qs = c.quasi_static;
     qs.steps = static_cast<int>(solver.get_int("steps", 10));
@@ -701,20 +744,40 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       solver.fail("inner", "unknown equilibrium solver '" + qs.inner + "' (known: implicit, adr)");
     qs.max_rounds = static_cast<int>(solver.get_int("max_rounds", 200));
     if (qs.max_rounds < 1) solver.fail("max_rounds", "must be at least 1");
-    if (YAML::Node h = solver.raw("history"); h && !h.IsNull()) {
-      if (!h.IsSequence() || h.size() < 2)
-        solver.fail("history", "expected a list of at least two [time, factor] pairs");
-      qs.history.clear();
-      for (std::size_t i = 0; i < h.size(); ++i) {
-        if (!h[i].IsSequence() || h[i].size() != 2)
-          solver.fail("history", "expected [time, factor] pairs");
-        const double t = YamlMap::to_double(h[i][0], solver.where("history"));
-        const double f = YamlMap::to_double(h[i][1], solver.where("history"));
-        if (!qs.history.empty() && !(t > qs.history.back().first))
-          solver.fail("history", "times must increase");
-        qs.history.push_back({t, f});
+    read_history(solver, qs.history);
+  } else if (c.solver.type == "explicit") {
+    auto& ex = c.explicit_dynamics;
+    ex.end_time = solver.require_double("end_time");
+    if (!(ex.end_time > 0.0)) solver.fail("end_time", "must be positive (s)");
+    ex.dt = solver.get_double("dt", 0.0);
+    if (solver.has("dt") && !(ex.dt > 0.0)) solver.fail("dt", "must be positive (s)");
+    ex.safety = solver.get_double("safety", 0.8);
+    if (!(ex.safety > 0.0 && ex.safety <= 1.0)) solver.fail("safety", "must be in (0, 1]");
+    ex.allow_unstable_dt = solver.get_bool("allow_unstable_dt", false);
+    ex.damping = solver.get_double("damping", 0.0);
+    if (!(ex.damping >= 0.0)) solver.fail("damping", "must not be negative (1/s)");
+    if (YAML::Node o = solver.raw("output_every"); o && !o.IsNull()) {
+      if (o.IsScalar()) {
+        ex.output_every = solver.require_int("output_every");
+        if (ex.output_every < 1) solver.fail("output_every", "must be at least 1 (steps)");
+      } else {
+        YamlMap om(o, file, "solver.output_every");
+        if (om.has("steps") == om.has("time"))
+          om.fail("", "give exactly one of steps or time (s)");
+        ex.output_every = om.get_int("steps", 0);
+        ex.output_interval = om.get_double("time", 0.0);
+        if (om.has("steps") && ex.output_every < 1) om.fail("steps", "must be at least 1");
+        if (om.has("time") && !(ex.output_interval > 0.0)) om.fail("time", "must be positive (s)");
+        om.finish();
       }
     }
+    ex.energy_every = solver.get_int("energy_every", 0);
+    if (ex.energy_every < 0) solver.fail("energy_every", "must not be negative (steps)");
+    ex.checkpoint_every = solver.get_int("checkpoint_every", 0);
+    if (ex.checkpoint_every < 0) solver.fail("checkpoint_every", "must not be negative (steps)");
+    ex.history.clear();
+    read_history(solver, ex.history);
+    ex.progress_interval_s = solver.get_double("progress_interval", 2.0);
   }
   c.solver.tolerance = solver.get_double("tolerance", 0.0);
   if (c.solver.tolerance < 0.0 || c.solver.tolerance >= 1.0)
@@ -728,6 +791,8 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (c.solver.preconditioner_radius != 0.0 && c.solver.preconditioner_radius < 1.0)
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
   solver.finish();
+  if (!c.initial_velocity.empty() && c.solver.type != "explicit")
+    root.fail("initial_velocity", "only the explicit solver (solver.type: explicit) uses it");
 
   YamlMap out = root.get_map("output");
   c.output.dir = out.get_string("dir", "");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "model/shell_model.hpp"
+#include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
@@ -23,6 +24,8 @@ struct Case {
   ModelOptions model;
   SolverSettings solver;
   QuasiStaticSettings quasi_static;  // solver.type: quasi_static
+  ExplicitSettings explicit_dynamics;  // solver.type: explicit
+  std::vector<double> initial_velocity;  // per global DOF (explicit; empty: at rest) [m/s, rad/s]
   OutputSettings output;
   // Resolved loads and constraints, per global DOF (size 6 n_points).
   std::vector<double> f_ext;

@@ -9,20 +9,6 @@
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
-namespace {
-
-double history_factor(const std::vector<std::pair<double, double>>& h, double t) {
-  if (t <= h.front().first) return h.front().second;
-  for (std::size_t i = 1; i < h.size(); ++i)
-    if (t <= h[i].first) {
-      const double a = (t - h[i - 1].first) / (h[i].first - h[i - 1].first);
-      return (1 - a) * h[i - 1].second + a * h[i].second;
-    }
-  return h.back().second;
-}
-
-}  // namespace
-
 SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                                const SolverSettings& inner, const QuasiStaticSettings& qs,
                                const ProgressFn& progress, std::vector<HistoryRow>* rows) {

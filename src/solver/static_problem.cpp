@@ -20,7 +20,7 @@ void StaticProblem::expand(double* q) const {
       q[kDofsPerPoint * g.point + a] = g.sign[a] * q[kDofsPerPoint * g.partner + a];
 }
 
-void StaticProblem::residual(double* q, double* r) const {
+void StaticProblem::residual(double* q, double* r, double load_factor) const {
   expand(q);
   model->internal_forces(q, r);
   for (const auto& g : ghosts())
@@ -28,7 +28,7 @@ void StaticProblem::residual(double* q, double* r) const {
       r[kDofsPerPoint * g.partner + a] += g.sign[a] * r[kDofsPerPoint * g.point + a];
   const std::int64_t n = n_dofs();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) r[i] = fixed[i] ? 0.0 : r[i] + f_ext[i];
+  for (std::int64_t i = 0; i < n; ++i) r[i] = fixed[i] ? 0.0 : r[i] + load_factor * f_ext[i];
 }
 
 double StaticProblem::norm_free(const double* r) const {
@@ -38,6 +38,17 @@ double StaticProblem::norm_free(const double* r) const {
   for (std::int64_t i = 0; i < n; ++i)
     if (!fixed[i]) s += r[i] * r[i];
   return std::sqrt(s);
+}
+
+double history_factor(const std::vector<std::pair<double, double>>& h, double t) {
+  if (h.empty()) return 1.0;
+  if (t <= h.front().first) return h.front().second;
+  for (std::size_t i = 1; i < h.size(); ++i)
+    if (t <= h[i].first) {
+      const double a = (t - h[i - 1].first) / (h[i].first - h[i - 1].first);
+      return (1 - a) * h[i - 1].second + a * h[i].second;
+    }
+  return h.back().second;
 }
 
 SolveResult solve_static(const StaticProblem& problem, const SolverSettings& settings,

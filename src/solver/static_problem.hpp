@@ -24,8 +24,8 @@ struct StaticProblem {
   std::vector<double> initial_state() const;
   // Sets the ghost DOFs of q from their partners.
   void expand(double* q) const;
-  // r = f_int(q) + f_ext on free DOFs, 0 on fixed ones; expands q first.
-  void residual(double* q, double* r) const;
+  // r = f_int(q) + load_factor · f_ext on free DOFs, 0 on fixed ones; expands q first.
+  void residual(double* q, double* r, double load_factor = 1.0) const;
   // L2 norm over free DOFs.
   double norm_free(const double* r) const;
 };
@@ -53,6 +53,10 @@ struct SolveResult {
 };
 
 using ProgressFn = std::function<void(const std::string&)>;
+
+// Piecewise-linear load history factor λ(t) of (time, factor) points with increasing times;
+// constant beyond the ends, 1 for an empty history.
+double history_factor(const std::vector<std::pair<double, double>>& history, double t);
 
 // Quasi-static loading with bond breaking (MODEL.md §8–9): loads and prescribed DOFs follow a
 // piecewise-linear history factor; at every step the structure is brought to equilibrium, the

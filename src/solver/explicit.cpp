@@ -1,0 +1,307 @@
+// Explicit dynamics: velocity Verlet with lumped masses (see explicit.hpp for the equations).
+#include "solver/explicit.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "model/stiffness.hpp"
+
+namespace pdshell {
+
+ExplicitMasses explicit_masses(const StaticProblem& problem) {
+  const ShellModel& model = *problem.model;
+  const auto& cl = model.cloud();
+  const Index n_pts = model.n_points();
+  ExplicitMasses M;
+  M.mass.assign(n_pts, 0.0);
+  M.inertia.assign(n_pts, {});
+  M.inertia_inv.assign(n_pts, {});
+  M.inertia_min.assign(n_pts, 0.0);
+  for (Index P = 0; P < n_pts; ++P) {
+    Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+    bool free_dof = false;
+    for (int a = 0; a < kDofsPerPoint; ++a) free_dof |= !problem.fixed[kDofsPerPoint * P + a];
+    for (Index o = cl.owner_offset[P]; o < cl.owner_offset[P + 1]; ++o) {
+      const double rho = cl.materials[cl.owner_material[o]].rho;
+      if (!(rho > 0.0) && free_dof)
+        throw Error("material.rho", fmt::format("explicit dynamics needs a positive density "
+                                                "(material '{}' of point {} has rho = {})",
+                                                cl.materials[cl.owner_material[o]].name, P, rho));
+      const double A = cl.owner_area[o], h = cl.owner_thickness[o];
+      const double m = rho * A * h;
+      M.mass[P] += m;
+      const Eigen::Vector3d n(cl.owner_normal[o][0], cl.owner_normal[o][1], cl.owner_normal[o][2]);
+      const Eigen::Matrix3d nn = n * n.transpose();
+      I += m * (h * h / 12.0 * (Eigen::Matrix3d::Identity() - nn) + A / 6.0 * nn);
+    }
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M.inertia[P][3 * r + c] = I(r, c);
+    if (M.mass[P] <= 0.0) continue;
+    M.inertia_min[P] = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff();
+    // Inverse on the free rotation DOFs: fixed rows/columns replaced by the identity, then zeroed.
+    Eigen::Matrix3d J = I;
+    bool fixed_rot[3];
+    for (int a = 0; a < 3; ++a) {
+      fixed_rot[a] = problem.fixed[kDofsPerPoint * P + 3 + a] != 0;
+      if (fixed_rot[a]) J.row(a).setZero(), J.col(a).setZero(), J(a, a) = 1.0;
+    }
+    Eigen::Matrix3d Ji = J.inverse();
+    for (int a = 0; a < 3; ++a)
+      if (fixed_rot[a]) Ji.row(a).setZero(), Ji.col(a).setZero();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) M.inertia_inv[P][3 * r + c] = Ji(r, c);
+  }
+  return M;
+}
+
+double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
+  const ShellModel& model = *problem.model;
+  std::vector<double> S = stiffness_row_abs_sums(model);
+  for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
+    for (int a = 0; a < kDofsPerPoint; ++a)
+      S[kDofsPerPoint * g.partner + a] += S[kDofsPerPoint * g.point + a];
+  double w2 = 0.0;
+  for (Index P = 0; P < model.n_points(); ++P) {
+    for (int grp = 0; grp < 2; ++grp) {
+      double s = 0.0;
+      bool any_free = false;
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t d = std::int64_t{kDofsPerPoint} * P + 3 * grp + a;
+        any_free |= !problem.fixed[d];
+        s = std::max(s, S[d]);
+      }
+      if (!any_free) continue;
+      const double m = grp == 0 ? M.mass[P] : M.inertia_min[P];
+      if (!(m > 0.0))
+        throw Error("material.rho", fmt::format("point {} has free DOFs but no mass", P));
+      w2 = std::max(w2, s / m);
+    }
+  }
+  if (!(w2 > 0.0)) throw Error("solver", "explicit: the model has no stiffness on free DOFs");
+  return 2.0 / std::sqrt(w2);
+}
+
+ExplicitState initial_explicit_state(const StaticProblem& problem, const std::vector<double>& q0,
+                                     const std::vector<double>& v0) {
+  const std::int64_t n = problem.n_dofs();
+  if ((!q0.empty() && std::int64_t(q0.size()) != n) || (!v0.empty() && std::int64_t(v0.size()) != n))
+    throw Error("solver", "internal: initial state of the wrong size");
+  ExplicitState s;
+  s.q = q0.empty() ? std::vector<double>(n, 0.0) : q0;
+  s.v = v0.empty() ? std::vector<double>(n, 0.0) : v0;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (problem.fixed[i]) s.v[i] = 0.0;
+  s.intact = problem.model->bonds().intact;
+  return s;
+}
+
+namespace {
+
+struct Dynamics {
+  const StaticProblem& pb;
+  const ExplicitMasses& M;
+  std::int64_t n;
+
+  // a = M⁻¹ r on free DOFs (r from residual: zero on fixed DOFs).
+  void accelerations(const double* r, double* a) const {
+    const Index n_pts = pb.model->n_points();
+#pragma omp parallel for schedule(static)
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      const double m = M.mass[P];
+      for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
+      const auto& J = M.inertia_inv[P];
+      for (int k = 0; k < 3; ++k)
+        a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+    }
+  }
+
+  double kinetic(const std::vector<double>& v) const {
+    double T = 0.0;  // serial: reproducible
+    const Index n_pts = pb.model->n_points();
+    for (Index P = 0; P < n_pts; ++P) {
+      const double* w = &v[std::int64_t{kDofsPerPoint} * P];
+      const auto& I = M.inertia[P];
+      double t = M.mass[P] * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) t += w[3 + r] * I[3 * r + c] * w[3 + c];
+      T += 0.5 * t;
+    }
+    return T;
+  }
+};
+
+}  // namespace
+
+SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
+                           const ExplicitSettings& settings, ExplicitState& st,
+                           const ExplicitCallbacks& cb) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (problem.model != &model) throw Error("solver", "internal: explicit model mismatch");
+  if (!(settings.end_time > 0.0)) throw Error("solver.end_time", "must be positive");
+  if (!(settings.safety > 0.0 && settings.safety <= 1.0))
+    throw Error("solver.safety", "must be in (0, 1]");
+  if (settings.damping < 0.0) throw Error("solver.damping", "must not be negative");
+  const std::int64_t n = problem.n_dofs();
+  if (std::int64_t(st.q.size()) != n || std::int64_t(st.v.size()) != n ||
+      st.intact.size() != model.bonds().intact.size())
+    throw Error("solver", "explicit: the state does not fit the model (sizes differ)");
+  model.bonds().intact = st.intact;
+
+  const ExplicitMasses M = explicit_masses(problem);
+  const double dt_crit = stable_time_step(problem, M);
+  const double dt_auto = settings.safety * dt_crit;
+  // A restart keeps the step it was started with (the estimate depends on the bond states).
+  double dt = settings.dt > 0.0 ? settings.dt : st.step > 0 ? st.dt : dt_auto;
+  if (settings.dt > 0.0 && settings.dt > dt_crit && !settings.allow_unstable_dt)
+    throw Error("solver.dt", fmt::format("time step {:.6g} s exceeds the stable estimate {:.6g} s "
+                                         "(2/ω_max, Gershgorin bound); use at most that, leave dt "
+                                         "out for {:.6g} s (safety {}), or set "
+                                         "solver.allow_unstable_dt: true",
+                                         settings.dt, dt_crit, dt_auto, settings.safety));
+  if (st.step > 0 && st.dt != dt)
+    throw Error("solver.dt", fmt::format("the restart was written with dt = {:.17g} s, this run "
+                                         "would use {:.17g} s; a restart continues with the same "
+                                         "step",
+                                         st.dt, dt));
+  st.dt = dt;
+  const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
+  if (cb.progress)
+    cb.progress(fmt::format("explicit: stable step estimate {:.4g} s (2/ω_max, Gershgorin), "
+                            "using dt = {:.4g} s ({}), {} steps to t = {:.4g} s{}",
+                            dt_crit, dt,
+                            settings.dt > 0.0 ? "user" : fmt::format("safety {}", settings.safety),
+                            n_steps, n_steps * dt,
+                            st.step > 0 ? fmt::format(", restarting at step {}", st.step) : ""));
+
+  bool breaking = false;
+  for (const auto& m : model.cloud().materials) breaking |= m.Gc > 0.0;
+  const Dynamics dyn{problem, M, n};
+  const double c = settings.damping;
+  std::vector<double>& q = st.q;
+  std::vector<double>& v = st.v;
+  std::vector<double> r(n), a(n);
+
+  auto lam_at = [&](double t) { return history_factor(settings.history, t); };
+  auto apply_prescribed = [&](double lam) {
+    for (std::int64_t i = 0; i < n; ++i)
+      if (problem.fixed[i]) q[i] = lam * problem.prescribed[i];
+    problem.expand(q.data());
+  };
+  auto energy_row = [&]() {
+    EnergyRow e;
+    e.step = st.step;
+    e.time = st.time;
+    e.kinetic = dyn.kinetic(v);
+    e.strain = model.strain_energy(q.data());
+    e.external_work = st.external_work;
+    st.energy.push_back(e);
+  };
+  // Outputs and energy rows on the regular schedule, plus the last step of every run. A run
+  // that stops early (a shorter end_time) and is then restarted drops that extra last row, so
+  // the continued run's files equal those of an uninterrupted one.
+  auto regular_output = [&]() {
+    if (settings.output_every > 0) return st.step % settings.output_every == 0;
+    if (settings.output_interval > 0.0) return st.time >= st.next_output_time * (1 - 1e-12);
+    return st.step == 0;
+  };
+  auto regular_energy = [&]() {
+    if (settings.energy_every > 0) return st.step % settings.energy_every == 0;
+    return regular_output();
+  };
+  auto output = [&]() {
+    if (settings.output_every <= 0 && settings.output_interval > 0.0 && regular_output())
+      while (st.next_output_time <= st.time * (1 + 1e-12)) st.next_output_time += settings.output_interval;
+    st.output_steps.push_back(st.step);
+    if (cb.output) cb.output(st);
+  };
+  if (st.step > 0) {
+    if (!regular_energy() && !st.energy.empty() && st.energy.back().step == st.step)
+      st.energy.pop_back();
+    if (!regular_output() && !st.output_steps.empty() && st.output_steps.back() == st.step)
+      st.output_steps.pop_back();
+  }
+
+  double lam = lam_at(st.time);
+  if (st.step == 0) {
+    st.time = 0.0;
+    apply_prescribed(lam);
+    if (breaking) model.break_overstressed_bonds(q.data());
+  }
+  problem.residual(q.data(), r.data(), lam);
+  dyn.accelerations(r.data(), a.data());
+  if (st.step == 0) {
+    energy_row();
+    output();
+  }
+
+  auto last_report = Clock::now();
+  std::int64_t broken_total = 0;
+  for (auto s : model.bonds().intact) broken_total += s == 0;
+  while (st.step < n_steps) {
+    const long step = st.step + 1;
+    const double t_new = step * dt;
+    const double lam_new = lam_at(t_new);
+    double dW = 0.0;  // serial: the same sum in the same order on every run (restarts)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (problem.fixed[i]) continue;
+      v[i] += 0.5 * dt * (a[i] - c * v[i]);
+      const double dq = dt * v[i];
+      q[i] += dq;
+      dW += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+    }
+    apply_prescribed(lam_new);
+    if (breaking) broken_total += model.break_overstressed_bonds(q.data());
+    problem.residual(q.data(), r.data(), lam_new);
+    dyn.accelerations(r.data(), a.data());
+    bool finite = true;
+    const double damp = 1.0 / (1.0 + 0.5 * c * dt);
+#pragma omp parallel for schedule(static) reduction(&& : finite)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (!problem.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
+      finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
+    }
+    if (!finite)
+      throw Error("solver", fmt::format("explicit: NaN or Inf in the state at step {} (t = {:.6g} "
+                                        "s, dt = {:.6g} s); the time step may be unstable or the "
+                                        "loads unbounded",
+                                        step, t_new, dt));
+    st.step = step;
+    st.time = t_new;
+    st.external_work += dW;
+    lam = lam_new;
+    if (regular_energy() || step == n_steps) energy_row();
+    if (regular_output() || step == n_steps) {
+      st.intact = model.bonds().intact;
+      output();
+    }
+    if (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 && cb.checkpoint) {
+      st.intact = model.bonds().intact;
+      cb.checkpoint(st);
+    }
+    if (cb.progress && settings.progress_interval_s > 0.0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= settings.progress_interval_s) {
+        last_report = now;
+        cb.progress(fmt::format("explicit: step {}/{}  t = {:.4g} s  broken bonds {}", step,
+                                n_steps, t_new, broken_total));
+      }
+    }
+  }
+  st.intact = model.bonds().intact;
+  SolveResult res;
+  res.solver = "explicit";
+  res.iterations = st.step;
+  res.q = q;
+  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace pdshell

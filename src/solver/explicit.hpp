@@ -1,0 +1,97 @@
+// Explicit dynamics (MODEL.md §9): velocity Verlet on the force kernel with the real lumped
+// masses and rotary inertias of MODEL.md §4, an automatic stable time step, optional
+// mass-proportional damping, time-dependent loads and bond breaking per step.
+//
+// Equations of motion (MODEL.md §4, Eq. 36–37) summed over a point's owners, in global axes:
+//   m ü = f_t,   I r̈ = f_r,   m = Σ ρ A h,
+//   I = Σ ρ A h [ (h²/12) (1 − n nᵀ) + (A/6) n nᵀ ]   (rx, ry: ρ h³/12; rz: ρ h Izz, Izz = A²/6,
+//                                                    the seed's Δx⁴/6 for a square cell)
+// Step (damping c [1/s], semi-implicit so that it never destabilises):
+//   v½ = v + ½Δt (a − c v),  q ← q + Δt v½,  break bonds at q,  a = M⁻¹ f(q, t),
+//   v  = (v½ + ½Δt a) / (1 + ½ c Δt).
+// Stable step: Δt_crit = 2 / ω_max with ω_max² ≤ max_P S_P / m_P (Gershgorin on M⁻¹K with the
+// bond-stiffness row sums S of model/stiffness.hpp, the max of a point's three translation rows
+// over m, and of its three rotation rows over the smallest eigenvalue of I); Δt = safety·Δt_crit.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "solver/static_problem.hpp"
+
+namespace pdshell {
+
+struct ExplicitSettings {
+  double end_time = 0.0;          // [s]
+  double dt = 0.0;                // [s]; 0: safety × the stable estimate
+  double safety = 0.8;            // fraction of the stable estimate used by the automatic step
+  bool allow_unstable_dt = false; // accept a user dt above the stable estimate
+  double damping = 0.0;           // mass-proportional damping coefficient c [1/s]
+  long output_every = 0;          // steps between outputs (0: use output_interval)
+  double output_interval = 0.0;   // [s] between outputs (0 and output_every 0: only the ends)
+  long energy_every = 0;          // steps between energy rows (0: at the outputs)
+  long checkpoint_every = 0;      // steps between checkpoints (0: none)
+  // Load factor λ(t) on f_ext and on the prescribed values: piecewise linear (time [s], factor),
+  // constant beyond its ends. Empty: λ = 1.
+  std::vector<std::pair<double, double>> history;
+  double progress_interval_s = 2.0;
+};
+
+// Lumped inertia per point (MODEL.md §4), summed over its owners.
+struct ExplicitMasses {
+  std::vector<double> mass;                    // [kg], per point
+  std::vector<std::array<double, 9>> inertia;  // rotary inertia tensor, global axes [kg m²]
+  // Inverse of the inertia restricted to the point's free rotation DOFs (zero rows and columns
+  // for fixed ones), row-major.
+  std::vector<std::array<double, 9>> inertia_inv;
+  std::vector<double> inertia_min;             // smallest eigenvalue of `inertia`
+};
+
+ExplicitMasses explicit_masses(const StaticProblem& problem);
+// Δt_crit = 2/ω_max from the Gershgorin bound (header comment); no safety factor. [s]
+double stable_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
+
+struct EnergyRow {
+  long step = 0;
+  double time = 0.0, kinetic = 0.0, strain = 0.0, external_work = 0.0;
+  double total() const { return kinetic + strain - external_work; }
+};
+
+// Everything a run needs to continue bit for bit (the checkpoint's content).
+struct ExplicitState {
+  long step = 0;
+  double dt = 0.0;
+  double time = 0.0;                   // step · dt
+  double external_work = 0.0;          // ∫ λ f_ext · dq over the free DOFs [J]
+  std::vector<double> q, v;            // size n_dofs
+  std::vector<std::uint8_t> intact;    // bond states
+  std::vector<EnergyRow> energy;       // rows so far
+  std::vector<long> output_steps;      // steps at which outputs were written so far
+  double next_output_time = 0.0;       // with output_interval
+};
+
+// The state at t = 0: q = prescribed · λ(0) on fixed DOFs (0 elsewhere, or `q0` when given),
+// v = `v0` (zeros when empty; fixed DOFs get 0), the model's current bond states.
+ExplicitState initial_explicit_state(const StaticProblem& problem,
+                                     const std::vector<double>& q0 = {},
+                                     const std::vector<double>& v0 = {});
+
+struct ExplicitCallbacks {
+  std::function<void(const ExplicitState&)> output;      // at step 0, every output, the last step
+  std::function<void(const ExplicitState&)> checkpoint;  // every checkpoint_every steps
+  ProgressFn progress;
+};
+
+// Runs from `state` (initial or restored) to end_time; `model` is the problem's model (its bond
+// states are set from the state and change). Returns the final state in res.q; `state` is left
+// at the last step. Throws pdshell::Error("solver.dt", ...) for a user dt above the stable one
+// (unless allow_unstable_dt), and Error("solver", ...) naming the step when the state becomes
+// NaN or Inf.
+SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
+                           const ExplicitSettings& settings, ExplicitState& state,
+                           const ExplicitCallbacks& callbacks = {});
+
+}  // namespace pdshell
