@@ -12,16 +12,6 @@
 namespace pdshell {
 namespace {
 
-double history_factor(const std::vector<std::pair<double, double>>& h, double t) {
-  if (t <= h.front().first) return h.front().second;
-  for (std::size_t i = 1; i < h.size(); ++i)
-    if (t <= h[i].first) {
-      const double a = (t - h[i - 1].first) / (h[i].first - h[i - 1].first);
-      return (1 - a) * h[i - 1].second + a * h[i].second;
-    }
-  return h.back().second;
-}
-
 // Pieces that broken bonds have cut loose from everything constrained (single detached points,
 // fragments) carry no load: their DOFs are held where they are, which keeps the equilibrium
 // problem well posed. A piece is held if any of its DOFs is prescribed in `problem` (fixed and
