@@ -290,7 +290,11 @@ std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const
                             2 * om * b * xi * eps) * eps +
                      0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] + 2 * om * bb * xi * m.eb) * m.eb +
                      0.25 * om * cs * xi * m.gamma * m.gamma;
-    return w * Aj * Ak / cloud_.parts[cloud_.owner_part[k]].spacing;
+    // The bond's energy is w V_j A_k with V_j = A_j h_k; the crack face it stands for is
+    // Δx × h_c, h_c = the thinner end (a bond into a groove crosses the crack plane there).
+    const double hk = cloud_.owner_thickness[k];
+    const double hc = std::min(hk, cloud_.owner_thickness[j]);
+    return w * Aj * Ak * (hk / hc) / cloud_.parts[cloud_.owner_part[k]].spacing;
   };
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {

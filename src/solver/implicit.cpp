@@ -75,11 +75,33 @@ Eigen::VectorXi point_ordering(const ShellModel& model, const std::vector<std::i
 }  // namespace
 
 static SolveResult solve_implicit_once(const StaticProblem& problem,
-                                      const SolverSettings& settings, const ProgressFn& progress);
+                                      const SolverSettings& settings, const ProgressFn& progress,
+                                      ImplicitWorkspace* ws, const std::vector<double>* guess);
+
+struct ImplicitWorkspace::Impl {
+  Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> llt;
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  std::vector<std::uint8_t> fixed;  // the DOF pattern it was built for
+  double radius = 0.0;
+  long fresh_iterations = 0;        // GMRES iterations of the first solve after factorising
+  bool stale = false;
+};
+ImplicitWorkspace::ImplicitWorkspace() = default;
+ImplicitWorkspace::~ImplicitWorkspace() = default;
 
 SolveResult solve_implicit(const StaticProblem& problem, const SolverSettings& settings,
-                           const ProgressFn& progress) {
-  if (settings.preconditioner_radius <= 0.0) return solve_implicit_once(problem, settings, progress);
+                           const ProgressFn& progress, ImplicitWorkspace* ws,
+                           const std::vector<double>* guess) {
+  if (ws && ws->impl && !ws->impl->stale && ws->impl->fixed == problem.fixed) {
+    try {  // the kept factorisation first; on a stall, a fresh one
+      return solve_implicit_once(problem, settings, progress, ws, guess);
+    } catch (const Error& e) {
+      if (e.where() != "solver.max_iterations") throw;
+    }
+  }
+  if (ws) ws->impl.reset();
+  if (settings.preconditioner_radius <= 0.0)
+    return solve_implicit_once(problem, settings, progress, ws, guess);
   // The sparsified preconditioner is cheap and good for shells thick relative to the spacing;
   // when the spacing is many thicknesses (transverse shear dominates) it may not be. Then fall
   // back to the whole-family preconditioner rather than fail.
@@ -88,7 +110,7 @@ SolveResult solve_implicit(const StaticProblem& problem, const SolverSettings& s
   SolverSettings s = settings;
   for (;;) {
     try {
-      return solve_implicit_once(problem, s, progress);
+      return solve_implicit_once(problem, s, progress, ws, guess);
     } catch (const Error& e) {
       const bool stalled = e.where() == "solver.max_iterations";
       const bool indefinite = e.where() == "solver.preconditioner";
@@ -107,8 +129,55 @@ SolveResult solve_implicit(const StaticProblem& problem, const SolverSettings& s
   }
 }
 
+// Preconditioner: the (sparsified) bond stiffness, permuted by a nested-dissection ordering of
+// the point graph, factorised by CHOLMOD in that order. METIS: on these 2D lattices it has
+// about half the fill and a quarter of the flops of CHOLMOD's default AMD (measured, 150x150).
+static void build_preconditioner(const StaticProblem& problem, const SolverSettings& settings,
+                                 const std::vector<std::int64_t>& dof_map, std::int64_t nf,
+                                 const ProgressFn& progress,
+                                 std::chrono::steady_clock::time_point t0,
+                                 ImplicitWorkspace::Impl& P) {
+  using Clock = std::chrono::steady_clock;
+  const ShellModel& model = *problem.model;
+  auto& cm = P.llt.cholmod();
+  cm.nmethods = 1;
+  cm.print = 0;  // our own message explains a failed factorisation
+  cm.method[0].ordering = CHOLMOD_NATURAL;
+  const Eigen::VectorXi perm_idx =
+      point_ordering(model, dof_map, nf, settings.preconditioner_radius, cm);
+  P.perm = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>(perm_idx);
+  ColMatrix M;
+  {
+    SparseMatrix Kb = assemble_bond_stiffness(model, dof_map, nf, /*symmetric_drilling=*/true,
+                                              settings.preconditioner_radius, &problem.ghosts());
+    ColMatrix Kc = Kb;  // symmetric, so the row-major pattern is also the column-major one
+    Kb = SparseMatrix();
+    M.resize(nf, nf);
+    M.selfadjointView<Eigen::Lower>() = Kc.selfadjointView<Eigen::Lower>().twistedBy(P.perm);
+    if (progress && settings.progress_interval_s > 0.0)
+      progress(fmt::format("implicit: assembled and ordered {} nonzeros in {:.2f} s", Kc.nonZeros(),
+                           std::chrono::duration<double>(Clock::now() - t0).count()));
+  }
+  P.llt.analyzePattern(M);
+  if (progress && settings.progress_interval_s > 0.0)
+    progress(fmt::format("implicit: ordering done at {:.2f} s",
+                         std::chrono::duration<double>(Clock::now() - t0).count()));
+  P.llt.factorize(M);
+  if (P.llt.info() != Eigen::Success)
+    throw Error(settings.preconditioner_radius > 0.0 ? "solver.preconditioner" : "constraints",
+                "the stiffness matrix is singular: the structure is not sufficiently constrained "
+                "(add clamped edges or constraints that remove every rigid-body motion)");
+  if (progress && settings.progress_interval_s > 0.0)
+    progress(fmt::format("implicit: factorised at {:.2f} s; factor nnz {:.3g}, flops {:.3g}, ordering {}", std::chrono::duration<double>(Clock::now() - t0).count(),
+                         P.llt.cholmod().lnz, P.llt.cholmod().fl, P.llt.cholmod().selected));
+  M.resize(0, 0);
+  M.data().squeeze();
+
+}
+
 static SolveResult solve_implicit_once(const StaticProblem& problem,
-                                      const SolverSettings& settings, const ProgressFn& progress) {
+                                      const SolverSettings& settings, const ProgressFn& progress,
+                                      ImplicitWorkspace* ws, const std::vector<double>* guess) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const ShellModel& model = *problem.model;
@@ -132,51 +201,31 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   problem.residual(res.q.data(), f0.data());  // f_int(q0) + f_ext on free DOFs
   Vec b(nf);
   for (std::int64_t a = 0; a < nf; ++a) b[a] = f0[free_dofs[a]];
-  const double bnorm = b.norm();
+  const double bnorm = b.norm();  // the cold start's residual: the tolerance's reference
+  if (guess && nf > 0 && bnorm > 0.0) {
+    if (static_cast<std::int64_t>(guess->size()) != n)
+      throw Error("solver", "internal: implicit warm start of the wrong size");
+    for (std::int64_t a = 0; a < nf; ++a) res.q[free_dofs[a]] = (*guess)[free_dofs[a]];
+    problem.residual(res.q.data(), f0.data());
+    for (std::int64_t a = 0; a < nf; ++a) b[a] = f0[free_dofs[a]];
+  }
   if (nf == 0 || bnorm == 0.0) {
     res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return res;
   }
 
-  // Preconditioner: the (sparsified) bond stiffness, permuted by a nested-dissection ordering of
-  // the point graph, factorised by CHOLMOD in that order. METIS: on these 2D lattices it has
-  // about half the fill and a quarter of the flops of CHOLMOD's default AMD (measured, 150x150).
-  Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> llt;
-  auto& cm = llt.cholmod();
-  cm.nmethods = 1;
-  cm.print = 0;  // our own message explains a failed factorisation
-  cm.method[0].ordering = CHOLMOD_NATURAL;
-  const Eigen::VectorXi perm_idx =
-      point_ordering(model, dof_map, nf, settings.preconditioner_radius, cm);
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm(perm_idx);
-  ColMatrix M;
-  {
-    SparseMatrix Kb = assemble_bond_stiffness(model, dof_map, nf, /*symmetric_drilling=*/true,
-                                              settings.preconditioner_radius, &problem.ghosts());
-    ColMatrix Kc = Kb;  // symmetric, so the row-major pattern is also the column-major one
-    Kb = SparseMatrix();
-    M.resize(nf, nf);
-    M.selfadjointView<Eigen::Lower>() = Kc.selfadjointView<Eigen::Lower>().twistedBy(perm);
-    if (progress && settings.progress_interval_s > 0.0)
-      progress(fmt::format("implicit: assembled and ordered {} nonzeros in {:.2f} s", Kc.nonZeros(),
-                           std::chrono::duration<double>(Clock::now() - t0).count()));
+  const bool reuse = ws && ws->impl && !ws->impl->stale && ws->impl->fixed == problem.fixed;
+  std::unique_ptr<ImplicitWorkspace::Impl> own;
+  if (!reuse) {
+    own = std::make_unique<ImplicitWorkspace::Impl>();
+    build_preconditioner(problem, settings, dof_map, nf, progress, t0, *own);
+    own->fixed = problem.fixed;
+    own->radius = settings.preconditioner_radius;
   }
-  llt.analyzePattern(M);
-  if (progress && settings.progress_interval_s > 0.0)
-    progress(fmt::format("implicit: ordering done at {:.2f} s",
-                         std::chrono::duration<double>(Clock::now() - t0).count()));
-  llt.factorize(M);
-  if (llt.info() != Eigen::Success)
-    throw Error(settings.preconditioner_radius > 0.0 ? "solver.preconditioner" : "constraints",
-                "the stiffness matrix is singular: the structure is not sufficiently constrained "
-                "(add clamped edges or constraints that remove every rigid-body motion)");
-  if (progress && settings.progress_interval_s > 0.0)
-    progress(fmt::format("implicit: factorised at {:.2f} s; factor nnz {:.3g}, flops {:.3g}, ordering {}", std::chrono::duration<double>(Clock::now() - t0).count(),
-                         llt.cholmod().lnz, llt.cholmod().fl, llt.cholmod().selected));
-  M.resize(0, 0);
-  M.data().squeeze();
+  auto& llt = reuse ? ws->impl->llt : own->llt;
+  const auto& perm = reuse ? ws->impl->perm : own->perm;
   res.setup_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (progress && settings.progress_interval_s > 0.0)
+  if (progress && settings.progress_interval_s > 0.0 && !reuse)
     progress(fmt::format("implicit: {} free DOFs, preconditioner ready in {:.2f} s", nf,
                          res.setup_s));
 
@@ -262,6 +311,15 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     r = b - w;  // true residual at restart
   }
   rel = r.norm() / bnorm;
+  if (ws) {
+    if (own) {
+      own->fresh_iterations = total_it;
+      ws->impl = std::move(own);
+      ++ws->factorisations;
+    } else if (total_it > std::max<long>(3 * ws->impl->fresh_iterations, 20)) {
+      ws->impl->stale = true;  // renew it before the next solve
+    }
+  }
   for (std::int64_t a = 0; a < nf; ++a) res.q[free_dofs[a]] += x[a];
   problem.expand(res.q.data());
   res.iterations = total_it;

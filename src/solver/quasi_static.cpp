@@ -107,6 +107,10 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   SolverSettings in = inner;
   in.type = qs.inner;
   in.progress_interval_s = 0.0;
+  // Each round re-solves after a few bonds broke; 1e-6 of the cold-start residual decides the
+  // overstressed bonds as well as 1e-8 (the energy release rates then agree to ~1e-5) for
+  // about half the GMRES iterations.
+  if (in.tolerance == 0.0 && in.type == "implicit") in.tolerance = 1e-6;
   const double ta = qs.history.front().first, tb = qs.history.back().first;
   SolveResult res;
   std::int64_t broken = 0;
@@ -114,6 +118,9 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   const std::int64_t broken0 = broken;
   const std::vector<std::uint8_t> intact0 = model.bonds().intact;
   CrackTracker tracker(model);
+  ImplicitWorkspace workspace;
+  double lam_prev = 0.0;
+  long total_iterations = 0;
   const std::int64_t n = problem.n_dofs();
   for (int step = 1; step <= qs.steps; ++step) {
     const double t = ta + (tb - ta) * step / qs.steps;
@@ -125,11 +132,23 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     }
     std::int64_t new_broken = 0;
     long iterations = 0;
+    int rounds = 0;
     for (int round = 0; round < qs.max_rounds; ++round) {
       hold_free_pieces(model, problem, res.q, pb);
       SolveResult trial;
       try {
-        trial = solve_static(pb, in, nullptr);
+        if (in.type == "implicit") {
+          // Warm start: this step's last state, or the previous step's scaled to this load.
+          std::vector<double> guess;
+          if (!res.q.empty()) {
+            guess = res.q;
+            const double scale = round == 0 && lam_prev != 0.0 ? lam / lam_prev : 1.0;
+            for (auto& v : guess) v *= scale;
+          }
+          trial = solve_implicit(pb, in, nullptr, &workspace, guess.empty() ? nullptr : &guess);
+        } else {
+          trial = solve_static(pb, in, nullptr);
+        }
       } catch (const Error& e) {
         // Bonds broken in this run: the specimen has failed (come apart into pieces the
         // constraints no longer hold). That ends the load history, not the run.
@@ -147,14 +166,17 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       trial.stop_reason = res.stop_reason;
       res = std::move(trial);
       iterations += res.iterations;
+      total_iterations += res.iterations;
       const std::int64_t nb = model.break_overstressed_bonds(res.q.data());
       new_broken += nb;
+      rounds = round + 1;
       if (nb == 0) break;
       if (round + 1 == qs.max_rounds && progress)
         progress(fmt::format("quasi-static: step {} still breaking after {} rounds", step,
                              qs.max_rounds));
     }
     broken += new_broken;
+    lam_prev = lam;
     if (!res.stop_reason.empty()) {
       if (progress) progress("quasi-static: " + res.stop_reason);
       break;
@@ -181,11 +203,15 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     if (on_step) on_step(row, res.q);
     if (progress)
       progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  broken bonds {} (+{})  "
-                           "max damage {:.3f}  crack +{:.4g} m  {} iterations",
+                           "max damage {:.3f}  crack +{:.4g} m  {} iterations, {} rounds",
                            step, qs.steps, lam, broken, new_broken, row.max_damage,
-                           row.crack_extension, iterations));
+                           row.crack_extension, iterations, rounds));
   }
   res.solver = "quasi_static/" + qs.inner;
+  res.iterations = total_iterations;
+  if (progress && qs.inner == "implicit")
+    progress(fmt::format("quasi-static: {} solver iterations in all, {} preconditioner "
+                         "factorisations", total_iterations, workspace.factorisations));
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
