@@ -176,15 +176,17 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
                                      "max_damage", "applied_x", "applied_y", "applied_z",
                                      "reaction_x", "reaction_y", "reaction_z", "crack_extension",
-                                     "crack_length", "tip_x", "tip_y", "tip_z"};
+                                     "crack_length", "tip_x", "tip_y", "tip_z", "equilibrium"};
     std::vector<std::vector<double>> v(cols.size());
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (const auto& r : history) {
       const double row[] = {double(r.step), r.time, r.factor, double(r.broken),
                             double(r.new_broken), r.max_damage, r.applied[0], r.applied[1],
-                            r.applied[2], r.reaction[0], r.reaction[1], r.reaction[2],
+                            r.applied[2], r.equilibrium ? r.reaction[0] : nan,
+                            r.equilibrium ? r.reaction[1] : nan, r.equilibrium ? r.reaction[2] : nan,
                             r.crack_extension, r.crack_length, r.has_tip ? r.tip[0] : nan,
-                            r.has_tip ? r.tip[1] : nan, r.has_tip ? r.tip[2] : nan};
+                            r.has_tip ? r.tip[1] : nan, r.has_tip ? r.tip[2] : nan,
+                            r.equilibrium ? 1.0 : 0.0};
       for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
     }
     std::vector<const std::vector<double>*> data;
@@ -193,6 +195,13 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   if (c.output.vtu) write_result_vtu(dir / "result.vtu", model, res.q);
   if (c.solver.type == "quasi_static") {
+    // The final state closes the damage maps (the run may have stopped early on separation).
+    if (!c.output.snapshots.empty() && !history.empty() &&
+        (snaps.empty() || snaps.back().first < history.back().time)) {
+      const std::string name = "snapshot_final.csv";
+      write_points_csv(tmp / name, model, res.q);
+      snaps.push_back({history.back().time, name});
+    }
     if (c.output.plots && !snaps.empty()) {
       std::vector<fs::path> csvs;
       std::vector<double> times;

@@ -48,3 +48,14 @@ add_test(NAME example_03_stiffened_panel
                 parts.1.geometry.nx=30 parts.2.geometry.nx=30 parts.3.geometry.nx=30
                 parts.4.geometry.nx=30 parts.1.geometry.ny=3 parts.2.geometry.ny=3
                 parts.3.geometry.ny=3 parts.4.geometry.ny=3)
+add_test(NAME example_04_double_torsion
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/04_double_torsion/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex04 --set shell.geometry.nx=30 shell.geometry.ny=90
+          solver.steps=100 output.plots=false)
+add_test(NAME example_05_precracked_plate_90
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/05_precracked_plate/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex05 --set shell.geometry.spacing=0.016 output.plots=false)
+add_test(NAME example_05_precracked_plate_45
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/05_precracked_plate/case_45.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex05_45 --set shell.geometry.spacing=0.016
+          solver.steps=30)

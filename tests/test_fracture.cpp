@@ -35,6 +35,7 @@ TEST(Fracture, GriffithCentreCrack) {
   double onset = 0.0, before = 0.0, peak = 0.0;
   int below = 0;
   for (const auto& r : rows) {
+    if (!r.equilibrium) continue;  // the stop row of a plate that came apart
     const double sigma = r.reaction[1] / (W * h);
     peak = std::max(peak, sigma);
     if (onset == 0.0 && r.crack_extension > 0.0) onset = sigma;
@@ -82,6 +83,7 @@ TEST(Fracture, DoubleTorsionSteadyLoad) {
   int below = 0;
   double prev_ext = 0.0;
   for (const auto& r : rows) {
+    if (!r.equilibrium) continue;
     const double P = -r.reaction[2];
     std::printf("[ dt       ] step %d  P %.4g N  crack +%.4g m  tip y %.4g\n", r.step, P,
                 r.crack_extension, r.has_tip ? r.tip[1] : 0.0);

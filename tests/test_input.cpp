@@ -1,6 +1,8 @@
 // (h) Bad input gets a clear error naming the file, the key and the reason.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "test_util.hpp"
 
@@ -89,6 +91,39 @@ TEST(Input, OverridesUseDottedKeys) {
   Case c = read_case_text(kGood, "good.yaml", {"shell.geometry.nx=20", "shell.geometry.ny=20"});
   EXPECT_EQ(c.cloud.n_points(), 400 + 4 * 20);
   expect_error(kGood, {"--set", "key=value"}, {"shell.thickness"});
+}
+
+
+// regions: a groove by expression, a no-fail zone; bad regions name their key.
+TEST(Input, RegionsSetThicknessAndNoFailZones) {
+  Case c = read_case_text(std::string(kGood) +
+                              "regions:\n  - {where: \"abs(x - 0.5) < 0.05\", thickness: 0.002}\n"
+                              "  - {box: [[0, 0, -1], [0.2, 1, 1]], breakable: false}\n",
+                          "good.yaml");
+  int thin = 0, no_fail = 0;
+  for (Index o = 0; o < c.cloud.n_owners(); ++o) {
+    const double x = c.cloud.x[c.cloud.owner_point[o]][0];
+    const bool in_groove = std::abs(x - 0.5) < 0.05;
+    EXPECT_EQ(c.cloud.owner_thickness[o] == 0.002, in_groove) << "x = " << x;
+    thin += in_groove;
+    const auto& m = c.cloud.materials[c.cloud.owner_material[o]];
+    if (x >= 0 && x <= 0.2) {
+      EXPECT_EQ(m.Gc, 0.0);
+      EXPECT_NE(m.name.find("no fail"), std::string::npos);
+      ++no_fail;
+    }
+  }
+  EXPECT_GT(thin, 0);
+  EXPECT_GT(no_fail, 0);
+  const std::string g = kGood;
+  expect_error(g + "regions:\n  - {where: \"x <\", thickness: 0.002}\n",
+               {"bad.yaml", "regions.0.where", "cannot evaluate"});
+  expect_error(g + "regions:\n  - {where: \"x > 5\", thickness: 0.002}\n",
+               {"regions.0.where", "selects no points"});
+  expect_error(g + "regions:\n  - {set: all, thickness: -1}\n",
+               {"regions.0.thickness", "positive"});
+  expect_error(g + "regions:\n  - {set: all}\n", {"regions.0", "thickness"});
+  expect_error(g + "output: {snapshots: [2, 1]}\n", {"output.snapshots", "increase"});
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_fields import InputError, in_plane_axes, read_csv, save_atomic  # noqa: E402
 
 
-def draw(ax, cols, vmax):
+def draw(ax, cols, vmax, ylabel=True):
     import numpy as np
 
     a, b = in_plane_axes(cols)
@@ -32,7 +32,8 @@ def draw(ax, cols, vmax):
                     vmax=vmax, linewidths=0)
     ax.set_aspect("equal")
     ax.set_xlabel(f"{a} [m]")
-    ax.set_ylabel(f"{b} [m]")
+    if ylabel:
+        ax.set_ylabel(f"{b} [m]")
     return sc
 
 
@@ -73,9 +74,9 @@ def main():
         save_atomic(fig, os.path.join(args.outdir, f"damage_t{t:.6g}.png"))
         plt.close(fig)
     n = len(snaps)
-    fig, axes = plt.subplots(1, n, figsize=(3.2 * n + 1.0, 5.0), squeeze=False)
-    for ax, (t, cols) in zip(axes[0], snaps):
-        sc = draw(ax, cols, args.range)
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n + 1.0, 4.0), squeeze=False, sharey=True)
+    for i, (ax, (t, cols)) in enumerate(zip(axes[0], snaps)):
+        sc = draw(ax, cols, args.range, ylabel=(i == 0))
         ax.set_title(f"t = {t:.6g}")
     fig.colorbar(sc, ax=list(axes[0]), label="damage φ", shrink=0.8)
     if args.title:

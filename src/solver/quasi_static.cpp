@@ -177,11 +177,8 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     }
     broken += new_broken;
     lam_prev = lam;
-    if (!res.stop_reason.empty()) {
-      if (progress) progress("quasi-static: " + res.stop_reason);
-      break;
-    }
     HistoryRow row;
+    row.equilibrium = res.stop_reason.empty();
     row.step = step;
     row.time = t;
     row.factor = lam;
@@ -192,7 +189,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       if (!model.cloud().fictitious[p]) row.max_damage = std::max(row.max_damage, phi[p]);
     std::vector<double> f(n);
     model.internal_forces(res.q.data(), f.data());
-    for (std::int64_t i = 0; i < n; ++i) {
+    for (std::int64_t i = 0; i < n && row.equilibrium; ++i) {
       if (i % kDofsPerPoint >= 3) continue;
       // Reaction at the driven DOFs (prescribed non-zero: the grips of displacement control).
       if (problem.fixed[i] && problem.prescribed[i] != 0.0) row.reaction[i % kDofsPerPoint] -= f[i];
@@ -201,6 +198,10 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     tracker.update(intact0, row);
     if (rows) rows->push_back(row);
     if (on_step) on_step(row, res.q);
+    if (!row.equilibrium) {
+      if (progress) progress("quasi-static: " + res.stop_reason);
+      break;
+    }
     if (progress)
       progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  broken bonds {} (+{})  "
                            "max damage {:.3f}  crack +{:.4g} m  {} iterations, {} rounds",

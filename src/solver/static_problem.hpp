@@ -84,6 +84,9 @@ struct HistoryRow {
   double crack_extension = 0.0, crack_length = 0.0;
   double tip[3] = {0, 0, 0};
   bool has_tip = false;
+  // false for the last row of a run that stopped because the cracked structure came apart: its
+  // bond state is the final one, the displacements (and so no reaction) the last equilibrium's.
+  bool equilibrium = true;
 };
 
 // Called after every load step with its row and the equilibrium state.
