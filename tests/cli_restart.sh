@@ -17,13 +17,13 @@ initial_velocity:
   - {box: [[0.06, -1, -1], [1, 1, 1]], velocity: [0, 0, 20.0]}
 loads:
   - {type: gravity, acceleration: [0, 0, -9.81]}
-solver: {type: explicit, end_time: 1.0e-4, output_every: 60, energy_every: 7,
+solver: {type: explicit, end_time: 8.0e-4, output_every: 60, energy_every: 7,
          checkpoint_every: 50, damping: 200.0}
 output: {plots: false}
 YAML
 export OMP_NUM_THREADS=1
 "$exe" run "$tmp/case.yaml" -o "$tmp/full" 2>/dev/null || { echo "FAIL: full run"; exit 1; }
-"$exe" run "$tmp/case.yaml" -o "$tmp/part" --set solver.end_time=4.3e-5 2>/dev/null \
+"$exe" run "$tmp/case.yaml" -o "$tmp/part" --set solver.end_time=3.44e-4 2>/dev/null \
   || { echo "FAIL: first half"; exit 1; }
 log=$("$exe" run "$tmp/case.yaml" -o "$tmp/part" --restart "$tmp/part/checkpoint.bin" 2>&1) \
   || { echo "FAIL: restart: $log"; exit 1; }

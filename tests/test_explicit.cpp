@@ -233,6 +233,7 @@ TEST(Explicit, RestartIsBitwiseIdentical) {
   auto pa = a.problem();
   ExplicitSettings s = a.c.explicit_dynamics;
   s.progress_interval_s = 0;
+  s.end_time = 400 * s.safety * stable_time_step(pa, explicit_masses(pa));  // 400 steps
   s.energy_every = 7;
   s.checkpoint_every = 100;
   const auto file = std::filesystem::temp_directory_path() / "pdshell_test_restart.bin";
@@ -273,7 +274,9 @@ TEST(Explicit, RestartIsBitwiseIdentical) {
 TEST(Explicit, UnstableTimeStepRefused) {
   auto b = test::build(damage_plate_yaml(), {"material.rho=7850"});
   auto pb = b.problem();
-  const double dt_crit = stable_time_step(pb, explicit_masses(pb));
+  const StableStep est = stable_time_steps(pb, explicit_masses(pb));
+  const double dt_crit = est.dt;
+  ASSERT_EQ(est.method, "power iteration");
   ExplicitSettings s = b.c.explicit_dynamics;
   s.progress_interval_s = 0;
   s.damping = 0;
@@ -291,17 +294,18 @@ TEST(Explicit, UnstableTimeStepRefused) {
     std::snprintf(buf, sizeof buf, "%.6g", dt_crit);
     EXPECT_NE(m.find(buf), std::string::npos) << m;
   }
-  // A step at the estimate is accepted (it is a bound: it must run stably).
-  s.dt = dt_crit;
+  // The automatic step (safety 0.8 × the estimate) runs stably.
+  s.dt = 0.0;
   st = initial_explicit_state(pb, {}, b.c.initial_velocity);
   EXPECT_NO_THROW(solve_explicit(pb, b.model, s, st));
-  // The estimate bounds the true ω_max from power iteration on M⁻¹K (the kernel is linear; the
-  // plate's masses are diagonal in global axes), and a step 20% above the true limit 2/ω_max,
-  // allowed on request, diverges with an error naming the step.
+  EXPECT_DOUBLE_EQ(st.dt, 0.8 * dt_crit);
+  // Reference: 2000 plain power iterations on M⁻¹K (the plate's masses are diagonal in global
+  // axes). The solver's estimate (Rayleigh quotient, stopped at a 1e-5 change) agrees within 1%,
+  // and the Gershgorin bound lies below both.
   const ExplicitMasses M = explicit_masses(pb);
   const std::int64_t n = pb.n_dofs();
   std::vector<double> x(n), r(n);
-  for (std::int64_t i = 0; i < n; ++i) x[i] = pb.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * i);
+  for (std::int64_t i = 0; i < n; ++i) x[i] = pb.fixed[i] ? 0.0 : std::cos(0.3 + 1.3 * i);
   double lam = 0.0;
   for (int it = 0; it < 2000; ++it) {
     pb.residual(x.data(), r.data(), 0.0);
@@ -317,9 +321,12 @@ TEST(Explicit, UnstableTimeStepRefused) {
     for (std::int64_t i = 0; i < n; ++i) x[i] /= std::sqrt(ny);
   }
   const double dt_true = 2.0 / std::sqrt(lam);
-  std::printf("[ explicit ] stable step: Gershgorin estimate %.4e s, power iteration 2/ω_max "
-              "%.4e s (ratio %.3f)\n", dt_crit, dt_true, dt_crit / dt_true);
-  EXPECT_LE(dt_crit, dt_true);
+  std::printf("[ explicit ] stable step: Gershgorin %.4e s, power iteration %.4e s (%d "
+              "iterations), reference (2000 iterations) %.4e s; Gershgorin/reference %.3f\n",
+              est.gershgorin, est.power, est.iterations, dt_true, est.gershgorin / dt_true);
+  EXPECT_NEAR(est.power / dt_true, 1.0, 0.01);
+  EXPECT_LT(est.gershgorin, dt_true);
+  EXPECT_LT(est.iterations, 1000);
   s.dt = 1.2 * dt_true;
   s.allow_unstable_dt = true;
   s.end_time = 5000 * s.dt;
@@ -331,6 +338,11 @@ TEST(Explicit, UnstableTimeStepRefused) {
     EXPECT_NE(std::string(e.what()).find("NaN or Inf in the state at step"), std::string::npos)
         << e.what();
   }
+  // Just below the limit (0.98 × the reference) the same run stays bounded.
+  s.dt = 0.98 * dt_true;
+  s.end_time = 5000 * s.dt;
+  st = initial_explicit_state(pb, {}, b.c.initial_velocity);
+  EXPECT_NO_THROW(solve_explicit(pb, b.model, s, st));
 }
 
 }  // namespace

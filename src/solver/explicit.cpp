@@ -60,7 +60,7 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
   return M;
 }
 
-double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
+double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
   const ShellModel& model = *problem.model;
   std::vector<double> S = stiffness_row_abs_sums(model);
   for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
@@ -85,6 +85,87 @@ double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
   }
   if (!(w2 > 0.0)) throw Error("solver", "explicit: the model has no stiffness on free DOFs");
   return 2.0 / std::sqrt(w2);
+}
+
+StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
+                             int max_iterations, double tolerance) {
+  StableStep out;
+  out.gershgorin = gershgorin_time_step(problem, M);
+  const double w2_bound = 4.0 / (out.gershgorin * out.gershgorin);
+  const std::int64_t n = problem.n_dofs();
+  const Index n_pts = problem.model->n_points();
+  // y = M x on free DOFs (the lumped inertia of explicit.hpp), K x = −r(x) with no loads.
+  auto mass_times = [&](const std::vector<double>& x, std::vector<double>& y) {
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      for (int k = 0; k < 3; ++k) y[b + k] = problem.fixed[b + k] ? 0.0 : M.mass[P] * x[b + k];
+      const auto& I = M.inertia[P];
+      for (int k = 0; k < 3; ++k)
+        y[b + 3 + k] = problem.fixed[b + 3 + k]
+                           ? 0.0
+                           : I[3 * k] * x[b + 3] + I[3 * k + 1] * x[b + 4] + I[3 * k + 2] * x[b + 5];
+    }
+  };
+  std::vector<double> x(n), r(n), r0(n), zero(n, 0.0), Mx(n), a(n);
+  // f(0) carries the thermal forces; K x = −(f(x) − f(0)) removes them.
+  problem.residual(zero.data(), r0.data(), 0.0);
+  for (std::int64_t i = 0; i < n; ++i) x[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(i));
+  double lam = 0.0, lam_prev10 = 0.0;
+  bool converged = false;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    problem.residual(x.data(), r.data(), 0.0);
+    mass_times(x, Mx);
+    double xKx = 0.0, xMx = 0.0;  // serial: deterministic
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (problem.fixed[i]) continue;
+      r[i] -= r0[i];
+      xKx -= x[i] * r[i];
+      xMx += x[i] * Mx[i];
+    }
+    if (!(xMx > 0.0)) break;
+    lam = xKx / xMx;
+    if (!std::isfinite(lam)) break;
+    if (it % 10 == 9) {
+      if (it >= 19 && std::abs(lam - lam_prev10) <= tolerance * std::abs(lam)) {
+        converged = true;
+        ++it;
+        break;
+      }
+      lam_prev10 = lam;
+    }
+    // x ← M⁻¹ K x, normalised in the M norm.
+    std::vector<double>& y = r;
+    for (std::int64_t i = 0; i < n; ++i) y[i] = -y[i];
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      for (int k = 0; k < 3; ++k)
+        a[b + k] = M.mass[P] > 0.0 && !problem.fixed[b + k] ? y[b + k] / M.mass[P] : 0.0;
+      const auto& J = M.inertia_inv[P];
+      for (int k = 0; k < 3; ++k)
+        a[b + 3 + k] = J[3 * k] * y[b + 3] + J[3 * k + 1] * y[b + 4] + J[3 * k + 2] * y[b + 5];
+    }
+    mass_times(a, Mx);
+    double aMa = 0.0;
+    for (std::int64_t i = 0; i < n; ++i) aMa += a[i] * Mx[i];
+    if (!(aMa > 0.0) || !std::isfinite(aMa)) break;
+    const double s = 1.0 / std::sqrt(aMa);
+    for (std::int64_t i = 0; i < n; ++i) x[i] = a[i] * s;
+  }
+  out.iterations = it;
+  if (converged && lam > 0.0) out.power = 2.0 / std::sqrt(lam);
+  // The power estimate approaches ω_max² from below; the bound is above it. A power result above
+  // the bound (cannot happen for a symmetric K) falls back to the bound.
+  if (out.power > 0.0 && lam <= w2_bound * (1 + 1e-9)) {
+    out.dt = out.power, out.omega2 = lam, out.method = "power iteration";
+  } else {
+    out.dt = out.gershgorin, out.omega2 = w2_bound, out.method = "Gershgorin";
+  }
+  return out;
+}
+
+double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
+  return stable_time_steps(problem, M).dt;
 }
 
 ExplicitState initial_explicit_state(const StaticProblem& problem, const std::vector<double>& q0,
@@ -156,16 +237,18 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   model.bonds().intact = st.intact;
 
   const ExplicitMasses M = explicit_masses(problem);
-  const double dt_crit = stable_time_step(problem, M);
+  const StableStep est = stable_time_steps(problem, M);
+  const double dt_crit = est.dt;
   const double dt_auto = settings.safety * dt_crit;
   // A restart keeps the step it was started with (the estimate depends on the bond states).
   double dt = settings.dt > 0.0 ? settings.dt : st.step > 0 ? st.dt : dt_auto;
   if (settings.dt > 0.0 && settings.dt > dt_crit && !settings.allow_unstable_dt)
     throw Error("solver.dt", fmt::format("time step {:.6g} s exceeds the stable estimate {:.6g} s "
-                                         "(2/ω_max, Gershgorin bound); use at most that, leave dt "
+                                         "(2/ω_max, {}); use at most that, leave dt "
                                          "out for {:.6g} s (safety {}), or set "
                                          "solver.allow_unstable_dt: true",
-                                         settings.dt, dt_crit, dt_auto, settings.safety));
+                                         settings.dt, dt_crit, est.method, dt_auto,
+                                         settings.safety));
   if (st.step > 0 && st.dt != dt)
     throw Error("solver.dt", fmt::format("the restart was written with dt = {:.17g} s, this run "
                                          "would use {:.17g} s; a restart continues with the same "
@@ -174,9 +257,12 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   st.dt = dt;
   const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
   if (cb.progress)
-    cb.progress(fmt::format("explicit: stable step estimate {:.4g} s (2/ω_max, Gershgorin), "
-                            "using dt = {:.4g} s ({}), {} steps to t = {:.4g} s{}",
-                            dt_crit, dt,
+    cb.progress(fmt::format("explicit: stable step 2/ω_max: power iteration {} ({} iterations), "
+                            "Gershgorin bound {:.4g} s; using dt = {:.4g} s ({}), {} steps to "
+                            "t = {:.4g} s{}",
+                            est.power > 0.0 ? fmt::format("{:.4g} s", est.power)
+                                            : std::string("did not converge"),
+                            est.iterations, est.gershgorin, dt,
                             settings.dt > 0.0 ? "user" : fmt::format("safety {}", settings.safety),
                             n_steps, n_steps * dt,
                             st.step > 0 ? fmt::format(", restarting at step {}", st.step) : ""));

@@ -9,9 +9,13 @@
 // Step (damping c [1/s], semi-implicit so that it never destabilises):
 //   v½ = v + ½Δt (a − c v),  q ← q + Δt v½,  break bonds at q,  a = M⁻¹ f(q, t),
 //   v  = (v½ + ½Δt a) / (1 + ½ c Δt).
-// Stable step: Δt_crit = 2 / ω_max with ω_max² ≤ max_P S_P / m_P (Gershgorin on M⁻¹K with the
-// bond-stiffness row sums S of model/stiffness.hpp, the max of a point's three translation rows
-// over m, and of its three rotation rows over the smallest eigenvalue of I); Δt = safety·Δt_crit.
+// Stable step: Δt_crit = 2 / ω_max. ω_max² is the largest eigenvalue of M⁻¹K, estimated by power
+// iteration with the kernel as the operator (it is linear: K x = −(f(x) − f(0))) and the
+// Rayleigh quotient xᵀK x / xᵀM x in the M inner product; the Gershgorin bound ω² ≤ max_P S_P/m_P
+// (bond-stiffness row sums S of model/stiffness.hpp, a point's three translation rows over m and
+// its three rotation rows over the smallest eigenvalue of I) is an upper check and the fallback.
+// Contact springs k_P add ω² ≤ max_P k_P/m_P (Weyl: both operators are positive semi-definite).
+// Δt = safety·Δt_crit.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -51,8 +55,24 @@ struct ExplicitMasses {
 };
 
 ExplicitMasses explicit_masses(const StaticProblem& problem);
-// Δt_crit = 2/ω_max from the Gershgorin bound (header comment); no safety factor. [s]
+
+// The stable-step estimates of the structure (contact excluded); no safety factor. [s]
+struct StableStep {
+  double gershgorin = 0.0;  // 2/ω from the Gershgorin bound (a lower bound of the true limit)
+  double power = 0.0;       // 2/ω from power iteration (0: did not converge)
+  int iterations = 0;       // power iterations used
+  double omega2 = 0.0;      // the ω_max² behind `dt`
+  double dt = 0.0;          // power when it converged and is not below the bound, else gershgorin
+  std::string method;       // "power iteration" or "Gershgorin"
+};
+// Power iteration: at most `max_iterations`, stopping when the Rayleigh quotient changes by less
+// than `tolerance` (relative) over 10 iterations. Deterministic (serial sums, fixed start).
+StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& masses,
+                             int max_iterations = 1000, double tolerance = 1e-5);
+// Δt_crit = stable_time_steps(...).dt. [s]
 double stable_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
+// Δt_crit from the Gershgorin bound alone. [s]
+double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
 
 struct EnergyRow {
   long step = 0;
