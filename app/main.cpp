@@ -103,13 +103,38 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
     }
   };
   cb.checkpoint = [&](const ExplicitState& s) { write_checkpoint(dir / "checkpoint.bin", s); };
+  // Damage snapshots (output.snapshots, s): points CSVs in DIR/snapshots/ at the first step with
+  // t >= each time; a restart skips the times its checkpoint has passed (taken before).
+  const auto& snap_t = c.output.snapshots;
+  auto snap_file = [&](std::size_t i) { return dir / "snapshots" / fmt::format("snapshot_{:02d}.csv", i); };
+  std::size_t next_snap = 0;
+  while (next_snap < snap_t.size() && st.step > 0 && snap_t[next_snap] <= st.time * (1 + 1e-12))
+    ++next_snap;
+  if (!snap_t.empty()) fs::create_directories(dir / "snapshots");
+  cb.step = [&](const ExplicitState& s) {
+    if (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) {
+      while (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) ++next_snap;
+      write_points_csv(snap_file(next_snap - 1), model, s.q);
+    }
+  };
   SolveResult res = solve_explicit(pb, model, c.explicit_dynamics, st, cb);
+  if (c.output.plots && !snap_t.empty()) {
+    std::vector<fs::path> csvs;
+    std::vector<double> times;
+    for (std::size_t i = 0; i < snap_t.size(); ++i)
+      if (fs::exists(snap_file(i))) csvs.push_back(snap_file(i)), times.push_back(snap_t[i]);
+    if (!csvs.empty()) {
+      const std::string note = make_damage_maps(csvs, times, dir, c.name, c.output.damage_range);
+      if (!note.empty()) log(note);
+    }
+  }
   write_checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
-  const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "external_work",
-                                         "total"};
+  const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "contact",
+                                         "external_work", "total"};
   std::vector<std::vector<double>> v(cols.size());
   for (const auto& e : st.energy) {
-    const double row[] = {double(e.step), e.time, e.kinetic, e.strain, e.external_work, e.total()};
+    const double row[] = {double(e.step), e.time,          e.kinetic, e.strain,
+                          e.contact,      e.external_work, e.total()};
     for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
   }
   std::vector<const std::vector<double>*> data;

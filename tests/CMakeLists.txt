@@ -12,6 +12,7 @@ add_executable(pdshell_tests
   test_damage.cpp
   test_t_joint_fea.cpp
   test_explicit.cpp
+  test_dynamics.cpp
 )
 target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

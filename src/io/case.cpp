@@ -16,6 +16,7 @@
 #include "geometry/gmsh.hpp"
 #include "geometry/surface.hpp"
 #include "points/joints.hpp"
+#include "core/random.hpp"
 #include "io/yaml_node.hpp"
 
 namespace pdshell {
@@ -51,6 +52,8 @@ Material read_material(YamlMap m, const std::string& name) {
   m.finish();
   return mat;
 }
+
+void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h_out);
 
 struct Reader {
   Case& c;
@@ -155,6 +158,57 @@ struct Reader {
       ex->t = t;
       return Vec3(ex->p[0].Eval(), ex->p[1].Eval(), ex->p[2].Eval());
     };
+  }
+
+  // A thickness: a number (m) or a random one, {mean, distribution: uniform | normal,
+  // spread | std, seed}: uniform in [mean − spread, mean + spread], or normal N(mean, std²)
+  // truncated to mean ± 3 std (draws outside are redrawn); one draw per point, in point order,
+  // from std::mt19937_64(seed) (core/random.hpp).
+  struct Thickness {
+    double mean = 0.0, spread = 0.0;
+    bool random = false, normal = false;
+    std::uint64_t seed = 1;
+    std::mt19937_64 gen;
+    double draw() {
+      if (!random) return mean;
+      if (!normal) return mean + spread * (2.0 * uniform01(gen) - 1.0);
+      for (;;) {
+        const double z = standard_normal(gen);
+        if (std::abs(z) <= 3.0) return mean + spread * z;
+      }
+    }
+  };
+  Thickness read_thickness(YamlMap& part, const std::string& key) {
+    Thickness t;
+    YAML::Node n = part.raw(key);
+    if (!n || !n.IsMap()) {
+      t.mean = part.require_double(key);
+      if (!(t.mean > 0.0)) part.fail(key, "thickness must be positive");
+      return t;
+    }
+    YamlMap m(n, file, part.path().empty() ? key : part.path() + "." + key);
+    t.random = true;
+    t.mean = m.require_double("mean");
+    if (!(t.mean > 0.0)) m.fail("mean", "thickness must be positive (m)");
+    const std::string d = m.get_string("distribution", "uniform");
+    if (d != "uniform" && d != "normal")
+      m.fail("distribution", "unknown distribution '" + d + "' (known: uniform, normal)");
+    t.normal = d == "normal";
+    const char* wkey = t.normal ? "std" : "spread";
+    if (m.has(t.normal ? "spread" : "std"))
+      m.fail(t.normal ? "spread" : "std", std::string("a ") + d + " distribution takes '" +
+                                              wkey + "'");
+    t.spread = m.require_double(wkey);
+    if (!(t.spread >= 0.0)) m.fail(wkey, "must not be negative (m)");
+    if (!(t.mean - (t.normal ? 3.0 : 1.0) * t.spread > 0.0))
+      m.fail(wkey, t.normal ? "mean - 3 std must be positive (draws are truncated at ±3 std)"
+                            : "mean - spread must be positive (thickness is positive)");
+    const long seed = m.get_int("seed", 1);
+    if (seed < 0) m.fail("seed", "must not be negative");
+    t.seed = static_cast<std::uint64_t>(seed);
+    t.gen.seed(t.seed);
+    m.finish();
+    return t;
   }
 
   // A Gmsh surface mesh: `points: elements` (default) makes one material point per element;
@@ -281,9 +335,14 @@ struct Reader {
       sp.material = -1;  // each entry of geometry.parts gives its own
     else
       sp.material = material_of(part);
+    Thickness thick;
     if (!multi || part.has("thickness")) {
-      sp.thickness = part.require_double("thickness");
-      if (!(sp.thickness > 0.0)) part.fail("thickness", "thickness must be positive");
+      thick = read_thickness(part, "thickness");
+      sp.thickness = thick.mean;
+      const YAML::Node g = part.raw("geometry");
+      if (thick.random && g && g.IsMap() && g["type"] && g["type"].Scalar() == "mesh")
+        part.fail("thickness", "a random thickness is not available for mesh parts (use a "
+                               "region with a random thickness)");
     } else {
       sp.thickness = 0.0;  // each entry of geometry.parts gives its own
     }
@@ -431,6 +490,11 @@ struct Reader {
     } catch (const Error& e) {
       throw Error(part.where("geometry"), e.reason());
     }
+    if (thick.random) {  // the owners of the new part, in point order
+      const Index id = static_cast<Index>(c.cloud.parts.size()) - 1;
+      for (Index o = 0; o < c.cloud.n_owners(); ++o)
+        if (c.cloud.owner_part[o] == id) c.cloud.owner_thickness[o] = thick.draw();
+    }
     part.finish();
   }
 
@@ -527,9 +591,67 @@ struct Reader {
     }
   }
 
+  // Seed §7.7, Eq. 63–67: the pressure of a fluid that fills a closed shell and decelerates
+  // with it. Fluid acceleration a (m/s², e.g. upward when a falling egg is stopped), up = a/|a|.
+  // A selected point k whose outward normal n_k faces away from a (c_k = n_k·up < 0) carries
+  // the fluid column between it and the shell's opposite side along up, of height H_k:
+  //   F_z = ρ V_k |a| with V_k = (A_k |c_k|) H_k (the column over the projection of A_k),
+  //   F_n = F_z / |c_k| along n_k, p_k = F_n / A_k = ρ |a| H_k.
+  // H_k: the selected point j on the far side (c_j > 0) nearest to the line x_k + s·up (s > 0),
+  // refined to where that line meets j's tangent plane. Other points get nothing.
+  void read_fluid_inertia(YamlMap& m) {
+    const double rho = m.require_double("density");  // [kg/m³]
+    if (!(rho > 0.0)) m.fail("density", "fluid density must be positive (kg/m^3)");
+    const Vec3 a = m.require_vec3("acceleration");     // [m/s²]
+    if (!(a.norm() > 0.0)) m.fail("acceleration", "must not be zero (m/s^2)");
+    const Vec3 up = a.normalized();
+    const std::vector<Index> pts = select(m, "all");
+    auto normal_of = [&](Index p) {
+      Vec3 nsum = Vec3::Zero();
+      for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
+        nsum += c.cloud.owner_area[o] * c.cloud.owner_normal[o];
+      return Vec3(nsum.normalized());
+    };
+    std::vector<Index> far;
+    std::vector<Vec3> far_n;
+    for (Index p : pts)
+      if (normal_of(p).dot(up) > 0.0) far.push_back(p), far_n.push_back(normal_of(p));
+    std::size_t n_loaded = 0;
+    for (Index k : pts) {
+      const Vec3 nk = normal_of(k);
+      const double ck = nk.dot(up);
+      if (!(ck < 0.0)) continue;
+      const Vec3& xk = c.cloud.x[k];
+      double best = std::numeric_limits<double>::max(), H = -1.0;
+      for (std::size_t i = 0; i < far.size(); ++i) {
+        const Vec3 d = c.cloud.x[far[i]] - xk;
+        const double s_along = d.dot(up);
+        if (!(s_along > 0.0)) continue;
+        const double perp = (d - s_along * up).squaredNorm();
+        if (perp < best) {
+          best = perp;
+          const double cn = far_n[i].dot(up);
+          H = cn > 0.2 ? far_n[i].dot(d) / cn : s_along;  // tangent-plane intersection
+          if (!(H > 0.0)) H = s_along;
+        }
+      }
+      if (H < 0.0)
+        m.fail("acceleration", "no selected point lies beyond a loaded point along the "
+                               "acceleration: fluid_inertia needs a closed surface with outward "
+                               "normals");
+      const double p = rho * a.norm() * H;  // [Pa]
+      for (Index o = c.cloud.owner_offset[k]; o < c.cloud.owner_offset[k + 1]; ++o)
+        add_force(k, p * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());
+      ++n_loaded;
+    }
+    if (n_loaded == 0)
+      m.fail("acceleration", "no selected point has its outward normal against the "
+                             "acceleration (is the normal outward?)");
+  }
+
   void read_load(YamlMap m) {
     static const std::vector<std::string> types = {"edge_load", "pressure", "point_force",
-                                                   "body_force", "gravity"};
+                                                   "body_force", "gravity", "fluid_inertia"};
     const std::string type = m.require_string("type");
     if (type == "edge_load") {
       const std::string edge = m.require_string("edge");
@@ -555,6 +677,8 @@ struct Reader {
           if (!(rho > 0.0)) m.fail("acceleration", "gravity needs a positive material density rho");
           add_force(p, rho * c.cloud.owner_area[o] * c.cloud.owner_thickness[o] * g, Vec3::Zero());
         }
+    } else if (type == "fluid_inertia") {
+      read_fluid_inertia(m);
     } else if (type == "point_force") {
       const Vec3 f = m.get_vec3("force", Vec3::Zero());
       const Vec3 mom = m.get_vec3("moment", Vec3::Zero());
@@ -584,8 +708,8 @@ struct Reader {
     const std::vector<Index> pts = select(m, "");
     const bool has_h = m.has("thickness"), has_f = m.has("thickness_factor");
     if (has_h && has_f) m.fail("thickness_factor", "give thickness or thickness_factor, not both");
-    const double h = has_h ? m.require_double("thickness") : 0.0;
-    if (has_h && !(h > 0.0)) m.fail("thickness", "thickness must be positive");
+    Thickness h;
+    if (has_h) h = read_thickness(m, "thickness");
     const double f = has_f ? m.require_double("thickness_factor") : 1.0;
     if (has_f && !(f > 0.0)) m.fail("thickness_factor", "must be positive");
     Index mat = -1;
@@ -617,52 +741,86 @@ struct Reader {
       c.cloud.materials.push_back(copy);
       return static_cast<Index>(c.cloud.materials.size() - 1);
     };
-    for (Index p : pts)
+    for (Index p : pts) {
+      const double hp = has_h ? h.draw() : 0.0;  // one draw per selected point
       for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o) {
         if (part >= 0 && c.cloud.owner_part[o] != part) continue;
-        if (has_h) c.cloud.owner_thickness[o] = h;
+        if (has_h) c.cloud.owner_thickness[o] = hp;
         c.cloud.owner_thickness[o] *= f;
         if (mat >= 0) c.cloud.owner_material[o] = mat;
         if (no_fail) c.cloud.owner_material[o] = no_fail_copy(c.cloud.owner_material[o]);
       }
+    }
     m.finish();
   }
 
-  void read_temperature(YAML::Node n, YamlMap& root) {
-    if (!n || n.IsNull()) return;
-    const std::string where = root.where("temperature");
+  // `temperature`: a number (K), one entry {value | expression, selection, history,
+  // interpolation} or a list of them; the entries add up. Returns the entries with their
+  // per-point ΔT (0 outside their selection); `timed` is set when one has a history.
+  std::vector<TemperatureLoad> read_temperature(YAML::Node n, YamlMap& root, bool& timed) {
+    std::vector<TemperatureLoad> loads;
+    timed = false;
+    if (!n || n.IsNull()) return loads;
+    const Index np = c.cloud.n_points();
     if (n.IsScalar()) {
-      const double v = YamlMap::to_double(n, where);
-      std::fill(c.cloud.temperature.begin(), c.cloud.temperature.end(), v);
-      return;
+      loads.push_back({std::vector<double>(np, YamlMap::to_double(n, root.where("temperature"))),
+                       {}, false});
+      return loads;
     }
-    YamlMap m(n, file, "temperature");
-    if (m.has("value") == m.has("expression"))
-      m.fail("", "give exactly one of value (K) or expression (of x, y, z in m)");
-    if (m.has("value")) {
-      const double v = m.require_double("value");
-      std::fill(c.cloud.temperature.begin(), c.cloud.temperature.end(), v);
-    } else {
-      const std::string expr = m.require_string("expression");
-      double x = 0, y = 0, z = 0;
-      mu::Parser parser;
-      try {
-        parser.DefineVar("x", &x);
-        parser.DefineVar("y", &y);
-        parser.DefineVar("z", &z);
-        parser.DefineConst("pi", 3.14159265358979323846);
-        parser.SetExpr(expr);
-        for (Index p = 0; p < c.cloud.n_points(); ++p) {
-          x = c.cloud.x[p][0], y = c.cloud.x[p][1], z = c.cloud.x[p][2];
-          const double v = parser.Eval();
-          if (!std::isfinite(v)) m.fail("expression", "is not finite at a point");
-          c.cloud.temperature[p] = v;
-        }
-      } catch (const mu::Parser::exception_type& e) {
-        m.fail("expression", "cannot evaluate '" + expr + "': " + e.GetMsg());
+    auto entry = [&](YamlMap m) {
+      TemperatureLoad l;
+      l.dT.assign(np, 0.0);
+      if (m.has("value") == m.has("expression"))
+        m.fail("", "give exactly one of value (K) or expression (of x, y, z in m)");
+      const bool selected = m.has("set") || m.has("at") || m.has("box") || m.has("where");
+      std::vector<Index> pts;
+      if (selected) {
+        pts = select(m, "");
+      } else {
+        pts.resize(np);
+        for (Index p = 0; p < np; ++p) pts[p] = p;  // fictitious points too: their bonds see T
       }
+      if (m.has("value")) {
+        const double v = m.require_double("value");
+        for (Index p : pts) l.dT[p] = v;
+      } else {
+        const std::string expr = m.require_string("expression");
+        double x = 0, y = 0, z = 0;
+        mu::Parser parser;
+        try {
+          parser.DefineVar("x", &x);
+          parser.DefineVar("y", &y);
+          parser.DefineVar("z", &z);
+          parser.DefineConst("pi", 3.14159265358979323846);
+          parser.SetExpr(expr);
+          for (Index p : pts) {
+            x = c.cloud.x[p][0], y = c.cloud.x[p][1], z = c.cloud.x[p][2];
+            const double v = parser.Eval();
+            if (!std::isfinite(v)) m.fail("expression", "is not finite at a point");
+            l.dT[p] = v;
+          }
+        } catch (const mu::Parser::exception_type& e) {
+          m.fail("expression", "cannot evaluate '" + expr + "': " + e.GetMsg());
+        }
+      }
+      read_history(m, l.history);
+      if (!l.history.empty()) timed = true;
+      const std::string interp = m.get_string("interpolation", "linear");
+      if (interp != "linear" && interp != "step")
+        m.fail("interpolation", "unknown interpolation '" + interp + "' (known: linear, step)");
+      if (m.has("interpolation") && l.history.empty())
+        m.fail("interpolation", "needs a history");
+      l.step = interp == "step";
+      m.finish();
+      loads.push_back(std::move(l));
+    };
+    if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i)
+        entry(YamlMap(n[i], file, "temperature." + std::to_string(i)));
+    } else {
+      entry(YamlMap(n, file, "temperature"));
     }
-    m.finish();
+    return loads;
   }
 };
 
@@ -706,6 +864,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.model.k0 = model.get_double("k0", 1.0);
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
   c.model.lattice_correction = model.get_bool("lattice_correction", false);
+  c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   c.model.join_angle = model.get_double("join_angle", 5.0);
   if (!(c.model.join_angle >= 0.0 && c.model.join_angle < 90.0))
     model.fail("join_angle", "must be in [0, 90) degrees");
@@ -766,7 +925,10 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     for (std::size_t i = 0; i < rg.size(); ++i)
       r.read_region(YamlMap(rg[i], file, "regions." + std::to_string(i)));
   }
-  r.read_temperature(root.raw("temperature"), root);
+  bool timed_temperature = false;
+  std::vector<TemperatureLoad> temperatures =
+      r.read_temperature(root.raw("temperature"), root, timed_temperature);
+  apply_temperatures(temperatures, 0.0, c.cloud.temperature);
   if (YAML::Node cr = root.raw("cracks"); cr && !cr.IsNull()) {
     if (!cr.IsSequence()) root.fail("cracks", "expected a list of {from: [x, y, z], to: [x, y, z]}");
     for (std::size_t i = 0; i < cr.size(); ++i) {
@@ -868,6 +1030,37 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (c.solver.preconditioner_radius != 0.0 && c.solver.preconditioner_radius < 1.0)
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
   solver.finish();
+  if (timed_temperature) {
+    if (c.solver.type != "explicit")
+      root.fail("temperature", "a temperature history needs the explicit solver (solver.type: "
+                               "explicit); static solvers take a constant field");
+    c.explicit_dynamics.temperature = temperatures;
+  }
+  if (YAML::Node ct = root.raw("contact"); ct && !ct.IsNull()) {
+    if (c.solver.type != "explicit")
+      root.fail("contact", "only the explicit solver (solver.type: explicit) uses contact");
+    if (!ct.IsSequence()) root.fail("contact", "expected a list of {type: plane, point, normal}");
+    for (std::size_t i = 0; i < ct.size(); ++i) {
+      YamlMap m(ct[i], file, "contact." + std::to_string(i));
+      const std::string type = m.get_string("type", "plane");
+      if (type != "plane") m.fail("type", "unknown contact type '" + type + "' (known: plane)");
+      ContactPlane pl;
+      pl.point = m.require_vec3("point");
+      const Vec3 nrm = m.require_vec3("normal");
+      if (!(nrm.norm() > 0.0)) m.fail("normal", "must not be zero");
+      pl.normal = nrm.normalized();
+      pl.stiffness = m.get_double("stiffness", 0.0);
+      if (m.has("stiffness") && !(pl.stiffness > 0.0))
+        m.fail("stiffness", "must be positive (N/m per point; leave it out for the automatic one)");
+      pl.stiffness_factor = m.get_double("stiffness_factor", 0.01);
+      if (m.has("stiffness_factor") && m.has("stiffness"))
+        m.fail("stiffness_factor", "give stiffness or stiffness_factor, not both");
+      if (!(pl.stiffness_factor > 0.0 && pl.stiffness_factor <= 1.0))
+        m.fail("stiffness_factor", "must be in (0, 1]");
+      m.finish();
+      c.explicit_dynamics.contact.push_back(pl);
+    }
+  }
   if (!c.initial_velocity.empty() && c.solver.type != "explicit")
     root.fail("initial_velocity", "only the explicit solver (solver.type: explicit) uses it");
 

@@ -11,7 +11,7 @@
 namespace pdshell {
 namespace {
 
-constexpr char kMagic[8] = {'P', 'D', 'S', 'H', 'C', 'K', 'P', '1'};
+constexpr char kMagic[8] = {'P', 'D', 'S', 'H', 'C', 'K', 'P', '2'};
 
 template <class T>
 void put(std::ostream& o, const T& v) {
@@ -60,6 +60,7 @@ void write_checkpoint(const std::filesystem::path& path, const ExplicitState& s)
     for (const auto& e : s.energy) {
       put(o, std::int64_t(e.step));
       put(o, e.time), put(o, e.kinetic), put(o, e.strain), put(o, e.external_work);
+      put(o, e.contact);
     }
     for (long st : s.output_steps) put(o, std::int64_t(st));
   });
@@ -72,7 +73,7 @@ ExplicitState read_checkpoint(const std::filesystem::path& path, std::int64_t n_
   char magic[8];
   in.read(magic, sizeof magic);
   if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0)
-    throw Error(path.string(), "not a pdshell checkpoint");
+    throw Error(path.string(), "not a pdshell checkpoint (or one of an older format)");
   Reader r{in, path};
   const auto nd = r.get<std::int64_t>(), nb = r.get<std::int64_t>();
   if (nd != n_dofs || nb != n_bonds)
@@ -96,6 +97,7 @@ ExplicitState read_checkpoint(const std::filesystem::path& path, std::int64_t n_
     e.step = long(r.get<std::int64_t>());
     e.time = r.get<double>(), e.kinetic = r.get<double>(), e.strain = r.get<double>();
     e.external_work = r.get<double>();
+    e.contact = r.get<double>();
   }
   s.output_steps.resize(no);
   for (auto& st : s.output_steps) st = long(r.get<std::int64_t>());

@@ -324,6 +324,14 @@ BondIndex ShellModel::break_overstressed_bonds(const double* q) {
       const Index j = bonds_.nbr[i];
       const double crit = std::min(gc[k] > 0 ? gc[k] : 1e300, gc[j] > 0 ? gc[j] : 1e300);
       if (bonds_.intact[i] && g[i] > crit) {
+        if (options_.tension_only_breaking) {
+          const Index P = cloud_.owner_point[k], Q = cloud_.owner_point[j];
+          const BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
+                                         &bonds_.t[3 * i], &bonds_.n[3 * i], bonds_.xi[i]);
+          const double* T = cloud_.temperature.data();
+          // The reverse bond has the same stretch and the same bond temperature.
+          if (!(m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[P] + T[Q]) > 0.0)) continue;
+        }
         bonds_.intact[i] = 0;
         ++n;
       }

@@ -32,6 +32,10 @@ struct ModelOptions {
   bool lattice_correction = false;
   // Parts whose normals differ by less than this [deg] are bonded across (smooth continuation).
   double join_angle = 5.0;
+  // Not in the seed (off by default): a bond breaks only while its mechanical membrane stretch
+  // e − α T_kj is positive, so compressed bonds never break (a suddenly heated zone is in
+  // uniform compression before it can expand; the energy criterion alone breaks it at once).
+  bool tension_only_breaking = false;
   // Pre-existing cracks: segments on the surface; bonds crossing them start broken.
   std::vector<std::array<Vec3, 2>> cracks;
 };
@@ -75,6 +79,7 @@ class ShellModel {
   std::vector<double> bond_energy_release_rates(const double* q) const;
   // Breaks every intact bond with g_kj > Gc / Nc (Nc for the part's horizon factor; materials
   // with Gc = 0 never break). Irreversible; both directions decide alike (g is symmetric).
+  // With options.tension_only_breaking, only bonds with e − α T_kj > 0 break.
   // Returns the number of directed bonds broken.
   BondIndex break_overstressed_bonds(const double* q);
 

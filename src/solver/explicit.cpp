@@ -168,6 +168,25 @@ double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
   return stable_time_steps(problem, M).dt;
 }
 
+double temperature_factor(const TemperatureLoad& load, double t) {
+  if (load.history.empty()) return 1.0;
+  if (!load.step) return history_factor(load.history, t);
+  double f = 0.0;
+  for (const auto& [ti, fi] : load.history)
+    if (ti <= t * (1 + 1e-12) + 1e-300) f = fi;
+  return f;
+}
+
+void apply_temperatures(const std::vector<TemperatureLoad>& loads, double t,
+                        std::vector<double>& T) {
+  if (loads.empty()) return;
+  T.assign(loads.front().dT.size(), 0.0);
+  for (const auto& l : loads) {
+    const double f = temperature_factor(l, t);
+    for (std::size_t p = 0; p < T.size(); ++p) T[p] += f * l.dT[p];
+  }
+}
+
 ExplicitState initial_explicit_state(const StaticProblem& problem, const std::vector<double>& q0,
                                      const std::vector<double>& v0) {
   const std::int64_t n = problem.n_dofs();
@@ -188,6 +207,32 @@ struct Dynamics {
   const StaticProblem& pb;
   const ExplicitMasses& M;
   std::int64_t n;
+  const std::vector<ContactPlane>& planes;
+  std::vector<std::vector<double>> k_contact;  // per plane, per point [N/m]
+
+  // r += contact forces at q (free translation DOFs only); returns the penalty energy.
+  double contact(const double* q, double* r) const {
+    double E = 0.0;
+    const auto& x = pb.model->cloud().x;
+    const Index n_pts = pb.model->n_points();
+    for (std::size_t c = 0; c < planes.size(); ++c) {
+      const Vec3& p0 = planes[c].point;
+      const Vec3& nn = planes[c].normal;
+      const auto& k = k_contact[c];
+      for (Index P = 0; P < n_pts; ++P) {  // serial: the energy sum is reproducible
+        const double* u = q + std::int64_t{kDofsPerPoint} * P;
+        const double g = (x[P][0] + u[0] - p0[0]) * nn[0] + (x[P][1] + u[1] - p0[1]) * nn[1] +
+                         (x[P][2] + u[2] - p0[2]) * nn[2];
+        if (g >= 0.0) continue;
+        E += 0.5 * k[P] * g * g;
+        if (!r) continue;
+        for (int a = 0; a < 3; ++a)
+          if (!pb.fixed[std::int64_t{kDofsPerPoint} * P + a])
+            r[std::int64_t{kDofsPerPoint} * P + a] -= k[P] * g * nn[a];
+      }
+    }
+    return E;
+  }
 
   // a = M⁻¹ r on free DOFs (r from residual: zero on fixed DOFs).
   void accelerations(const double* r, double* a) const {
@@ -237,8 +282,28 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   model.bonds().intact = st.intact;
 
   const ExplicitMasses M = explicit_masses(problem);
+  if (!settings.temperature.empty())
+    for (const auto& l : settings.temperature)
+      if (std::int64_t(l.dT.size()) != model.n_points())
+        throw Error("temperature", "internal: a temperature field of the wrong size");
   const StableStep est = stable_time_steps(problem, M);
-  const double dt_crit = est.dt;
+  // Contact springs: k per point, and their share of ω_max² (Weyl: ω² ≤ ω_K² + max k/m).
+  Dynamics dyn{problem, M, n, settings.contact, {}};
+  double w2_contact = 0.0;
+  for (const auto& pl : settings.contact) {
+    if (!(std::abs(pl.normal.norm() - 1.0) < 1e-9))
+      throw Error("contact", "internal: the plane normal is not a unit vector");
+    std::vector<double> k(model.n_points(), 0.0);
+    double w2 = 0.0;
+    for (Index P = 0; P < model.n_points(); ++P) {
+      if (!(M.mass[P] > 0.0)) continue;
+      k[P] = pl.stiffness > 0.0 ? pl.stiffness : pl.stiffness_factor * M.mass[P] * est.omega2;
+      w2 = std::max(w2, k[P] / M.mass[P]);
+    }
+    w2_contact += w2;
+    dyn.k_contact.push_back(std::move(k));
+  }
+  const double dt_crit = 2.0 / std::sqrt(est.omega2 + w2_contact);
   const double dt_auto = settings.safety * dt_crit;
   // A restart keeps the step it was started with (the estimate depends on the bond states).
   double dt = settings.dt > 0.0 ? settings.dt : st.step > 0 ? st.dt : dt_auto;
@@ -258,18 +323,21 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
   if (cb.progress)
     cb.progress(fmt::format("explicit: stable step 2/ω_max: power iteration {} ({} iterations), "
-                            "Gershgorin bound {:.4g} s; using dt = {:.4g} s ({}), {} steps to "
+                            "Gershgorin bound {:.4g} s{}; using dt = {:.4g} s ({}), {} steps to "
                             "t = {:.4g} s{}",
                             est.power > 0.0 ? fmt::format("{:.4g} s", est.power)
                                             : std::string("did not converge"),
-                            est.iterations, est.gershgorin, dt,
+                            est.iterations, est.gershgorin,
+                            settings.contact.empty()
+                                ? std::string()
+                                : fmt::format("; with contact springs {:.4g} s", dt_crit),
+                            dt,
                             settings.dt > 0.0 ? "user" : fmt::format("safety {}", settings.safety),
                             n_steps, n_steps * dt,
                             st.step > 0 ? fmt::format(", restarting at step {}", st.step) : ""));
 
   bool breaking = false;
   for (const auto& m : model.cloud().materials) breaking |= m.Gc > 0.0;
-  const Dynamics dyn{problem, M, n};
   const double c = settings.damping;
   std::vector<double>& q = st.q;
   std::vector<double>& v = st.v;
@@ -287,6 +355,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     e.time = st.time;
     e.kinetic = dyn.kinetic(v);
     e.strain = model.strain_energy(q.data());
+    e.contact = dyn.contact(q.data(), nullptr);
     e.external_work = st.external_work;
     st.energy.push_back(e);
   };
@@ -315,17 +384,23 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       st.output_steps.pop_back();
   }
 
+  auto set_temperature = [&](double t) {
+    apply_temperatures(settings.temperature, t, model.cloud().temperature);
+  };
   double lam = lam_at(st.time);
+  set_temperature(st.time);
   if (st.step == 0) {
     st.time = 0.0;
     apply_prescribed(lam);
     if (breaking) model.break_overstressed_bonds(q.data());
   }
   problem.residual(q.data(), r.data(), lam);
+  dyn.contact(q.data(), r.data());
   dyn.accelerations(r.data(), a.data());
   if (st.step == 0) {
     energy_row();
     output();
+    if (cb.step) cb.step(st);
   }
 
   auto last_report = Clock::now();
@@ -344,8 +419,10 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       dW += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
     }
     apply_prescribed(lam_new);
+    set_temperature(t_new);
     if (breaking) broken_total += model.break_overstressed_bonds(q.data());
     problem.residual(q.data(), r.data(), lam_new);
+    dyn.contact(q.data(), r.data());
     dyn.accelerations(r.data(), a.data());
     bool finite = true;
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
@@ -368,6 +445,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       st.intact = model.bonds().intact;
       output();
     }
+    if (cb.step) cb.step(st);
     if (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 && cb.checkpoint) {
       st.intact = model.bonds().intact;
       cb.checkpoint(st);

@@ -28,6 +28,27 @@
 
 namespace pdshell {
 
+// A prescribed temperature change ΔT(x, t) = factor(t) · dT[point], uniform through the
+// thickness and coupled one way (the kernel's thermal terms, MODEL.md §3). Several add up.
+struct TemperatureLoad {
+  std::vector<double> dT;                           // per point [K]
+  std::vector<std::pair<double, double>> history;   // (time [s], factor); empty: factor 1
+  bool step = false;  // piecewise constant: the factor of the last history time ≤ t (0 before)
+};
+double temperature_factor(const TemperatureLoad& load, double t);
+// T[p] = Σ_e factor_e(t) dT_e[p] (T resized to the points).
+void apply_temperatures(const std::vector<TemperatureLoad>& loads, double t, std::vector<double>& T);
+
+// A rigid plane (the ground): a penalty spring pushes every point with a negative gap
+// g = (x + u − point)·normal back, f = −k g normal (no friction, no adhesion); energy ½ k g².
+struct ContactPlane {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit, pointing to the side where the structure is
+  double stiffness = 0.0;       // k per point [N/m]; 0: κ m_P ω_K² (ω_K: the structure's ω_max)
+  double stiffness_factor = 0.01;  // κ: the contact frequency √κ ω_K is a tenth of ω_K, so a
+                                   // contact lasts ~20 steps (Verlet stays accurate)
+};
+
 struct ExplicitSettings {
   double end_time = 0.0;          // [s]
   double dt = 0.0;                // [s]; 0: safety × the stable estimate
@@ -42,6 +63,10 @@ struct ExplicitSettings {
   // constant beyond its ends. Empty: λ = 1.
   std::vector<std::pair<double, double>> history;
   double progress_interval_s = 2.0;
+  // Time-dependent temperatures: when not empty, the solver sets the model's temperatures from
+  // these at every step (t = 0 included); empty: they stay as the case set them.
+  std::vector<TemperatureLoad> temperature;
+  std::vector<ContactPlane> contact;
 };
 
 // Lumped inertia per point (MODEL.md §4), summed over its owners.
@@ -77,7 +102,8 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
 struct EnergyRow {
   long step = 0;
   double time = 0.0, kinetic = 0.0, strain = 0.0, external_work = 0.0;
-  double total() const { return kinetic + strain - external_work; }
+  double contact = 0.0;  // penalty energy of the contact planes [J]
+  double total() const { return kinetic + strain + contact - external_work; }
 };
 
 // Everything a run needs to continue bit for bit (the checkpoint's content).
@@ -102,6 +128,9 @@ ExplicitState initial_explicit_state(const StaticProblem& problem,
 struct ExplicitCallbacks {
   std::function<void(const ExplicitState&)> output;      // at step 0, every output, the last step
   std::function<void(const ExplicitState&)> checkpoint;  // every checkpoint_every steps
+  // After every step (and at step 0 of a fresh run), with q and v of that step; st.intact is
+  // not refreshed (read the model's bonds).
+  std::function<void(const ExplicitState&)> step;
   ProgressFn progress;
 };
 
