@@ -48,3 +48,11 @@ add_test(NAME example_03_stiffened_panel
                 parts.1.geometry.nx=30 parts.2.geometry.nx=30 parts.3.geometry.nx=30
                 parts.4.geometry.nx=30 parts.1.geometry.ny=3 parts.2.geometry.ny=3
                 parts.3.geometry.ny=3 parts.4.geometry.ny=3)
+add_test(NAME example_06_glass_cup
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/06_glass_cup/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex06 --set shell.geometry.n_phi=60 shell.geometry.n_t=14
+              solver.dt=4.0e-8 solver.end_time=1.0e-6 output.snapshots=[1.0e-6])
+add_test(NAME example_07_dropped_egg
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/07_dropped_egg/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex07 --set shell.geometry.ns=48 shell.geometry.nt=24
+              solver.dt=2.0e-8 solver.end_time=2.0e-6 output.snapshots=[2.0e-6])
