@@ -13,6 +13,7 @@ add_executable(pdshell_tests
   test_t_joint_fea.cpp
   test_explicit.cpp
   test_fracture.cpp
+  test_dynamics.cpp
 )
 target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -59,3 +60,11 @@ add_test(NAME example_05_precracked_plate_45
   COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/05_precracked_plate/case_45.yaml
           -o ${CMAKE_CURRENT_BINARY_DIR}/ex05_45 --set shell.geometry.spacing=0.016
           solver.steps=30)
+add_test(NAME example_06_glass_cup
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/06_glass_cup/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex06 --set shell.geometry.n_phi=60 shell.geometry.n_t=14
+              solver.dt=4.0e-8 solver.end_time=1.0e-6 output.snapshots=[1.0e-6])
+add_test(NAME example_07_dropped_egg
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/07_dropped_egg/case.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex07 --set shell.geometry.ns=48 shell.geometry.nt=24
+              solver.dt=2.0e-8 solver.end_time=2.0e-6 output.snapshots=[2.0e-6])

@@ -60,7 +60,7 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
   return M;
 }
 
-double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
+double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
   const ShellModel& model = *problem.model;
   std::vector<double> S = stiffness_row_abs_sums(model);
   for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
@@ -87,6 +87,106 @@ double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
   return 2.0 / std::sqrt(w2);
 }
 
+StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
+                             int max_iterations, double tolerance) {
+  StableStep out;
+  out.gershgorin = gershgorin_time_step(problem, M);
+  const double w2_bound = 4.0 / (out.gershgorin * out.gershgorin);
+  const std::int64_t n = problem.n_dofs();
+  const Index n_pts = problem.model->n_points();
+  // y = M x on free DOFs (the lumped inertia of explicit.hpp), K x = −r(x) with no loads.
+  auto mass_times = [&](const std::vector<double>& x, std::vector<double>& y) {
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      for (int k = 0; k < 3; ++k) y[b + k] = problem.fixed[b + k] ? 0.0 : M.mass[P] * x[b + k];
+      const auto& I = M.inertia[P];
+      for (int k = 0; k < 3; ++k)
+        y[b + 3 + k] = problem.fixed[b + 3 + k]
+                           ? 0.0
+                           : I[3 * k] * x[b + 3] + I[3 * k + 1] * x[b + 4] + I[3 * k + 2] * x[b + 5];
+    }
+  };
+  std::vector<double> x(n), r(n), r0(n), zero(n, 0.0), Mx(n), a(n);
+  // f(0) carries the thermal forces; K x = −(f(x) − f(0)) removes them.
+  problem.residual(zero.data(), r0.data(), 0.0);
+  for (std::int64_t i = 0; i < n; ++i) x[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(i));
+  double lam = 0.0, lam_prev10 = 0.0;
+  bool converged = false;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    problem.residual(x.data(), r.data(), 0.0);
+    mass_times(x, Mx);
+    double xKx = 0.0, xMx = 0.0;  // serial: deterministic
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (problem.fixed[i]) continue;
+      r[i] -= r0[i];
+      xKx -= x[i] * r[i];
+      xMx += x[i] * Mx[i];
+    }
+    if (!(xMx > 0.0)) break;
+    lam = xKx / xMx;
+    if (!std::isfinite(lam)) break;
+    if (it % 10 == 9) {
+      if (it >= 19 && std::abs(lam - lam_prev10) <= tolerance * std::abs(lam)) {
+        converged = true;
+        ++it;
+        break;
+      }
+      lam_prev10 = lam;
+    }
+    // x ← M⁻¹ K x, normalised in the M norm.
+    std::vector<double>& y = r;
+    for (std::int64_t i = 0; i < n; ++i) y[i] = -y[i];
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      for (int k = 0; k < 3; ++k)
+        a[b + k] = M.mass[P] > 0.0 && !problem.fixed[b + k] ? y[b + k] / M.mass[P] : 0.0;
+      const auto& J = M.inertia_inv[P];
+      for (int k = 0; k < 3; ++k)
+        a[b + 3 + k] = J[3 * k] * y[b + 3] + J[3 * k + 1] * y[b + 4] + J[3 * k + 2] * y[b + 5];
+    }
+    mass_times(a, Mx);
+    double aMa = 0.0;
+    for (std::int64_t i = 0; i < n; ++i) aMa += a[i] * Mx[i];
+    if (!(aMa > 0.0) || !std::isfinite(aMa)) break;
+    const double s = 1.0 / std::sqrt(aMa);
+    for (std::int64_t i = 0; i < n; ++i) x[i] = a[i] * s;
+  }
+  out.iterations = it;
+  if (converged && lam > 0.0) out.power = 2.0 / std::sqrt(lam);
+  // The power estimate approaches ω_max² from below; the bound is above it. A power result above
+  // the bound (cannot happen for a symmetric K) falls back to the bound.
+  if (out.power > 0.0 && lam <= w2_bound * (1 + 1e-9)) {
+    out.dt = out.power, out.omega2 = lam, out.method = "power iteration";
+  } else {
+    out.dt = out.gershgorin, out.omega2 = w2_bound, out.method = "Gershgorin";
+  }
+  return out;
+}
+
+double stable_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
+  return stable_time_steps(problem, M).dt;
+}
+
+double temperature_factor(const TemperatureLoad& load, double t) {
+  if (load.history.empty()) return 1.0;
+  if (!load.step) return history_factor(load.history, t);
+  double f = 0.0;
+  for (const auto& [ti, fi] : load.history)
+    if (ti <= t * (1 + 1e-12) + 1e-300) f = fi;
+  return f;
+}
+
+void apply_temperatures(const std::vector<TemperatureLoad>& loads, double t,
+                        std::vector<double>& T) {
+  if (loads.empty()) return;
+  T.assign(loads.front().dT.size(), 0.0);
+  for (const auto& l : loads) {
+    const double f = temperature_factor(l, t);
+    for (std::size_t p = 0; p < T.size(); ++p) T[p] += f * l.dT[p];
+  }
+}
+
 ExplicitState initial_explicit_state(const StaticProblem& problem, const std::vector<double>& q0,
                                      const std::vector<double>& v0) {
   const std::int64_t n = problem.n_dofs();
@@ -107,6 +207,32 @@ struct Dynamics {
   const StaticProblem& pb;
   const ExplicitMasses& M;
   std::int64_t n;
+  const std::vector<ContactPlane>& planes;
+  std::vector<std::vector<double>> k_contact;  // per plane, per point [N/m]
+
+  // r += contact forces at q (free translation DOFs only); returns the penalty energy.
+  double contact(const double* q, double* r) const {
+    double E = 0.0;
+    const auto& x = pb.model->cloud().x;
+    const Index n_pts = pb.model->n_points();
+    for (std::size_t c = 0; c < planes.size(); ++c) {
+      const Vec3& p0 = planes[c].point;
+      const Vec3& nn = planes[c].normal;
+      const auto& k = k_contact[c];
+      for (Index P = 0; P < n_pts; ++P) {  // serial: the energy sum is reproducible
+        const double* u = q + std::int64_t{kDofsPerPoint} * P;
+        const double g = (x[P][0] + u[0] - p0[0]) * nn[0] + (x[P][1] + u[1] - p0[1]) * nn[1] +
+                         (x[P][2] + u[2] - p0[2]) * nn[2];
+        if (g >= 0.0) continue;
+        E += 0.5 * k[P] * g * g;
+        if (!r) continue;
+        for (int a = 0; a < 3; ++a)
+          if (!pb.fixed[std::int64_t{kDofsPerPoint} * P + a])
+            r[std::int64_t{kDofsPerPoint} * P + a] -= k[P] * g * nn[a];
+      }
+    }
+    return E;
+  }
 
   // a = M⁻¹ r on free DOFs (r from residual: zero on fixed DOFs).
   void accelerations(const double* r, double* a) const {
@@ -156,16 +282,38 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   model.bonds().intact = st.intact;
 
   const ExplicitMasses M = explicit_masses(problem);
-  const double dt_crit = stable_time_step(problem, M);
+  if (!settings.temperature.empty())
+    for (const auto& l : settings.temperature)
+      if (std::int64_t(l.dT.size()) != model.n_points())
+        throw Error("temperature", "internal: a temperature field of the wrong size");
+  const StableStep est = stable_time_steps(problem, M);
+  // Contact springs: k per point, and their share of ω_max² (Weyl: ω² ≤ ω_K² + max k/m).
+  Dynamics dyn{problem, M, n, settings.contact, {}};
+  double w2_contact = 0.0;
+  for (const auto& pl : settings.contact) {
+    if (!(std::abs(pl.normal.norm() - 1.0) < 1e-9))
+      throw Error("contact", "internal: the plane normal is not a unit vector");
+    std::vector<double> k(model.n_points(), 0.0);
+    double w2 = 0.0;
+    for (Index P = 0; P < model.n_points(); ++P) {
+      if (!(M.mass[P] > 0.0)) continue;
+      k[P] = pl.stiffness > 0.0 ? pl.stiffness : pl.stiffness_factor * M.mass[P] * est.omega2;
+      w2 = std::max(w2, k[P] / M.mass[P]);
+    }
+    w2_contact += w2;
+    dyn.k_contact.push_back(std::move(k));
+  }
+  const double dt_crit = 2.0 / std::sqrt(est.omega2 + w2_contact);
   const double dt_auto = settings.safety * dt_crit;
   // A restart keeps the step it was started with (the estimate depends on the bond states).
   double dt = settings.dt > 0.0 ? settings.dt : st.step > 0 ? st.dt : dt_auto;
   if (settings.dt > 0.0 && settings.dt > dt_crit && !settings.allow_unstable_dt)
     throw Error("solver.dt", fmt::format("time step {:.6g} s exceeds the stable estimate {:.6g} s "
-                                         "(2/ω_max, Gershgorin bound); use at most that, leave dt "
+                                         "(2/ω_max, {}); use at most that, leave dt "
                                          "out for {:.6g} s (safety {}), or set "
                                          "solver.allow_unstable_dt: true",
-                                         settings.dt, dt_crit, dt_auto, settings.safety));
+                                         settings.dt, dt_crit, est.method, dt_auto,
+                                         settings.safety));
   if (st.step > 0 && st.dt != dt)
     throw Error("solver.dt", fmt::format("the restart was written with dt = {:.17g} s, this run "
                                          "would use {:.17g} s; a restart continues with the same "
@@ -174,16 +322,22 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   st.dt = dt;
   const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
   if (cb.progress)
-    cb.progress(fmt::format("explicit: stable step estimate {:.4g} s (2/ω_max, Gershgorin), "
-                            "using dt = {:.4g} s ({}), {} steps to t = {:.4g} s{}",
-                            dt_crit, dt,
+    cb.progress(fmt::format("explicit: stable step 2/ω_max: power iteration {} ({} iterations), "
+                            "Gershgorin bound {:.4g} s{}; using dt = {:.4g} s ({}), {} steps to "
+                            "t = {:.4g} s{}",
+                            est.power > 0.0 ? fmt::format("{:.4g} s", est.power)
+                                            : std::string("did not converge"),
+                            est.iterations, est.gershgorin,
+                            settings.contact.empty()
+                                ? std::string()
+                                : fmt::format("; with contact springs {:.4g} s", dt_crit),
+                            dt,
                             settings.dt > 0.0 ? "user" : fmt::format("safety {}", settings.safety),
                             n_steps, n_steps * dt,
                             st.step > 0 ? fmt::format(", restarting at step {}", st.step) : ""));
 
   bool breaking = false;
   for (const auto& m : model.cloud().materials) breaking |= m.Gc > 0.0;
-  const Dynamics dyn{problem, M, n};
   const double c = settings.damping;
   std::vector<double>& q = st.q;
   std::vector<double>& v = st.v;
@@ -201,6 +355,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     e.time = st.time;
     e.kinetic = dyn.kinetic(v);
     e.strain = model.strain_energy(q.data());
+    e.contact = dyn.contact(q.data(), nullptr);
     e.external_work = st.external_work;
     st.energy.push_back(e);
   };
@@ -229,17 +384,23 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       st.output_steps.pop_back();
   }
 
+  auto set_temperature = [&](double t) {
+    apply_temperatures(settings.temperature, t, model.cloud().temperature);
+  };
   double lam = lam_at(st.time);
+  set_temperature(st.time);
   if (st.step == 0) {
     st.time = 0.0;
     apply_prescribed(lam);
     if (breaking) model.break_overstressed_bonds(q.data());
   }
   problem.residual(q.data(), r.data(), lam);
+  dyn.contact(q.data(), r.data());
   dyn.accelerations(r.data(), a.data());
   if (st.step == 0) {
     energy_row();
     output();
+    if (cb.step) cb.step(st);
   }
 
   auto last_report = Clock::now();
@@ -258,8 +419,10 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       dW += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
     }
     apply_prescribed(lam_new);
+    set_temperature(t_new);
     if (breaking) broken_total += model.break_overstressed_bonds(q.data());
     problem.residual(q.data(), r.data(), lam_new);
+    dyn.contact(q.data(), r.data());
     dyn.accelerations(r.data(), a.data());
     bool finite = true;
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
@@ -282,6 +445,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       st.intact = model.bonds().intact;
       output();
     }
+    if (cb.step) cb.step(st);
     if (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 && cb.checkpoint) {
       st.intact = model.bonds().intact;
       cb.checkpoint(st);

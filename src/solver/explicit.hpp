@@ -9,9 +9,13 @@
 // Step (damping c [1/s], semi-implicit so that it never destabilises):
 //   v½ = v + ½Δt (a − c v),  q ← q + Δt v½,  break bonds at q,  a = M⁻¹ f(q, t),
 //   v  = (v½ + ½Δt a) / (1 + ½ c Δt).
-// Stable step: Δt_crit = 2 / ω_max with ω_max² ≤ max_P S_P / m_P (Gershgorin on M⁻¹K with the
-// bond-stiffness row sums S of model/stiffness.hpp, the max of a point's three translation rows
-// over m, and of its three rotation rows over the smallest eigenvalue of I); Δt = safety·Δt_crit.
+// Stable step: Δt_crit = 2 / ω_max. ω_max² is the largest eigenvalue of M⁻¹K, estimated by power
+// iteration with the kernel as the operator (it is linear: K x = −(f(x) − f(0))) and the
+// Rayleigh quotient xᵀK x / xᵀM x in the M inner product; the Gershgorin bound ω² ≤ max_P S_P/m_P
+// (bond-stiffness row sums S of model/stiffness.hpp, a point's three translation rows over m and
+// its three rotation rows over the smallest eigenvalue of I) is an upper check and the fallback.
+// Contact springs k_P add ω² ≤ max_P k_P/m_P (Weyl: both operators are positive semi-definite).
+// Δt = safety·Δt_crit.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -23,6 +27,27 @@
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
+
+// A prescribed temperature change ΔT(x, t) = factor(t) · dT[point], uniform through the
+// thickness and coupled one way (the kernel's thermal terms, MODEL.md §3). Several add up.
+struct TemperatureLoad {
+  std::vector<double> dT;                           // per point [K]
+  std::vector<std::pair<double, double>> history;   // (time [s], factor); empty: factor 1
+  bool step = false;  // piecewise constant: the factor of the last history time ≤ t (0 before)
+};
+double temperature_factor(const TemperatureLoad& load, double t);
+// T[p] = Σ_e factor_e(t) dT_e[p] (T resized to the points).
+void apply_temperatures(const std::vector<TemperatureLoad>& loads, double t, std::vector<double>& T);
+
+// A rigid plane (the ground): a penalty spring pushes every point with a negative gap
+// g = (x + u − point)·normal back, f = −k g normal (no friction, no adhesion); energy ½ k g².
+struct ContactPlane {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit, pointing to the side where the structure is
+  double stiffness = 0.0;       // k per point [N/m]; 0: κ m_P ω_K² (ω_K: the structure's ω_max)
+  double stiffness_factor = 0.01;  // κ: the contact frequency √κ ω_K is a tenth of ω_K, so a
+                                   // contact lasts ~20 steps (Verlet stays accurate)
+};
 
 struct ExplicitSettings {
   double end_time = 0.0;          // [s]
@@ -38,6 +63,10 @@ struct ExplicitSettings {
   // constant beyond its ends. Empty: λ = 1.
   std::vector<std::pair<double, double>> history;
   double progress_interval_s = 2.0;
+  // Time-dependent temperatures: when not empty, the solver sets the model's temperatures from
+  // these at every step (t = 0 included); empty: they stay as the case set them.
+  std::vector<TemperatureLoad> temperature;
+  std::vector<ContactPlane> contact;
 };
 
 // Lumped inertia per point (MODEL.md §4), summed over its owners.
@@ -51,13 +80,30 @@ struct ExplicitMasses {
 };
 
 ExplicitMasses explicit_masses(const StaticProblem& problem);
-// Δt_crit = 2/ω_max from the Gershgorin bound (header comment); no safety factor. [s]
+
+// The stable-step estimates of the structure (contact excluded); no safety factor. [s]
+struct StableStep {
+  double gershgorin = 0.0;  // 2/ω from the Gershgorin bound (a lower bound of the true limit)
+  double power = 0.0;       // 2/ω from power iteration (0: did not converge)
+  int iterations = 0;       // power iterations used
+  double omega2 = 0.0;      // the ω_max² behind `dt`
+  double dt = 0.0;          // power when it converged and is not below the bound, else gershgorin
+  std::string method;       // "power iteration" or "Gershgorin"
+};
+// Power iteration: at most `max_iterations`, stopping when the Rayleigh quotient changes by less
+// than `tolerance` (relative) over 10 iterations. Deterministic (serial sums, fixed start).
+StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& masses,
+                             int max_iterations = 1000, double tolerance = 1e-5);
+// Δt_crit = stable_time_steps(...).dt. [s]
 double stable_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
+// Δt_crit from the Gershgorin bound alone. [s]
+double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
 
 struct EnergyRow {
   long step = 0;
   double time = 0.0, kinetic = 0.0, strain = 0.0, external_work = 0.0;
-  double total() const { return kinetic + strain - external_work; }
+  double contact = 0.0;  // penalty energy of the contact planes [J]
+  double total() const { return kinetic + strain + contact - external_work; }
 };
 
 // Everything a run needs to continue bit for bit (the checkpoint's content).
@@ -82,6 +128,9 @@ ExplicitState initial_explicit_state(const StaticProblem& problem,
 struct ExplicitCallbacks {
   std::function<void(const ExplicitState&)> output;      // at step 0, every output, the last step
   std::function<void(const ExplicitState&)> checkpoint;  // every checkpoint_every steps
+  // After every step (and at step 0 of a fresh run), with q and v of that step; st.intact is
+  // not refreshed (read the model's bonds).
+  std::function<void(const ExplicitState&)> step;
   ProgressFn progress;
 };
 
