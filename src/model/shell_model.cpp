@@ -333,8 +333,12 @@ BondIndex ShellModel::break_overstressed_bonds(const double* q) {
           const BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
                                          &bonds_.t[3 * i], &bonds_.n[3 * i], bonds_.xi[i]);
           const double* T = cloud_.temperature.data();
-          // The reverse bond has the same stretch and the same bond temperature.
-          if (!(m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[P] + T[Q]) > 0.0)) continue;
+          // Tension on either face: mechanical stretch plus the bending strain h/2 |e_b| of the
+          // thinner end (the reverse bond has the same stretch, curvature and temperature).
+          const double h = std::min(cloud_.owner_thickness[k], cloud_.owner_thickness[j]);
+          const double stretch =
+              m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[P] + T[Q]) + 0.5 * h * std::abs(m.eb);
+          if (!(stretch > 0.0)) continue;
         }
         bonds_.intact[i] = 0;
         ++n;

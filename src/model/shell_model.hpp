@@ -79,7 +79,8 @@ class ShellModel {
   std::vector<double> bond_energy_release_rates(const double* q) const;
   // Breaks every intact bond with g_kj > Gc / Nc (Nc for the part's horizon factor; materials
   // with Gc = 0 never break). Irreversible; both directions decide alike (g is symmetric).
-  // With options.tension_only_breaking, only bonds with e − α T_kj > 0 break.
+  // With options.tension_only_breaking, only bonds with a stretched face break:
+  // e − α T_kj + (h/2)|e_b| > 0, h the thinner end's thickness.
   // Returns the number of directed bonds broken.
   BondIndex break_overstressed_bonds(const double* q);
 
