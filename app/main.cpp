@@ -31,6 +31,7 @@ StaticProblem make_problem(const ShellModel& model, Case& c) {
   pb.f_ext = std::move(c.f_ext);
   pb.fixed = std::move(c.fixed);
   pb.prescribed = std::move(c.prescribed);
+  pb.channels = std::move(c.channels);
   return pb;
 }
 

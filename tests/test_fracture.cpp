@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/error.hpp"
 #include "test_util.hpp"
 
 namespace pdshell {
@@ -103,6 +104,54 @@ TEST(Fracture, DoubleTorsionSteadyLoad) {
   EXPECT_NEAR(P_pd / P_lefm, 1.0, 0.15);
   // Steady: the load hardly changes while the crack runs along the groove.
   EXPECT_LT((growing.back() - growing.front()) / P_pd, 0.10);
+}
+
+}  // namespace
+}  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// Entries with their own `history`: a force that ramps up while a prescribed displacement
+// holds, then the reverse; each follows its own table on the solver's time axis. Linear and
+// uncracked, so the state at each step is the superposition of the two unit solutions.
+TEST(QuasiStatic, EntriesFollowTheirOwnHistories) {
+  const std::string base =
+      "material: {E: 200.0e9, nu: 0.3}\n"
+      "shell:\n  geometry: {type: plate, length: 1.0, width: 0.2, nx: 20, ny: 4}\n"
+      "  thickness: 0.01\n  clamped: [left]\n";
+  auto b = test::build(base +
+                       "loads:\n  - {type: edge_load, edge: right, force_per_length: [0, 0, -1000],"
+                       " history: [[0, 0], [1, 1], [2, 1]]}\n"
+                       "constraints:\n  - {set: right, dofs: [ux], value: 1.0e-4,"
+                       " history: [[0, 0], [1, 0], [2, 1]]}\n"
+                       "solver: {type: quasi_static, steps: 4, history: [[0, 0], [2, 1]]}\n");
+  ASSERT_EQ(b.c.channels.size(), 2u);
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  s.tolerance = 1e-10;
+  std::vector<HistoryRow> rows;
+  std::vector<std::vector<double>> states;
+  const StaticProblem pb = b.problem();
+  solve_quasi_static(pb, b.model, s, b.c.quasi_static, nullptr, &rows,
+                     [&](const HistoryRow&, const std::vector<double>& q) { states.push_back(q); });
+  ASSERT_EQ(states.size(), 4u);
+  // t = 0.5, 1, 1.5, 2: force factors 0.5, 1, 1, 1; displacement factors 0, 0, 0.5, 1.
+  const Index tip = b.c.cloud.sets.at("shell.right").front();
+  const double uz1 = states[1][6 * tip + 2], ux1 = states[1][6 * tip + 0];
+  EXPECT_LT(uz1, 0.0);
+  EXPECT_NEAR(states[0][6 * tip + 2], 0.5 * uz1, 1e-9 * std::abs(uz1));
+  EXPECT_NEAR(states[2][6 * tip + 0], 0.5e-4, 1e-12);
+  EXPECT_NEAR(states[3][6 * tip + 0], 1.0e-4, 1e-12);
+  EXPECT_NEAR(ux1, 0.0, 1e-12);
+  EXPECT_NEAR(states[3][6 * tip + 2], uz1, 1e-6 * std::abs(uz1));  // linear: ux does not bend it
+  // The grip reaction appears once the displacement's own history starts.
+  EXPECT_EQ(rows[1].reaction[0], 0.0);
+  EXPECT_GT(rows[3].reaction[0], 0.0);
+  // Only quasi-static runs take an entry's own history.
+  EXPECT_THROW(test::build(base + "loads:\n  - {type: edge_load, edge: right, force_per_length:"
+                                  " [0, 0, -1], history: [[0, 0], [1, 1]]}\n"),
+               Error);
 }
 
 }  // namespace

@@ -35,6 +35,7 @@ struct Built {
     pb.f_ext = c.f_ext;
     pb.fixed = c.fixed;
     pb.prescribed = c.prescribed;
+    pb.channels = c.channels;
     return pb;
   }
 };

@@ -584,11 +584,27 @@ struct Reader {
     return s;
   }
 
+  // Where read_load adds its forces: c.f_ext, or the channel of an entry with a `history`.
+  std::vector<double>* force_target = nullptr;
+
   void add_force(Index p, const Vec3& f, const Vec3& mom) {
+    std::vector<double>& t = force_target ? *force_target : c.f_ext;
     for (int a = 0; a < 3; ++a) {
-      c.f_ext[kDofsPerPoint * p + a] += f[a];
-      c.f_ext[kDofsPerPoint * p + 3 + a] += mom[a];
+      t[kDofsPerPoint * p + a] += f[a];
+      t[kDofsPerPoint * p + 3 + a] += mom[a];
     }
+  }
+
+  // An entry's own `history` (quasi-static runs): a channel with its own load factor.
+  LoadChannel* open_channel(YamlMap& m) {
+    if (!m.has("history")) return nullptr;
+    LoadChannel ch;
+    ch.where = m.where("history");
+    read_history(m, ch.history);
+    ch.f_ext.assign(c.f_ext.size(), 0.0);
+    ch.prescribed.assign(c.f_ext.size(), 0.0);
+    c.channels.push_back(std::move(ch));
+    return &c.channels.back();
   }
 
   // Seed §7.7, Eq. 63–67: the pressure of a fluid that fills a closed shell and decelerates
@@ -653,6 +669,8 @@ struct Reader {
     static const std::vector<std::string> types = {"edge_load", "pressure", "point_force",
                                                    "body_force", "gravity", "fluid_inertia"};
     const std::string type = m.require_string("type");
+    LoadChannel* ch = open_channel(m);
+    force_target = ch ? &ch->f_ext : nullptr;
     if (type == "edge_load") {
       const std::string edge = m.require_string("edge");
       const auto& pts = find_set(m, "edge", edge, true);
@@ -688,16 +706,21 @@ struct Reader {
     } else {
       m.fail("type", "unknown load type '" + type + "' (known: " + join(types) + ")");
     }
+    force_target = nullptr;
     m.finish();
   }
 
   void read_constraint(YamlMap m) {
     const std::vector<int> ids = parse_dofs(m, "dofs");
     const double value = m.get_double("value", 0.0);
+    LoadChannel* ch = open_channel(m);
     for (Index p : select(m, ""))
       for (int id : ids) {
-        c.fixed[kDofsPerPoint * p + id] = 1;
-        c.prescribed[kDofsPerPoint * p + id] = value;
+        const std::int64_t d = kDofsPerPoint * p + id;
+        c.fixed[d] = 1;
+        c.prescribed[d] = ch ? 0.0 : value;
+        for (auto& other : c.channels) other.prescribed[d] = 0.0;  // the last entry wins
+        if (ch) ch->prescribed[d] = value;
       }
     m.finish();
   }
@@ -1029,6 +1052,10 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.solver.preconditioner_radius = solver.get_double("preconditioner_radius", 1.5);
   if (c.solver.preconditioner_radius != 0.0 && c.solver.preconditioner_radius < 1.0)
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
+  if (!c.channels.empty() && c.solver.type != "quasi_static")
+    throw Error(file + ": " + c.channels.front().where,
+                "an entry's own history needs solver.type: quasi_static (other solvers scale "
+                "every load by solver.history, or solve once)");
   solver.finish();
   if (timed_temperature) {
     if (c.solver.type != "explicit")

@@ -36,6 +36,7 @@ struct Case {
   std::vector<double> f_ext;
   std::vector<std::uint8_t> fixed;
   std::vector<double> prescribed;
+  std::vector<LoadChannel> channels;  // loads / constraints with their own `history`
 };
 
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).

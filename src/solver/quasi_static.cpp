@@ -118,6 +118,12 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   const std::int64_t broken0 = broken;
   const std::vector<std::uint8_t> intact0 = model.bonds().intact;
   CrackTracker tracker(model);
+  // The driven DOFs (grips of displacement control): prescribed non-zero by some history.
+  std::vector<std::uint8_t> driven(problem.n_dofs(), 0);
+  for (std::int64_t i = 0; i < problem.n_dofs(); ++i) {
+    driven[i] = problem.fixed[i] && problem.prescribed[i] != 0.0;
+    for (const auto& ch : problem.channels) driven[i] |= problem.fixed[i] && ch.prescribed[i] != 0.0;
+  }
   ImplicitWorkspace workspace;
   double lam_prev = 0.0;
   long total_iterations = 0;
@@ -130,6 +136,14 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       pb.f_ext[i] *= lam;
       pb.prescribed[i] *= lam;
     }
+    for (const auto& ch : problem.channels) {
+      const double lc = history_factor(ch.history, t);
+      for (std::int64_t i = 0; i < n; ++i) {
+        pb.f_ext[i] += lc * ch.f_ext[i];
+        pb.prescribed[i] += lc * ch.prescribed[i];
+      }
+    }
+    pb.channels.clear();
     std::int64_t new_broken = 0;
     long iterations = 0;
     int rounds = 0;
@@ -142,7 +156,8 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
           std::vector<double> guess;
           if (!res.q.empty()) {
             guess = res.q;
-            const double scale = round == 0 && lam_prev != 0.0 ? lam / lam_prev : 1.0;
+            const double scale =
+                round == 0 && lam_prev != 0.0 && problem.channels.empty() ? lam / lam_prev : 1.0;
             for (auto& v : guess) v *= scale;
           }
           trial = solve_implicit(pb, in, nullptr, &workspace, guess.empty() ? nullptr : &guess);
@@ -192,7 +207,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     for (std::int64_t i = 0; i < n && row.equilibrium; ++i) {
       if (i % kDofsPerPoint >= 3) continue;
       // Reaction at the driven DOFs (prescribed non-zero: the grips of displacement control).
-      if (problem.fixed[i] && problem.prescribed[i] != 0.0) row.reaction[i % kDofsPerPoint] -= f[i];
+      if (driven[i]) row.reaction[i % kDofsPerPoint] -= f[i];
       row.applied[i % kDofsPerPoint] += pb.f_ext[i];
     }
     tracker.update(intact0, row);

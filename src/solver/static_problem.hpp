@@ -10,11 +10,20 @@
 
 namespace pdshell {
 
+// Loads and prescribed values of one case entry with its own `history` (quasi-static runs): at
+// time t they act as f · λ(t) and prescribed · λ(t), on top of the solver history's share.
+struct LoadChannel {
+  std::string where;                               // the case entry, for messages
+  std::vector<std::pair<double, double>> history;  // (time, factor)
+  std::vector<double> f_ext, prescribed;           // dense, size n_dofs, zero elsewhere
+};
+
 struct StaticProblem {
   const ShellModel* model = nullptr;
   std::vector<double> f_ext;            // nodal external forces/moments [N, N·m], size n_dofs
   std::vector<std::uint8_t> fixed;      // 1: DOF prescribed
   std::vector<double> prescribed;       // value of fixed DOFs (others ignored)
+  std::vector<LoadChannel> channels;    // entries with their own history (quasi-static only)
   // Mirrored layer points (model->cloud().ghosts): q_ghost = sign ∘ q_partner. Their DOFs are
   // marked fixed (not unknowns); the residual folds their forces onto the partners
   // (f_p += sign ∘ f_g), so the reduced problem is the energy minimum over the material DOFs.
