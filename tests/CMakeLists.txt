@@ -68,3 +68,7 @@ add_test(NAME example_07_dropped_egg
   COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/07_dropped_egg/case.yaml
           -o ${CMAKE_CURRENT_BINARY_DIR}/ex07 --set shell.geometry.ns=48 shell.geometry.nt=24
               solver.dt=2.0e-8 solver.end_time=2.0e-6 output.snapshots=[2.0e-6])
+add_test(NAME example_04_double_torsion_seed_scheme
+  COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/04_double_torsion/seed_scheme.yaml
+          -o ${CMAKE_CURRENT_BINARY_DIR}/ex04seed --set shell.geometry.nx=30 shell.geometry.ny=90
+          solver.steps=400 output.plots=false)

@@ -156,3 +156,38 @@ TEST(QuasiStatic, EntriesFollowTheirOwnHistories) {
 
 }  // namespace
 }  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// The seed's scheme (inner: adr_steps): the ADR state carries over between load steps, so many
+// steps of one iteration each approach the same equilibrium as one implicit solve.
+TEST(QuasiStatic, AdrStepsApproachEquilibrium) {
+  const std::string yaml = test::plate_yaml(12, 1.0, 0.05, 0.3,
+                                            "loads:\n  - {type: edge_load, edge: right,"
+                                            " force_per_length: [0, 0, -1000]}\n",
+                                            "[left]");
+  auto imp = test::build(yaml);
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  s.tolerance = 1e-10;
+  const SolveResult ref = solve_implicit(imp.problem(), s, nullptr);
+  auto b = test::build(yaml + "solver: {type: quasi_static, inner: adr_steps, iterations_per_step:"
+                              " 20, steps: 400, history: [[0, 1], [1, 1]]}\n");
+  std::vector<HistoryRow> rows;
+  const SolveResult r = solve_quasi_static(b.problem(), b.model, s, b.c.quasi_static, nullptr,
+                                           &rows);
+  ASSERT_EQ(rows.size(), 400u);
+  EXPECT_EQ(r.iterations, 8000);
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < ref.q.size(); ++i) {
+    num += (r.q[i] - ref.q[i]) * (r.q[i] - ref.q[i]);
+    den += ref.q[i] * ref.q[i];
+  }
+  std::printf("[ adr_steps] relative difference from the implicit solution after 8000 "
+              "iterations: %.3e\n", std::sqrt(num / den));
+  EXPECT_LT(std::sqrt(num / den), 1e-4);
+}
+
+}  // namespace
+}  // namespace pdshell

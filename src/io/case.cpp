@@ -1002,8 +1002,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     qs.steps = static_cast<int>(solver.get_int("steps", 10));
     if (qs.steps < 1) solver.fail("steps", "must be at least 1");
     qs.inner = solver.get_string("inner", "implicit");
-    if (qs.inner != "implicit" && qs.inner != "adr")
-      solver.fail("inner", "unknown equilibrium solver '" + qs.inner + "' (known: implicit, adr)");
+    if (qs.inner != "implicit" && qs.inner != "adr" && qs.inner != "adr_steps")
+      solver.fail("inner", "unknown equilibrium solver '" + qs.inner +
+                               "' (known: implicit, adr, adr_steps)");
+    qs.iterations_per_step = static_cast<int>(solver.get_int("iterations_per_step", 1));
+    if (qs.iterations_per_step < 1) solver.fail("iterations_per_step", "must be at least 1");
     qs.max_rounds = static_cast<int>(solver.get_int("max_rounds", 200));
     if (qs.max_rounds < 1) solver.fail("max_rounds", "must be at least 1");
     read_history(solver, qs.history);

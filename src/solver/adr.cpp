@@ -13,7 +13,7 @@ namespace pdshell {
 
 // Stable fictitious masses: λ_ii = ¼ Δt² Σ_j |K_ij| with Δt = 1, one value shared by the three
 // translations and one by the three rotations of a point, so the mass is frame invariant.
-static std::vector<double> adr_masses(const StaticProblem& problem) {
+std::vector<double> adr_masses(const StaticProblem& problem) {
   const ShellModel& model = *problem.model;
   std::vector<double> m = stiffness_row_abs_sums(model);
   for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
@@ -96,6 +96,41 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
                             "solver.tolerance, or use solver.type: implicit",
                             rel, max_it, settings.tolerance));
   return res;
+}
+
+AdrStepper::AdrStepper(const StaticProblem& problem)
+    : lam_(adr_masses(problem)), q(problem.initial_state()), v(problem.n_dofs(), 0.0),
+      f_(problem.n_dofs()), f_old_(problem.n_dofs()) {}
+
+void AdrStepper::advance(const StaticProblem& pb, int iterations) {
+  const std::int64_t n = pb.n_dofs();
+  for (std::int64_t i = 0; i < n; ++i)
+    if (pb.fixed[i]) q[i] = pb.prescribed[i], v[i] = 0.0;
+  if (!started_) {  // v^{1/2} = Δt F^0 / (2 λ)
+    pb.residual(q.data(), f_.data());
+    for (std::int64_t i = 0; i < n; ++i) v[i] = pb.fixed[i] ? 0.0 : 0.5 * f_[i] / lam_[i];
+    started_ = true;
+  }
+  for (int it = 0; it < iterations; ++it) {
+    for (std::int64_t i = 0; i < n; ++i)
+      if (!pb.fixed[i]) q[i] += v[i];
+    std::swap(f_, f_old_);
+    pb.residual(q.data(), f_.data());
+    double num = 0.0, den = 0.0;
+    bool finite = true;
+    for (std::int64_t i = 0; i < n; ++i) {
+      finite = finite && std::isfinite(f_[i]);
+      if (pb.fixed[i] || v[i] == 0.0) continue;
+      const double k1 = -(f_[i] - f_old_[i]) / (lam_[i] * v[i]);
+      num += q[i] * k1 * q[i];
+      den += q[i] * q[i];
+    }
+    if (!finite) throw Error("solver", "ADR load stepping diverged (NaN or Inf in the state)");
+    const double c = std::min((num > 0.0 && den > 0.0) ? 2.0 * std::sqrt(num / den) : 0.0, 1.99);
+    for (std::int64_t i = 0; i < n; ++i)
+      v[i] = pb.fixed[i] ? 0.0 : ((2.0 - c) * v[i] + 2.0 * f_[i] / lam_[i]) / (2.0 + c);
+  }
+  residual = pb.norm_free(f_.data());
 }
 
 }  // namespace pdshell

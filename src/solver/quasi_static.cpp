@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -105,7 +106,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     throw Error("solver.history", "needs at least two (time, factor) points and one step");
   const auto t0 = std::chrono::steady_clock::now();
   SolverSettings in = inner;
-  in.type = qs.inner;
+  in.type = qs.inner == "adr_steps" ? "adr" : qs.inner;
   in.progress_interval_s = 0.0;
   // Each round re-solves after a few bonds broke; 1e-6 of the cold-start residual decides the
   // overstressed bonds as well as 1e-8 (the energy release rates then agree to ~1e-5) for
@@ -124,6 +125,9 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     driven[i] = problem.fixed[i] && problem.prescribed[i] != 0.0;
     for (const auto& ch : problem.channels) driven[i] |= problem.fixed[i] && ch.prescribed[i] != 0.0;
   }
+  auto last_report = std::chrono::steady_clock::now();
+  std::unique_ptr<AdrStepper> stepper;
+  if (qs.inner == "adr_steps") stepper = std::make_unique<AdrStepper>(problem);
   ImplicitWorkspace workspace;
   double lam_prev = 0.0;
   long total_iterations = 0;
@@ -147,7 +151,17 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     std::int64_t new_broken = 0;
     long iterations = 0;
     int rounds = 0;
-    for (int round = 0; round < qs.max_rounds; ++round) {
+    if (stepper) {  // the seed's scheme: no equilibrium, a few ADR iterations, then breaking
+      hold_free_pieces(model, problem, stepper->q, pb);
+      stepper->advance(pb, qs.iterations_per_step);
+      res.q = stepper->q;
+      res.residual = stepper->residual;
+      iterations = qs.iterations_per_step;
+      total_iterations += iterations;
+      new_broken = model.break_overstressed_bonds(res.q.data());
+      rounds = 1;
+    }
+    for (int round = 0; round < qs.max_rounds && !stepper; ++round) {
       hold_free_pieces(model, problem, res.q, pb);
       SolveResult trial;
       try {
@@ -217,11 +231,15 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       if (progress) progress("quasi-static: " + res.stop_reason);
       break;
     }
-    if (progress)
+    const auto now = std::chrono::steady_clock::now();
+    if (progress && (qs.steps <= 200 || new_broken > 0 || step == qs.steps ||
+                     std::chrono::duration<double>(now - last_report).count() >= 2.0)) {
+      last_report = now;
       progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  broken bonds {} (+{})  "
                            "max damage {:.3f}  crack +{:.4g} m  {} iterations, {} rounds",
                            step, qs.steps, lam, broken, new_broken, row.max_damage,
                            row.crack_extension, iterations, rounds));
+    }
   }
   res.solver = "quasi_static/" + qs.inner;
   res.iterations = total_iterations;

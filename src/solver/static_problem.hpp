@@ -75,7 +75,9 @@ double history_factor(const std::vector<std::pair<double, double>>& history, dou
 struct QuasiStaticSettings {
   std::vector<std::pair<double, double>> history = {{0.0, 0.0}, {1.0, 1.0}};  // (time, factor)
   int steps = 10;                  // load steps over the history's time span
-  std::string inner = "implicit";  // equilibrium solver per step: implicit | adr
+  std::string inner = "implicit";  // per step: implicit | adr (to equilibrium), or adr_steps
+                                   // (the seed's scheme: a fixed number of ADR iterations)
+  int iterations_per_step = 1;     // adr_steps: ADR iterations per load step
   int max_rounds = 200;            // equilibrium/breaking rounds per step
 };
 
@@ -110,6 +112,25 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
 
 SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settings,
                       const ProgressFn& progress);
+
+// ADR's stable fictitious masses λ_ii = ¼ Σ_j |K_ij| (Δt = 1) of the problem's structure.
+std::vector<double> adr_masses(const StaticProblem& problem);
+
+// The seed's quasi-static scheme (§7.4): the ADR state (q, v) carries over from one load step to
+// the next and each step runs a fixed number of ADR iterations, so the state trails equilibrium
+// and a crack advances at a rate set by the ADR pseudo-time. Masses from the intact structure.
+class AdrStepper {
+ public:
+  explicit AdrStepper(const StaticProblem& problem);
+  // Sets the prescribed DOFs of `pb` (this step's loads), then runs `iterations` iterations.
+  void advance(const StaticProblem& pb, int iterations);
+  std::vector<double> q, v;
+  double residual = 0.0;  // ||r|| over free DOFs after the last iteration [N]
+
+ private:
+  std::vector<double> lam_, f_, f_old_;
+  bool started_ = false;
+};
 // Keeps the implicit solver's factorised preconditioner between solves of the same structure
 // (same fixed DOFs) whose bonds change little — the rounds and steps of a quasi-static run.
 // A kept factorisation of the intact stiffness still preconditions the cracked one well; it is
