@@ -1,12 +1,20 @@
-// Force-kernel throughput: bond evaluations per second on a flat plate (default 1000×1000 =
-// 10⁶ points, set PDSHELL_BENCH_N for another size), 1 and 2 OpenMP threads.
-//   build/bench/pdshell_bench --benchmark_counters_tabular=true
+// Force-kernel throughput: bond evaluations per second on a flat plate and on a curved
+// (cylinder_panel) shell of the same size — default 1000×1000 = 10⁶ points, set PDSHELL_BENCH_N
+// for another size — with 1 and 2 OpenMP threads. tools/bench.sh runs it with the STREAM triad
+// and prints the table of docs/performance.md.
+//   build/bench/pdshell_bench --benchmark_counters_tabular=true [--benchmark_filter=Plate]
+// Run one geometry per process (--benchmark_filter) for a clean "rss_B/bond": a model is built
+// on first use only, and the resident set is read right after it is built.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "io/case.hpp"
 #include "model/shell_model.hpp"
@@ -15,23 +23,86 @@ using namespace pdshell;
 
 namespace {
 
-ShellModel& plate_model() {
-  static std::unique_ptr<ShellModel> model;
-  if (!model) {
-    const char* env = std::getenv("PDSHELL_BENCH_N");
-    const int n = env ? std::atoi(env) : 1000;
-    const std::string yaml =
-        "material: {E: 200.0e9, nu: 0.3, alpha: 1.0e-5}\nshell:\n  geometry: {type: plate, "
-        "length: 1.0, width: 1.0, nx: " + std::to_string(n) + ", ny: " + std::to_string(n) +
-        "}\n  thickness: 0.01\n  clamped: [left]\n";
-    Case c = read_case_text(yaml, "bench.yaml");
-    model = std::make_unique<ShellModel>(std::move(c.cloud), c.model);
-  }
-  return *model;
+// Resident set (VmRSS) and its peak (VmHWM) of this process [bytes].
+std::size_t proc_status_kb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key, 0) == 0) return std::strtoull(line.c_str() + std::strlen(key), nullptr, 10);
+  return 0;
 }
 
-void BM_InternalForces(benchmark::State& state) {
-  ShellModel& m = plate_model();
+struct Built {
+  std::unique_ptr<ShellModel> model;
+  double rss = 0.0, hwm = 0.0, rss_before = 0.0;
+};
+
+template <class T>
+constexpr double bytes_of(const std::vector<T>&) {
+  return sizeof(T);
+}
+
+// Bytes one internal-force evaluation streams from memory per directed bond, from the element
+// types of the arrays the two passes read (shell_model.cpp): the dilatation pass reads nbr,
+// intact, ξ, t, n; the force pass reads them again plus ω. Per-owner and per-point arrays
+// (read and written once per pass) are spread over the bonds per owner. Neighbour data
+// (q_j, A_j, h_j, the j constants) are gathers that the lattice order keeps in cache; not counted.
+double streamed_bytes_per_bond(const ShellModel& m) {
+  const Bonds& b = m.bonds();
+  const PointCloud& c = m.cloud();
+  const OwnerConstants& k = m.constants();
+  const double per_pass = bytes_of(b.nbr) + bytes_of(b.intact) + bytes_of(b.xi) +
+                          3 * bytes_of(b.t) + 3 * bytes_of(b.n);
+  const double bond = 2 * per_pass + bytes_of(b.weight);
+  const double d = sizeof(double), q = kDofsPerPoint * d;
+  // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k, θ and θb written.
+  const double owner1 = bytes_of(b.offset) + bytes_of(c.owner_point) + bytes_of(k.alpha) +
+                        bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + 2 * d;
+  // Owner loop between the passes: A, d, a1, θ, a2, T, owner_point, ab, θb; apd, aqd written.
+  const double owner_mid = 8 * d + bytes_of(c.owner_point) + 2 * d;
+  // Pass 2 per owner: offset, A, h, α, apd, aqd, A_b, A_bb, A_cs, A_ct; per point: owner_offset,
+  // q_k, f_k written.
+  const double owner2 = bytes_of(b.offset) + 9 * d;
+  const double point2 = bytes_of(c.owner_offset) + 2 * q;
+  const double n_b = static_cast<double>(b.n_bonds());
+  return bond + ((owner1 + owner_mid + owner2) * c.n_owners() + point2 * c.n_points()) / n_b;
+}
+
+int bench_n() {
+  const char* env = std::getenv("PDSHELL_BENCH_N");
+  return env ? std::atoi(env) : 1000;
+}
+
+Built& model(const std::string& geometry) {
+  static std::unique_ptr<Built> built;
+  static std::string which;
+  if (!built || which != geometry) {
+    built.reset();
+    built = std::make_unique<Built>();
+    which = geometry;
+    const std::string n = std::to_string(bench_n());
+    // Same size and spacing: a 1 m × 1 m plate, or a 1 m long cylindrical panel of radius 1 m
+    // spanning 1 rad (arc length 1 m).
+    const std::string geom =
+        geometry == "plate"
+            ? "{type: plate, length: 1.0, width: 1.0, nx: " + n + ", ny: " + n + "}"
+            : "{type: cylinder_panel, radius: 1.0, angle: [0.0, 57.29577951308232], length: 1.0, "
+              "n_axial: " + n + ", n_hoop: " + n + "}";
+    const std::string clamp = geometry == "plate" ? "left" : "angle_min";
+    const std::string yaml = "material: {E: 200.0e9, nu: 0.3, alpha: 1.0e-5}\nshell:\n  geometry: " +
+                             geom + "\n  thickness: 0.01\n  clamped: [" + clamp + "]\n";
+    built->rss_before = 1024.0 * proc_status_kb("VmRSS:");
+    Case c = read_case_text(yaml, "bench.yaml");
+    built->model = std::make_unique<ShellModel>(std::move(c.cloud), c.model);
+    built->rss = 1024.0 * proc_status_kb("VmRSS:");
+    built->hwm = 1024.0 * proc_status_kb("VmHWM:");
+  }
+  return *built;
+}
+
+void run(benchmark::State& state, const std::string& geometry) {
+  Built& b = model(geometry);
+  ShellModel& m = *b.model;
   omp_set_num_threads(static_cast<int>(state.range(0)));
   std::vector<double> q(m.n_dofs()), f(m.n_dofs());
   std::mt19937 rng(1);
@@ -42,15 +113,24 @@ void BM_InternalForces(benchmark::State& state) {
     benchmark::DoNotOptimize(f.data());
   }
   const double bonds = static_cast<double>(m.bonds().n_bonds());
-  // Each force evaluation visits every bond twice: once for the dilatations, once for the forces.
-  state.counters["bonds"] = bonds;
+  // One bond evaluation = one directed bond of one full internal-force evaluation (both passes).
   state.counters["points"] = m.n_points();
+  state.counters["bonds"] = bonds;
   state.counters["bond_evals/s"] =
       benchmark::Counter(bonds * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["stream_B/bond"] = streamed_bytes_per_bond(m);
+  state.counters["model_B/bond"] = static_cast<double>(m.memory_bytes()) / bonds;
+  // Model's resident memory: RSS after the build minus RSS before it (the process baseline).
+  state.counters["rss_B/bond"] = (b.rss - b.rss_before) / bonds;
+  state.counters["peak_B/bond"] = (b.hwm - b.rss_before) / bonds;
   omp_set_num_threads(omp_get_num_procs());
 }
 
+void BM_Plate(benchmark::State& state) { run(state, "plate"); }
+void BM_Panel(benchmark::State& state) { run(state, "panel"); }
+
 }  // namespace
 
-BENCHMARK(BM_InternalForces)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Plate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Panel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

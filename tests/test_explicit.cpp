@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <omp.h>
+
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "solver/explicit.hpp"
@@ -267,6 +269,40 @@ TEST(Explicit, RestartIsBitwiseIdentical) {
     EXPECT_EQ(sb.energy[i].strain, sa.energy[i].strain);
   }
   EXPECT_NE(sa.external_work, 0.0);  // gravity ramped by the history did work
+}
+
+// A short explicit run with damping, a load history and bond breaking ends bitwise where the
+// same run on 2 OpenMP threads ends (q, v, bond states, energies): the parallel loops write only
+// their own entries, and bonds break in a serial pass after the forces.
+TEST(Explicit, IndependentOfThreadCount) {
+  const std::vector<std::string> over = {"material.rho=7850", "material.Gc=0.2"};
+  const int before = omp_get_max_threads();
+  ExplicitState st[2];
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    auto b = test::build(damage_plate_yaml(), over);
+    auto pb = b.problem();
+    ExplicitSettings s = b.c.explicit_dynamics;
+    s.progress_interval_s = 0;
+    s.end_time = 300 * s.safety * stable_time_step(pb, explicit_masses(pb));  // 300 steps
+    s.energy_every = 7;
+    st[t] = initial_explicit_state(pb, {}, b.c.initial_velocity);
+    solve_explicit(pb, b.model, s, st[t]);
+  }
+  omp_set_num_threads(before);
+  std::int64_t broken = 0;
+  for (auto m : st[0].intact) broken += m == 0;
+  EXPECT_GT(broken, 0);  // damage is part of what is compared
+  EXPECT_EQ(st[0].step, st[1].step);
+  EXPECT_EQ(st[0].q, st[1].q);  // exact comparisons of doubles: bitwise equality
+  EXPECT_EQ(st[0].v, st[1].v);
+  EXPECT_EQ(st[0].intact, st[1].intact);
+  EXPECT_EQ(st[0].external_work, st[1].external_work);
+  ASSERT_EQ(st[0].energy.size(), st[1].energy.size());
+  for (std::size_t i = 0; i < st[0].energy.size(); ++i) {
+    EXPECT_EQ(st[0].energy[i].kinetic, st[1].energy[i].kinetic);
+    EXPECT_EQ(st[0].energy[i].strain, st[1].energy[i].strain);
+  }
 }
 
 // (e) A user time step above the stable estimate is refused, naming solver.dt and both numbers;

@@ -1,6 +1,8 @@
 // Static solvers on the seed's §7.1 case: ADR against implicit, thin shells, bad states.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -49,6 +51,26 @@ TEST(Solvers, AdrMatchesImplicitOnFlatShell30) {
   }
   std::printf("[ adr/imp  ] ADR %ld iterations, %.2f s; implicit %ld GMRES iterations, %.2f s\n",
               adr.iterations, adr.wall_s, imp.iterations, imp.wall_s);
+}
+
+// A whole implicit static solve (assembly, CHOLMOD factorisation, GMRES with the OpenMP force
+// kernel as operator) gives bitwise the same displacements, iteration count and residual on 1
+// and 2 OpenMP threads: every OpenMP loop writes only its own entries and no OpenMP loop reduces
+// floating-point sums (§7.1 at 30×30).
+TEST(Solvers, ImplicitIndependentOfThreadCount) {
+  auto b = build_example({"shell.geometry.nx=30", "shell.geometry.ny=30"});
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SolveResult r1 = solve_implicit(b.problem(), s, nullptr);
+  omp_set_num_threads(2);
+  const SolveResult r2 = solve_implicit(b.problem(), s, nullptr);
+  omp_set_num_threads(before);
+  ASSERT_GT(r1.iterations, 0);
+  EXPECT_EQ(r1.iterations, r2.iterations);
+  EXPECT_EQ(r1.residual, r2.residual);
+  EXPECT_EQ(r1.q, r2.q);  // exact comparison of doubles: bitwise equality
 }
 
 // The implicit solver converges on a very thin shell (L/h = 1000). (At 40×40 the spacing is 25 h;
