@@ -359,11 +359,20 @@ std::vector<double> ShellModel::damage() const {
 }
 
 std::size_t ShellModel::memory_bytes() const {
-  const std::size_t nb = bonds_.n_bonds();
-  const std::size_t per_bond = sizeof(Index) + sizeof(double) * 7 + 1;
-  const std::size_t per_point = sizeof(double) * (3 + 1 + 6 * 6) + 1;  // x, T, q/f/v/mass
-  const std::size_t per_owner = sizeof(double) * 20 + sizeof(Index) * 4;
-  return nb * per_bond + per_point * n_points() + per_owner * cloud_.n_owners();
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  // Bonds and owner arrays as allocated; the point cloud's per-point arrays as an estimate
+  // (x, T, q/f/v/mass of the solvers).
+  std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
+                      bytes(bonds_.t) + bytes(bonds_.n) + bytes(bonds_.intact) +
+                      bytes(bonds_.weight);
+  using Doubles = const std::vector<double>*;
+  for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
+                                                  &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,
+                                                  &theta_, &theta_b_, &apd_, &aqd_})
+    total += bytes(*v);
+  const std::size_t per_point = sizeof(double) * (3 + 1 + 6 * 6) + 1;
+  const std::size_t per_owner = sizeof(double) * 6 + sizeof(Index) * 4;  // cloud's owner arrays
+  return total + per_point * n_points() + per_owner * cloud_.n_owners();
 }
 
 }  // namespace pdshell
