@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""Growth of the static and explicit solvers with the number of points (docs/performance.md).
+
+Static: `pdshell run examples/01_flat_shell/case.yaml` (implicit) at nx = ny = N for each N of
+--static, wall time and peak resident memory from /usr/bin/time -f "%e %M", and the fitted
+exponent b of time ∝ N_points^b (least squares in log-log over the sizes given).
+Explicit: a clamped plate (h = 0.01 m, steel) set moving by a uniform velocity, nx = ny = N for
+each N of --explicit, dt = 1e-9 s (below the stable step of every size here); the time per step
+is read from the solver's progress lines as they arrive, which leaves out the set-up (model
+build and the stable-step power iteration, reported apart).
+    tools/scaling.py --static 100 150 300 --explicit 100 200 300 --threads 2
+"""
+import argparse
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PDSHELL = os.path.join(ROOT, "build", "app", "pdshell")
+
+
+def load():
+    with open("/proc/loadavg") as f:
+        return f.read().split()[0]
+
+
+def timed(args, threads, cwd):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    env.setdefault("OMP_WAIT_POLICY", "passive")
+    r = subprocess.run(["/usr/bin/time", "-f", "TIME %e %M"] + args, env=env, cwd=cwd,
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(args)} failed:\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
+    m = re.findall(r"TIME ([0-9.]+) ([0-9]+)", r.stderr)[-1]
+    return float(m[0]), int(m[1]) * 1024, r.stdout + r.stderr
+
+
+def fit_exponent(xs, ys):
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+
+
+def static(sizes, threads, d):
+    rows = []
+    case = os.path.join(ROOT, "examples", "01_flat_shell", "case.yaml")
+    for n in sizes:
+        wall, rss, log = timed([PDSHELL, "run", case, "-o", os.path.join(d, f"s{n}"), "--set",
+                                f"shell.geometry.nx={n}", f"shell.geometry.ny={n}",
+                                "output.plots=false"], threads, d)
+        m = re.search(r"(\d+) material points", log)
+        pts = int(m.group(1)) if m else n * n
+        ready = re.search(r"preconditioner ready in ([0-9.]+) s", log)
+        gmres = re.search(r"implicit: (\d+) iterations, relative residual (\S+), ([0-9.]+) s", log)
+        solver = (f"set-up {ready.group(1)} s, {gmres.group(1)} GMRES it. to {gmres.group(2)} in "
+                  f"{gmres.group(3)} s" if ready and gmres else "")
+        rows.append((n, pts, wall, rss, solver, load()))
+        print(f"static {n}x{n}: {wall:.2f} s, peak {rss / 1e6:.0f} MB, load {rows[-1][-1]}",
+              file=sys.stderr)
+    return rows
+
+
+PLATE = """material: {{E: 200.0e9, nu: 0.3, rho: 7850.0}}
+shell:
+  geometry: {{type: plate, length: 1.0, width: 1.0, nx: {n}, ny: {n}}}
+  thickness: 0.01
+  clamped: [left]
+initial_velocity:
+  - {{velocity: [0, 0, 1.0]}}
+solver: {{type: explicit, dt: 1.0e-9, end_time: {end}, energy_every: 1000000}}
+output: {{plots: false, vtu: false}}
+"""
+
+
+def explicit(sizes, threads, d, seconds):
+    """Time per step from the solver's own progress lines (every 2 s): the steps between the
+    first and the last line over the time between them, read as the lines arrive. This leaves
+    out the set-up (model build, stable-step power iteration), which dominates short runs."""
+    rows = []
+    for n in sizes:
+        # Enough steps for about `seconds` of stepping at ~15e6 bond evaluations/s, 28 bonds/point.
+        k = max(30, int(seconds * 15e6 / (28 * n * n)))
+        path = os.path.join(d, f"e{n}.yaml")
+        with open(path, "w") as f:
+            f.write(PLATE.format(n=n, end=f"{k * 1e-9:.6e}"))
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        env.setdefault("OMP_WAIT_POLICY", "passive")
+        t_start = time.monotonic()
+        p = subprocess.Popen(["/usr/bin/time", "-f", "TIME %e %M", PDSHELL, "run", path, "-o",
+                              os.path.join(d, f"e{n}")], env=env, cwd=d, text=True,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        marks, log, setup = [], [], None
+        for line in p.stdout:
+            now = time.monotonic()
+            log.append(line)
+            if "stable step" in line:
+                setup = now - t_start
+            m = re.search(r"explicit: step (\d+)/(\d+)", line)
+            if m:
+                marks.append((now, int(m.group(1))))
+        if p.wait() != 0:
+            raise RuntimeError("".join(log[-20:]))
+        wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", "".join(log))[-1]
+        if len(marks) < 2:
+            raise RuntimeError(f"{n}x{n}: fewer than two progress lines; raise --seconds")
+        per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+        rows.append((n, n * n, per_step, setup, int(rss) * 1024, load()))
+        print(f"explicit {n}x{n}: {per_step * 1e3:.1f} ms/step over steps {marks[0][1]}..{marks[-1][1]},"
+              f" set-up {setup:.1f} s, total {float(wall):.1f} s, load {rows[-1][-1]}", file=sys.stderr)
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--static", type=int, nargs="*", default=[100, 150, 300])
+    ap.add_argument("--explicit", type=int, nargs="*", default=[100, 300])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--seconds", type=float, default=15.0, help="explicit: seconds of stepping")
+    a = ap.parse_args()
+    print(f"threads {a.threads}; load average (1 min) at start {load()}")
+    with tempfile.TemporaryDirectory() as d:
+        if a.static:
+            rows = static(a.static, a.threads, d)
+            print("\n| N × N | points | wall time | peak RSS | load | solver |\n|---|---|---|---|---|---|")
+            for n, p, w, r, s, l in rows:
+                print(f"| {n} × {n} | {p} | {w:.2f} s | {r / 1e6:.0f} MB | {l} | {s} |")
+            if len(rows) > 1:
+                print(f"\nfitted exponent, wall time ∝ points^b: b = "
+                      f"{fit_exponent([r[1] for r in rows], [r[2] for r in rows]):.2f}; peak RSS: b = "
+                      f"{fit_exponent([r[1] for r in rows], [r[3] for r in rows]):.2f}")
+        if a.explicit:
+            rows = explicit(a.explicit, a.threads, d, a.seconds)
+            print("\n| N × N | points | time per step | set-up (build + stable step) | peak RSS | load |\n"
+                  "|---|---|---|---|---|---|")
+            for n, p, s, t0, r, l in rows:
+                print(f"| {n} × {n} | {p} | {s * 1e3:.1f} ms | {t0:.1f} s | {r / 1e6:.0f} MB | {l} |")
+            if len(rows) > 1:
+                print(f"\nfitted exponent, time per step ∝ points^b: b = "
+                      f"{fit_exponent([r[1] for r in rows], [r[2] for r in rows]):.2f}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
