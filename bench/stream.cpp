@@ -1,9 +1,10 @@
-// STREAM-style triad a[i] = b[i] + s c[i] over arrays much larger than the caches: the machine's
-// sustainable memory bandwidth, for the kernel's memory-bound rate (docs/performance.md).
+// STREAM-style triad a[i] = b[i] + s c[i] over arrays much larger than the caches (set
+// PDSHELL_STREAM_N for another length): the machine's sustainable memory bandwidth, for the
+// kernel's memory-bound rate (docs/performance.md).
 //   build/bench/pdshell_stream [threads ...]     (default: 1 2)
-// Counts 24 bytes per element (read b, read c, write a), as STREAM does; first touch is done by
-// the same static schedule so each thread's pages are its own. Prints "threads GB/s" per line,
-// the best of 10 repetitions.
+// Counts 24 bytes per element (read b, read c, write a), as STREAM does (the write-allocate read
+// of a is not counted); first touch is done by the same static schedule so each thread's pages
+// are its own. Prints "threads GB/s" per line, the best of 10 repetitions.
 #include <omp.h>
 
 #include <algorithm>
@@ -14,7 +15,7 @@
 
 int main(int argc, char** argv) {
   const long n = std::getenv("PDSHELL_STREAM_N") ? std::atol(std::getenv("PDSHELL_STREAM_N"))
-                                                 : 40'000'000L;  // 3 × 320 MB
+                                                 : 100'000'000L;  // 3 × 800 MB, 8× the 300 MB L3 here
   std::vector<int> threads;
   for (int i = 1; i < argc; ++i) threads.push_back(std::atoi(argv[i]));
   if (threads.empty()) threads = {1, 2};
