@@ -106,9 +106,12 @@ def explicit(sizes, threads, d, seconds):
         if p.wait() != 0:
             raise RuntimeError("".join(log[-20:]))
         wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", "".join(log))[-1]
-        if len(marks) < 2:
-            raise RuntimeError(f"{n}x{n}: fewer than two progress lines; raise --seconds")
-        per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+        if len(marks) >= 2:
+            per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+        else:  # a short run: from the stable-step line to the end (includes the final output)
+            per_step = (time.monotonic() - t_start - setup) / k
+            print(f"explicit {n}x{n}: fewer than two progress lines, coarse estimate (raise "
+                  f"--seconds)", file=sys.stderr)
         rows.append((n, n * n, per_step, setup, int(rss) * 1024, load()))
         print(f"explicit {n}x{n}: {per_step * 1e3:.1f} ms/step over steps {marks[0][1]}..{marks[-1][1]},"
               f" set-up {setup:.1f} s, total {float(wall):.1f} s, load {rows[-1][-1]}", file=sys.stderr)
