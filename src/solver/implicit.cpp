@@ -180,7 +180,6 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
                                       ImplicitWorkspace* ws, const std::vector<double>* guess) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const ShellModel& model = *problem.model;
   const std::int64_t n = problem.n_dofs();
   const double tol = settings.tolerance > 0.0 ? settings.tolerance : 1e-8;
   const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 2000;
