@@ -272,9 +272,12 @@ double ShellModel::strain_energy(const double* q) const {
   return U;
 }
 
-std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const {
+// Calls fn(k, i, j, g, m) for every intact directed bond i = k→j, in parallel over owners (fn may
+// write bond i's own state), with g_kj = (ĝ_kj + ĝ_jk)/2 and the bond's measures m.
+template <class Fn>
+void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   const Index n_own = cloud_.n_owners();
-  std::vector<double> theta(n_own), theta_b(n_own), g(bonds_.n_bonds(), 0.0);
+  std::vector<double> theta(n_own), theta_b(n_own);
   dilatations(q, theta.data(), theta_b.data());
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();
@@ -307,43 +310,48 @@ std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const
           measure(q + kDofsPerPoint * P, q + kDofsPerPoint * op[j], &bonds_.t[3 * i],
                   &bonds_.n[3 * i], xi);
       // The reverse bond's measures: e, e_b equal, γ changes sign (squared: equal).
-      g[i] = 0.5 * (g_hat(k, j, m, xi, bonds_.weight[i]) + g_hat(j, k, m, xi, bonds_.weight[i]));
+      fn(k, i, j,
+         0.5 * (g_hat(k, j, m, xi, bonds_.weight[i]) + g_hat(j, k, m, xi, bonds_.weight[i])), m);
     }
   }
+}
+
+std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const {
+  std::vector<double> g(bonds_.n_bonds(), 0.0);
+  visit_energy_release_rates(q, [&](Index, BondIndex i, Index, double gi, const BondMeasures&) {
+    g[i] = gi;
+  });
   return g;
 }
 
 BondIndex ShellModel::break_overstressed_bonds(const double* q) {
-  const std::vector<double> g = bond_energy_release_rates(q);
   std::vector<double> nc;  // per part
   for (const auto& part : cloud_.parts) nc.push_back(crack_interaction_count(part.horizon_factor));
   std::vector<double> gc(cloud_.n_owners(), 0.0);
   for (Index k = 0; k < cloud_.n_owners(); ++k) {
     const double Gc = cloud_.materials.at(cloud_.owner_material[k]).Gc;
-    gc[k] = Gc > 0.0 ? Gc / nc[cloud_.owner_part[k]] : 0.0;
+    gc[k] = Gc > 0.0 ? Gc / nc[cloud_.owner_part[k]] : 1e300;  // 1e300: never breaks
   }
-  BondIndex n = 0;
-  for (Index k = 0; k < cloud_.n_owners(); ++k)
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      const Index j = bonds_.nbr[i];
-      const double crit = std::min(gc[k] > 0 ? gc[k] : 1e300, gc[j] > 0 ? gc[j] : 1e300);
-      if (bonds_.intact[i] && g[i] > crit) {
-        if (options_.tension_only_breaking) {
-          const Index P = cloud_.owner_point[k], Q = cloud_.owner_point[j];
-          const BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
-                                         &bonds_.t[3 * i], &bonds_.n[3 * i], bonds_.xi[i]);
-          const double* T = cloud_.temperature.data();
-          // Tension on either face: mechanical stretch plus the bending strain h/2 |e_b| of the
-          // thinner end (the reverse bond has the same stretch, curvature and temperature).
-          const double h = std::min(cloud_.owner_thickness[k], cloud_.owner_thickness[j]);
-          const double stretch =
-              m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[P] + T[Q]) + 0.5 * h * std::abs(m.eb);
-          if (!(stretch > 0.0)) continue;
-        }
-        bonds_.intact[i] = 0;
-        ++n;
-      }
+  const double* T = cloud_.temperature.data();
+  const auto& op = cloud_.owner_point;
+  // Decided bond by bond from the state before any of them breaks, so the loop order (and the
+  // thread count) does not matter; a bond breaks if either end's material lets it.
+  std::vector<std::uint8_t> brk(bonds_.n_bonds(), 0);
+  visit_energy_release_rates(q, [&](Index k, BondIndex i, Index j, double g, const BondMeasures& m) {
+    if (!(g > std::min(gc[k], gc[j]))) return;
+    if (options_.tension_only_breaking) {
+      // Tension on either face: mechanical stretch plus the bending strain h/2 |e_b| of the
+      // thinner end (the reverse bond has the same stretch, curvature and temperature).
+      const double h = std::min(cloud_.owner_thickness[k], cloud_.owner_thickness[j]);
+      const double stretch = m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[op[k]] + T[op[j]]) +
+                             0.5 * h * std::abs(m.eb);
+      if (!(stretch > 0.0)) return;
     }
+    brk[i] = 1;
+  });
+  BondIndex n = 0;
+  for (BondIndex i = 0; i < bonds_.n_bonds(); ++i)
+    if (brk[i]) bonds_.intact[i] = 0, ++n;
   return n;
 }
 

@@ -91,6 +91,8 @@ class ShellModel {
   std::size_t memory_bytes() const;
 
  private:
+  template <class Fn>
+  void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
 
   PointCloud cloud_;
