@@ -18,9 +18,35 @@
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
 
+// OpenBLAS (CHOLMOD's BLAS on Debian) runs its own thread pool. Its threads help the
+// factorisation but slow the many small BLAS calls of the triangular solves inside GMRES when
+// OpenMP threads run the kernel beside them (measured, §7.1 at 150²: GMRES 2.84 s with 2 BLAS
+// threads, 2.09 s with 1). Weak: absent with another BLAS, and then nothing is changed.
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+extern "C" int openblas_get_num_threads() __attribute__((weak));
+
 namespace pdshell {
 
 namespace {
+
+// Sets OpenBLAS to one thread for its lifetime (no-op without OpenBLAS).
+class SerialBlas {
+ public:
+  SerialBlas() {
+    if (openblas_set_num_threads && openblas_get_num_threads) {
+      saved_ = openblas_get_num_threads();
+      openblas_set_num_threads(1);
+    }
+  }
+  ~SerialBlas() {
+    if (saved_ > 0) openblas_set_num_threads(saved_);
+  }
+  SerialBlas(const SerialBlas&) = delete;
+  SerialBlas& operator=(const SerialBlas&) = delete;
+
+ private:
+  int saved_ = 0;
+};
 
 using Vec = Eigen::VectorXd;
 using ColMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -236,6 +262,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     for (std::int64_t a = 0; a < nf; ++a) y[a] = -(fbuf[free_dofs[a]] - f0[free_dofs[a]]);
   };
 
+  const SerialBlas serial_blas;  // for the triangular solves below
   // Flexible GMRES(restart), x0 = 0.
   Vec x = Vec::Zero(nf), r = b, w;
   std::vector<Vec> V, Z;
