@@ -132,15 +132,11 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   write_checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
   const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "contact",
                                          "external_work", "total"};
-  std::vector<std::vector<double>> v(cols.size());
-  for (const auto& e : st.energy) {
-    const double row[] = {double(e.step), e.time,          e.kinetic, e.strain,
-                          e.contact,      e.external_work, e.total()};
-    for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
-  }
-  std::vector<const std::vector<double>*> data;
-  for (auto& col : v) data.push_back(&col);
-  write_csv(dir / "energy.csv", cols, data);
+  std::vector<std::vector<double>> rows;
+  for (const auto& e : st.energy)
+    rows.push_back({double(e.step), e.time, e.kinetic, e.strain, e.contact, e.external_work,
+                    e.total()});
+  write_csv_rows(dir / "energy.csv", cols, rows);
   return res;
 }
 
@@ -203,21 +199,16 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                                      "max_damage", "applied_x", "applied_y", "applied_z",
                                      "reaction_x", "reaction_y", "reaction_z", "crack_extension",
                                      "crack_length", "tip_x", "tip_y", "tip_z", "equilibrium"};
-    std::vector<std::vector<double>> v(cols.size());
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    for (const auto& r : history) {
-      const double row[] = {double(r.step), r.time, r.factor, double(r.broken),
-                            double(r.new_broken), r.max_damage, r.applied[0], r.applied[1],
-                            r.applied[2], r.equilibrium ? r.reaction[0] : nan,
-                            r.equilibrium ? r.reaction[1] : nan, r.equilibrium ? r.reaction[2] : nan,
-                            r.crack_extension, r.crack_length, r.has_tip ? r.tip[0] : nan,
-                            r.has_tip ? r.tip[1] : nan, r.has_tip ? r.tip[2] : nan,
-                            r.equilibrium ? 1.0 : 0.0};
-      for (std::size_t k = 0; k < cols.size(); ++k) v[k].push_back(row[k]);
-    }
-    std::vector<const std::vector<double>*> data;
-    for (auto& col : v) data.push_back(&col);
-    write_csv(dir / "history.csv", cols, data);
+    std::vector<std::vector<double>> rows;
+    for (const auto& r : history)
+      rows.push_back({double(r.step), r.time, r.factor, double(r.broken), double(r.new_broken),
+                      r.max_damage, r.applied[0], r.applied[1], r.applied[2],
+                      r.equilibrium ? r.reaction[0] : nan, r.equilibrium ? r.reaction[1] : nan,
+                      r.equilibrium ? r.reaction[2] : nan, r.crack_extension, r.crack_length,
+                      r.has_tip ? r.tip[0] : nan, r.has_tip ? r.tip[1] : nan,
+                      r.has_tip ? r.tip[2] : nan, r.equilibrium ? 1.0 : 0.0});
+    write_csv_rows(dir / "history.csv", cols, rows);
   }
   if (c.output.vtu) write_result_vtu(dir / "result.vtu", model, res.q);
   if (c.solver.type == "quasi_static") {

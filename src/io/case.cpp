@@ -521,30 +521,42 @@ struct Reader {
     return name;
   }
 
+  // The muParser expression m[key] of x, y, z (m) and pi, evaluated at the points `pts`.
+  std::vector<double> point_expression(YamlMap& m, const std::string& key,
+                                       const std::vector<Index>& pts) {
+    const std::string expr = m.require_string(key);
+    std::vector<double> out(pts.size());
+    try {
+      mu::Parser parser;
+      double x = 0, y = 0, z = 0;
+      parser.DefineVar("x", &x);
+      parser.DefineVar("y", &y);
+      parser.DefineVar("z", &z);
+      parser.DefineConst("pi", 3.14159265358979323846);
+      parser.SetExpr(expr);
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Vec3& p = c.cloud.x[pts[i]];
+        x = p[0], y = p[1], z = p[2];
+        out[i] = parser.Eval();
+      }
+    } catch (const mu::Parser::exception_type& e) {
+      m.fail(key, "cannot evaluate '" + expr + "': " + e.GetMsg());
+    }
+    return out;
+  }
+
   // Points selected by `set`, `at` (nearest real point), `box` ([min, max] corners) or `where`
   // (a muParser expression of x, y, z, non-zero where selected).
   std::vector<Index> select(YamlMap& m, const std::string& default_set) {
     const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where");
     if (given > 1) m.fail("", "give only one of set, at, box, where");
     if (m.has("where")) {
-      const std::string expr = m.require_string("where");
-      std::vector<Index> out;
-      try {
-        mu::Parser parser;
-        double x = 0, y = 0, z = 0;
-        parser.DefineVar("x", &x);
-        parser.DefineVar("y", &y);
-        parser.DefineVar("z", &z);
-        parser.DefineConst("pi", 3.14159265358979323846);
-        parser.SetExpr(expr);
-        for (Index p = 0; p < c.cloud.n_points(); ++p) {
-          x = c.cloud.x[p][0], y = c.cloud.x[p][1], z = c.cloud.x[p][2];
-          if (parser.Eval() != 0.0) out.push_back(p);
-        }
-      } catch (const mu::Parser::exception_type& e) {
-        m.fail("where", "cannot evaluate '" + expr + "': " + e.GetMsg());
-      }
-      if (out.empty()) m.fail("where", "'" + expr + "' selects no points");
+      std::vector<Index> all(c.cloud.n_points()), out;
+      for (Index p = 0; p < c.cloud.n_points(); ++p) all[p] = p;
+      const std::vector<double> v = point_expression(m, "where", all);
+      for (Index p = 0; p < c.cloud.n_points(); ++p)
+        if (v[p] != 0.0) out.push_back(p);
+      if (out.empty()) m.fail("where", "'" + m.require_string("where") + "' selects no points");
       return out;
     }
     if (m.has("at")) {
@@ -807,23 +819,10 @@ struct Reader {
         const double v = m.require_double("value");
         for (Index p : pts) l.dT[p] = v;
       } else {
-        const std::string expr = m.require_string("expression");
-        double x = 0, y = 0, z = 0;
-        mu::Parser parser;
-        try {
-          parser.DefineVar("x", &x);
-          parser.DefineVar("y", &y);
-          parser.DefineVar("z", &z);
-          parser.DefineConst("pi", 3.14159265358979323846);
-          parser.SetExpr(expr);
-          for (Index p : pts) {
-            x = c.cloud.x[p][0], y = c.cloud.x[p][1], z = c.cloud.x[p][2];
-            const double v = parser.Eval();
-            if (!std::isfinite(v)) m.fail("expression", "is not finite at a point");
-            l.dT[p] = v;
-          }
-        } catch (const mu::Parser::exception_type& e) {
-          m.fail("expression", "cannot evaluate '" + expr + "': " + e.GetMsg());
+        const std::vector<double> v = point_expression(m, "expression", pts);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          if (!std::isfinite(v[i])) m.fail("expression", "is not finite at a point");
+          l.dT[pts[i]] = v[i];
         }
       }
       read_history(m, l.history);

@@ -44,6 +44,20 @@ bool parse_double(std::string_view s, double& v) {
 
 }  // namespace
 
+void write_csv_rows(const std::filesystem::path& path, const std::vector<std::string>& columns,
+                    const std::vector<std::vector<double>>& rows) {
+  std::vector<std::vector<double>> cols(columns.size());
+  for (const auto& r : rows) {
+    if (r.size() != columns.size())
+      throw Error(path.string(), "internal: a row of " + std::to_string(r.size()) +
+                                     " values for " + std::to_string(columns.size()) + " columns");
+    for (std::size_t k = 0; k < r.size(); ++k) cols[k].push_back(r[k]);
+  }
+  std::vector<const std::vector<double>*> data;
+  for (const auto& c : cols) data.push_back(&c);
+  write_csv(path, columns, data);
+}
+
 void write_csv(const std::filesystem::path& path, const std::vector<std::string>& columns,
                const std::vector<const std::vector<double>*>& data) {
   const std::string where = path.string();

@@ -12,6 +12,9 @@ namespace pdshell {
 // Throws pdshell::Error(path, ...) on bad input or I/O failure. Written atomically.
 void write_csv(const std::filesystem::path& path, const std::vector<std::string>& columns,
                const std::vector<const std::vector<double>*>& data);
+// The same from rows (each of columns.size() values): logs and histories built row by row.
+void write_csv_rows(const std::filesystem::path& path, const std::vector<std::string>& columns,
+                    const std::vector<std::vector<double>>& rows);
 
 // A CSV read column-wise.
 struct CsvTable {

@@ -29,6 +29,41 @@ std::vector<double> adr_masses(const StaticProblem& problem) {
   return m;
 }
 
+// One ADR iteration in three parts (Kilic & Madenci 2010), shared by solve_adr and AdrStepper.
+// v^{1/2} = Δt F^0 / (2 λ):
+static void adr_start(const StaticProblem& pb, const std::vector<double>& lam,
+                      const std::vector<double>& f, std::vector<double>& v) {
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = pb.fixed[i] ? 0.0 : 0.5 * f[i] / lam[i];
+}
+
+// q += v on the free DOFs (fixed ones have v = 0), then f = r(q); f_old keeps the previous f.
+static void adr_move(const StaticProblem& pb, std::vector<double>& q, const std::vector<double>& v,
+                     std::vector<double>& f, std::vector<double>& f_old) {
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] += v[i];
+  std::swap(f, f_old);
+  pb.residual(q.data(), f.data());
+}
+
+// Damping c from the local diagonal stiffness estimate ¹K_ii (Rayleigh quotient), then the
+// velocity update.
+static void adr_damp(const StaticProblem& pb, const std::vector<double>& lam,
+                     const std::vector<double>& q, std::vector<double>& v,
+                     const std::vector<double>& f, const std::vector<double>& f_old) {
+  const std::int64_t n = pb.n_dofs();
+  double num = 0.0, den = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : num, den)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (pb.fixed[i] || v[i] == 0.0) continue;
+    const double k1 = -(f[i] - f_old[i]) / (lam[i] * v[i]);
+    num += q[i] * k1 * q[i];
+    den += q[i] * q[i];
+  }
+  const double c = std::min((num > 0.0 && den > 0.0) ? 2.0 * std::sqrt(num / den) : 0.0, 1.99);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    v[i] = pb.fixed[i] ? 0.0 : ((2.0 - c) * v[i] + 2.0 * f[i] / lam[i]) / (2.0 + c);
+}
+
 SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settings,
                       const ProgressFn& progress) {
   using Clock = std::chrono::steady_clock;
@@ -49,33 +84,17 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
     res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return res;  // already in equilibrium
   }
-  // v^{1/2} = Δt F^0 / (2 λ)
-  for (std::int64_t i = 0; i < n; ++i) v[i] = problem.fixed[i] ? 0.0 : 0.5 * f[i] / lam[i];
+  adr_start(problem, lam, f, v);
   auto last_report = Clock::now();
   double rel = 1.0;
   long it = 0;
   for (it = 1; it <= max_it; ++it) {
-    for (std::int64_t i = 0; i < n; ++i) q[i] += v[i];
-    std::swap(f, f_old);
-    problem.residual(q.data(), f.data());
+    adr_move(problem, q, v, f, f_old);
     rel = problem.norm_free(f.data()) / r0;
     if (!std::isfinite(rel))
       throw Error("solver", fmt::format("ADR diverged (NaN or Inf in the state) at iteration {}", it));
     if (rel <= settings.tolerance) break;
-    // Damping from the local diagonal stiffness estimate ¹K_ii (Rayleigh quotient).
-    double num = 0.0, den = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : num, den)
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (problem.fixed[i] || v[i] == 0.0) continue;
-      const double k1 = -(f[i] - f_old[i]) / (lam[i] * v[i]);
-      num += q[i] * k1 * q[i];
-      den += q[i] * q[i];
-    }
-    double c = (num > 0.0 && den > 0.0) ? 2.0 * std::sqrt(num / den) : 0.0;
-    c = std::min(c, 1.99);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i)
-      v[i] = problem.fixed[i] ? 0.0 : ((2.0 - c) * v[i] + 2.0 * f[i] / lam[i]) / (2.0 + c);
+    adr_damp(problem, lam, q, v, f, f_old);
     if (progress && settings.progress_interval_s > 0.0) {
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_report).count() >= settings.progress_interval_s) {
@@ -99,38 +118,25 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
 }
 
 AdrStepper::AdrStepper(const StaticProblem& problem)
-    : lam_(adr_masses(problem)), q(problem.initial_state()), v(problem.n_dofs(), 0.0),
+    : q(problem.initial_state()), v(problem.n_dofs(), 0.0), lam_(adr_masses(problem)),
       f_(problem.n_dofs()), f_old_(problem.n_dofs()) {}
 
 void AdrStepper::advance(const StaticProblem& pb, int iterations) {
   const std::int64_t n = pb.n_dofs();
   for (std::int64_t i = 0; i < n; ++i)
     if (pb.fixed[i]) q[i] = pb.prescribed[i], v[i] = 0.0;
-  if (!started_) {  // v^{1/2} = Δt F^0 / (2 λ)
+  if (!started_) {
     pb.residual(q.data(), f_.data());
-    for (std::int64_t i = 0; i < n; ++i) v[i] = pb.fixed[i] ? 0.0 : 0.5 * f_[i] / lam_[i];
+    adr_start(pb, lam_, f_, v);
     started_ = true;
   }
   for (int it = 0; it < iterations; ++it) {
-    for (std::int64_t i = 0; i < n; ++i)
-      if (!pb.fixed[i]) q[i] += v[i];
-    std::swap(f_, f_old_);
-    pb.residual(q.data(), f_.data());
-    double num = 0.0, den = 0.0;
-    bool finite = true;
-    for (std::int64_t i = 0; i < n; ++i) {
-      finite = finite && std::isfinite(f_[i]);
-      if (pb.fixed[i] || v[i] == 0.0) continue;
-      const double k1 = -(f_[i] - f_old_[i]) / (lam_[i] * v[i]);
-      num += q[i] * k1 * q[i];
-      den += q[i] * q[i];
-    }
-    if (!finite) throw Error("solver", "ADR load stepping diverged (NaN or Inf in the state)");
-    const double c = std::min((num > 0.0 && den > 0.0) ? 2.0 * std::sqrt(num / den) : 0.0, 1.99);
-    for (std::int64_t i = 0; i < n; ++i)
-      v[i] = pb.fixed[i] ? 0.0 : ((2.0 - c) * v[i] + 2.0 * f_[i] / lam_[i]) / (2.0 + c);
+    adr_move(pb, q, v, f_, f_old_);
+    residual = pb.norm_free(f_.data());
+    if (!std::isfinite(residual))
+      throw Error("solver", "ADR load stepping diverged (NaN or Inf in the state)");
+    adr_damp(pb, lam_, q, v, f_, f_old_);
   }
-  residual = pb.norm_free(f_.data());
 }
 
 }  // namespace pdshell
