@@ -57,6 +57,8 @@ example_test(example_05_precracked_plate_45 05_precracked_plate/case_45.yaml ex0
 example_test(example_06_glass_cup 06_glass_cup/case.yaml ex06
   shell.geometry.n_phi=60 shell.geometry.n_t=14 solver.dt=4.0e-8 solver.end_time=1.0e-6
   output.snapshots=[1.0e-6])
+example_test(example_06_glass_cup_physical 06_glass_cup/physical.yaml ex06phys
+  shell.geometry.n_phi=60 shell.geometry.n_t=14 solver.end_time=2.0e-6 output.snapshots=[2.0e-6])
 example_test(example_07_dropped_egg 07_dropped_egg/case.yaml ex07
   shell.geometry.ns=48 shell.geometry.nt=24 solver.dt=2.0e-8 solver.end_time=2.0e-6
   output.snapshots=[2.0e-6])

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "model/damage.hpp"
 #include "test_util.hpp"
 
@@ -111,6 +112,39 @@ TEST(Damage, BondsBreakAboveCriticalEnergyReleaseRate) {
   BondIndex broken = 0;
   for (auto s : b.model.bonds().intact) broken += s == 0;
   EXPECT_EQ(broken, n);
+}
+
+// model.damage_strain: the mechanical reading (MODEL.md §8) sees a heated body held at u = 0 as
+// compressed by α T and a free expansion u = α T x as unstrained; the total reading sees the
+// opposite. The two energies are the same quadratic form of ∓α T, so they agree exactly.
+TEST(Damage, ThermalStrainInTheCriterion) {
+  const double alpha = 1e-5, dT = 100.0;
+  auto run = [&](const std::string& reading, bool expand) {
+    auto b = test::build(test::plate_yaml(12, 1.0, 0.01, 0.3,
+                                          "model: {damage_strain: " + reading + "}\n", "[]", alpha));
+    auto& cloud = b.model.cloud();
+    cloud.temperature.assign(cloud.n_points(), dT);
+    std::vector<double> q(b.model.n_dofs(), 0.0);
+    if (expand)
+      for (Index p = 0; p < cloud.n_points(); ++p)
+        for (int a = 0; a < 2; ++a) q[6 * p + a] = alpha * dT * cloud.x[p][a];
+    return b.model.bond_energy_release_rates(q.data());
+  };
+  const auto mech_held = run("mechanical", false), mech_free = run("mechanical", true);
+  const auto tot_held = run("total", false), tot_free = run("total", true);
+  double g_max = 0, mech_free_max = 0, tot_held_max = 0, diff = 0;
+  for (std::size_t i = 0; i < mech_held.size(); ++i) {
+    g_max = std::max(g_max, mech_held[i]);
+    mech_free_max = std::max(mech_free_max, std::abs(mech_free[i]));
+    tot_held_max = std::max(tot_held_max, std::abs(tot_held[i]));
+    diff = std::max(diff, std::abs(tot_free[i] - mech_held[i]));
+  }
+  EXPECT_GT(g_max, 0.0);
+  EXPECT_LT(mech_free_max, 1e-12 * g_max);
+  EXPECT_EQ(tot_held_max, 0.0);
+  EXPECT_LT(diff, 1e-10 * g_max);
+  EXPECT_THROW(test::build(test::plate_yaml(4, 1.0, 0.01, 0.3, "model: {damage_strain: thermal}\n")),
+               Error);
 }
 
 }  // namespace

@@ -8,7 +8,12 @@ Explicit: a clamped plate (h = 0.01 m, steel) set moving by a uniform velocity, 
 each N of --explicit, dt = 1e-9 s (below the stable step of every size here); the time per step
 is read from the solver's progress lines as they arrive, which leaves out the set-up (model
 build and the stable-step power iteration, reported apart).
-    tools/scaling.py --static 100 150 300 --explicit 100 200 300 --threads 2
+Quasi-static: the Griffith centre-crack plate (tests/data/griffith.yaml, displacement control,
+implicit equilibrium and breaking rounds per step) at nx = N, ny = 1.5 N for each N of
+--quasi-static; the time per load step is read from the progress lines like the explicit one,
+and the run's solver iterations and preconditioner factorisations are reported with it (the
+steps where the crack runs take more rounds, so the mean covers the whole history).
+    tools/scaling.py --static 100 150 300 --explicit 100 200 300 --quasi-static 40 80 --threads 2
 """
 import argparse
 import math
@@ -118,10 +123,53 @@ def explicit(sizes, threads, d, seconds):
     return rows
 
 
+def progress_marks(args, env, pattern):
+    """Runs args, returning (start, [(time, step)] of progress lines matching pattern, log)."""
+    t_start = time.monotonic()
+    p = subprocess.Popen(["/usr/bin/time", "-f", "TIME %e %M"] + args, env=env, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    marks, log = [], []
+    for line in p.stdout:
+        log.append(line)
+        m = re.search(pattern, line)
+        if m:
+            marks.append((time.monotonic(), int(m.group(1))))
+    if p.wait() != 0:
+        raise RuntimeError("".join(log[-20:]))
+    return t_start, marks, "".join(log)
+
+
+def quasi_static(sizes, threads, d):
+    rows = []
+    case = os.path.join(ROOT, "tests", "data", "griffith.yaml")
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    env.setdefault("OMP_WAIT_POLICY", "passive")
+    for n in sizes:
+        ny = int(round(1.5 * n))
+        t_start, marks, log = progress_marks(
+            [PDSHELL, "run", case, "-o", os.path.join(d, f"q{n}"), "--set",
+             f"shell.geometry.nx={n}", f"shell.geometry.ny={ny}", "solver.progress_interval=0.5"],
+            env, r"quasi-static step\s+(\d+)/")
+        wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", log)[-1]
+        steps = re.search(r"quasi-static step\s+\d+/(\d+)", log)
+        total = re.search(r"quasi-static: (\d+) solver iterations in all, (\d+) preconditioner", log)
+        if len(marks) >= 2 and marks[-1][1] > marks[0][1]:
+            per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+        else:
+            per_step = float(wall) / int(steps.group(1))
+        info = (f"{total.group(1)} solver iterations, {total.group(2)} factorisations over "
+                f"{steps.group(1)} steps" if total and steps else "")
+        rows.append((n, n * ny, per_step, float(wall), int(rss) * 1024, info, load()))
+        print(f"quasi-static {n}x{ny}: {per_step * 1e3:.0f} ms/step, total {float(wall):.1f} s, "
+              f"{info}, load {rows[-1][-1]}", file=sys.stderr)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--static", type=int, nargs="*", default=[100, 150, 300])
     ap.add_argument("--explicit", type=int, nargs="*", default=[100, 300])
+    ap.add_argument("--quasi-static", type=int, nargs="*", default=[])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=15.0, help="explicit: seconds of stepping")
     a = ap.parse_args()
@@ -144,6 +192,16 @@ def main():
                 print(f"| {n} × {n} | {p} | {s * 1e3:.1f} ms | {t0:.1f} s | {r / 1e6:.0f} MB | {l} |")
             if len(rows) > 1:
                 print(f"\nfitted exponent, time per step ∝ points^b: b = "
+                      f"{fit_exponent([r[1] for r in rows], [r[2] for r in rows]):.2f}")
+        if a.quasi_static:
+            rows = quasi_static(a.quasi_static, a.threads, d)
+            print("\n| N × 1.5N | points | time per load step | total | peak RSS | load | solver |\n"
+                  "|---|---|---|---|---|---|---|")
+            for n, p, s, w, r, info, l in rows:
+                print(f"| {n} × {int(round(1.5 * n))} | {p} | {s * 1e3:.0f} ms | {w:.1f} s | "
+                      f"{r / 1e6:.0f} MB | {l} | {info} |")
+            if len(rows) > 1:
+                print(f"\nfitted exponent, time per load step ∝ points^b: b = "
                       f"{fit_exponent([r[1] for r in rows], [r[2] for r in rows]):.2f}")
 
 

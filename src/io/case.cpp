@@ -887,6 +887,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
   c.model.lattice_correction = model.get_bool("lattice_correction", false);
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
+  const std::string damage_strain = model.get_string("damage_strain", "mechanical");
+  if (damage_strain != "mechanical" && damage_strain != "total")
+    model.fail("damage_strain", "must be 'mechanical' (e - alpha T, MODEL.md §8) or 'total' (the "
+                                "deformation alone), not '" + damage_strain + "'");
+  c.model.damage_from_mechanical_strain = damage_strain == "mechanical";
   c.model.join_angle = model.get_double("join_angle", 5.0);
   if (!(c.model.join_angle >= 0.0 && c.model.join_angle < 90.0))
     model.fail("join_angle", "must be in [0, 90) degrees");

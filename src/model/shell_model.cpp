@@ -152,9 +152,13 @@ inline BondMeasures measure(const double* qk, const double* qj, const double* t,
 }  // namespace
 
 void ShellModel::dilatations(const double* q, double* theta, double* theta_b) const {
+  dilatations(q, theta, theta_b, cloud_.temperature.data());
+}
+
+void ShellModel::dilatations(const double* q, double* theta, double* theta_b,
+                             const double* T) const {
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
-  const double* T = cloud_.temperature.data();
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
     const Index P = op[k];
@@ -278,9 +282,13 @@ template <class Fn>
 void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   const Index n_own = cloud_.n_owners();
   std::vector<double> theta(n_own), theta_b(n_own);
-  dilatations(q, theta.data(), theta_b.data());
+  // The total-strain reading measures the deformation alone: no temperature anywhere.
+  const std::vector<double> no_temperature(
+      options_.damage_from_mechanical_strain ? 0 : cloud_.n_points(), 0.0);
+  const double* T = options_.damage_from_mechanical_strain ? cloud_.temperature.data()
+                                                           : no_temperature.data();
+  dilatations(q, theta.data(), theta_b.data(), T);
   const auto& op = cloud_.owner_point;
-  const double* T = cloud_.temperature.data();
   // One-sided micropotential of bond i seen from owner k (per unit area of k, per unit
   // neighbour volume), times A_j A_k / Δx: ĝ_kj.
   auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om) {
@@ -333,6 +341,7 @@ BondIndex ShellModel::break_overstressed_bonds(const double* q) {
     gc[k] = Gc > 0.0 ? Gc / nc[cloud_.owner_part[k]] : 1e300;  // 1e300: never breaks
   }
   const double* T = cloud_.temperature.data();
+  const double thermal = options_.damage_from_mechanical_strain ? 1.0 : 0.0;  // as in ĝ
   const auto& op = cloud_.owner_point;
   // Decided bond by bond from the state before any of them breaks, so the loop order (and the
   // thread count) does not matter; a bond breaks if either end's material lets it.
@@ -343,7 +352,8 @@ BondIndex ShellModel::break_overstressed_bonds(const double* q) {
       // Tension on either face: mechanical stretch plus the bending strain h/2 |e_b| of the
       // thinner end (the reverse bond has the same stretch, curvature and temperature).
       const double h = std::min(cloud_.owner_thickness[k], cloud_.owner_thickness[j]);
-      const double stretch = m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 * (T[op[k]] + T[op[j]]) +
+      const double stretch = m.e - thermal * 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 *
+                                       (T[op[k]] + T[op[j]]) +
                              0.5 * h * std::abs(m.eb);
       if (!(stretch > 0.0)) return;
     }

@@ -36,6 +36,12 @@ struct ModelOptions {
   // e − α T_kj is positive, so compressed bonds never break (a suddenly heated zone is in
   // uniform compression before it can expand; the energy criterion alone breaks it at once).
   bool tension_only_breaking = false;
+  // The strain the damage criterion measures (MODEL.md §8 uses the mechanical one). false: the
+  // total deformation, i.e. the micropotential without its thermal terms (w with T = 0) — a
+  // reading of the seed's §7.6 under which a suddenly heated body is undamaged until it moves
+  // (examples/06_glass_cup). Not physical for a free expansion (it breaks a body that expands
+  // freely by more than the critical strain); off by default.
+  bool damage_from_mechanical_strain = true;
   // Pre-existing cracks: segments on the surface; bonds crossing them start broken.
   std::vector<std::array<Vec3, 2>> cracks;
 };
@@ -91,6 +97,8 @@ class ShellModel {
   std::size_t memory_bytes() const;
 
  private:
+  // Phase 1 with the temperatures T (per point) in place of the cloud's.
+  void dilatations(const double* q, double* theta, double* theta_b, const double* T) const;
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
