@@ -3,7 +3,9 @@
 # Explicit dynamics with bond breaking; damage maps at the seed's times 2, 2.5, 3.5, 4.5 μs.
 # Units: m, Pa, kg/m³, 1/K, J/m², s. Formulas as read from the garbled seed: README.md.
 name: glass_cup
-model: {tension_only_breaking: true}   # see README.md: compressed bonds do not break
+# The damage criterion measures the deformation alone (README.md: the reading of the seed under
+# which damage starts at the hot/cold interface at ~2 μs; physical.yaml has MODEL.md's criterion).
+model: {damage_strain: total}
 material: {E: 68.0e9, nu: 0.17, rho: 2710.0, alpha: 8.5e-6, Gc: 5.2941}
 shell:
   # Eq. 60: x = b cos φ cos θ, y = b cos φ sin θ, z = a sin φ + e sin²φ,
