@@ -10,9 +10,10 @@ is read from the solver's progress lines as they arrive, which leaves out the se
 build and the stable-step power iteration, reported apart).
 Quasi-static: the Griffith centre-crack plate (tests/data/griffith.yaml, displacement control,
 implicit equilibrium and breaking rounds per step) at nx = N, ny = 1.5 N for each N of
---quasi-static; the time per load step is read from the progress lines like the explicit one,
-and the run's solver iterations and preconditioner factorisations are reported with it (the
-steps where the crack runs take more rounds, so the mean covers the whole history).
+--quasi-static; the time per load step is the solve's time (from the "solving with" line to
+the solver's summary line, as they arrive) over the number of steps, a mean over the whole
+history (the steps where the crack runs take more rounds), with the run's solver iterations and
+preconditioner factorisations.
     tools/scaling.py --static 100 150 300 --explicit 100 200 300 --quasi-static 40 80 --threads 2
 """
 import argparse
@@ -133,13 +134,15 @@ def progress_marks(args, env, pattern):
         log.append(line)
         m = re.search(pattern, line)
         if m:
-            marks.append((time.monotonic(), int(m.group(1))))
+            marks.append((time.monotonic(), int(m.group(1) or 0)))
     if p.wait() != 0:
         raise RuntimeError("".join(log[-20:]))
     return t_start, marks, "".join(log)
 
 
 def quasi_static(sizes, threads, d):
+    """Time per load step: from the "solving with" line (model built) to the solver's summary
+    line, over the number of steps; the model build and the outputs are left out."""
     rows = []
     case = os.path.join(ROOT, "tests", "data", "griffith.yaml")
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
@@ -148,17 +151,14 @@ def quasi_static(sizes, threads, d):
         ny = int(round(1.5 * n))
         t_start, marks, log = progress_marks(
             [PDSHELL, "run", case, "-o", os.path.join(d, f"q{n}"), "--set",
-             f"shell.geometry.nx={n}", f"shell.geometry.ny={ny}", "solver.progress_interval=0.5"],
-            env, r"quasi-static step\s+(\d+)/")
+             f"shell.geometry.nx={n}", f"shell.geometry.ny={ny}"],
+            env, r"(?:solving with|quasi-static: \d+ solver iterations in all)()")
         wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", log)[-1]
-        steps = re.search(r"quasi-static step\s+\d+/(\d+)", log)
+        steps = int(re.search(r"quasi-static step\s+\d+/(\d+)", log).group(1))
         total = re.search(r"quasi-static: (\d+) solver iterations in all, (\d+) preconditioner", log)
-        if len(marks) >= 2 and marks[-1][1] > marks[0][1]:
-            per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
-        else:
-            per_step = float(wall) / int(steps.group(1))
+        per_step = (marks[-1][0] - marks[0][0]) / steps
         info = (f"{total.group(1)} solver iterations, {total.group(2)} factorisations over "
-                f"{steps.group(1)} steps" if total and steps else "")
+                f"{steps} steps" if total else "")
         rows.append((n, n * ny, per_step, float(wall), int(rss) * 1024, info, load()))
         print(f"quasi-static {n}x{ny}: {per_step * 1e3:.0f} ms/step, total {float(wall):.1f} s, "
               f"{info}, load {rows[-1][-1]}", file=sys.stderr)
