@@ -3,6 +3,8 @@ project(pdshell VERSION 0.1 LANGUAGES CXX)
 
 option(PDSHELL_ENABLE_TESTS "Build the unit tests" ON)
 option(PDSHELL_ENABLE_BENCH "Build the benchmarks" ON)
+# Also build app/pdshell_mpi, the distributed pdshell (docs/cluster.md); app/pdshell stays serial.
+option(PDSHELL_ENABLE_MPI "Build pdshell_mpi (needs MPI: Debian libopenmpi-dev)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -17,6 +19,9 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+if(PDSHELL_ENABLE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
@@ -41,13 +46,21 @@ add_library(pdshell_lib STATIC
   src/io/case.cpp
   src/io/output.cpp
   src/io/checkpoint.cpp
+  src/parallel/partition.cpp
 )
 target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
 target_compile_options(pdshell_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(pdshell_lib PRIVATE PDSHELL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(pdshell_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt OpenMP::OpenMP_CXX
-                      PkgConfig::MUPARSER ${CHOLMOD_LIB})
+                      PkgConfig::MUPARSER ${CHOLMOD_LIB} pdshell_comm)
+# The one translation unit that talks to MPI: here its one-process version. pdshell_mpi compiles
+# it again with MPI into the executable itself, whose definitions then take precedence over this
+# archive's (an archive member is only pulled in for symbols still undefined).
+add_library(pdshell_comm STATIC src/parallel/comm.cpp)
+target_compile_features(pdshell_comm PUBLIC cxx_std_20)
+target_include_directories(pdshell_comm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(pdshell_comm PRIVATE -Wall -Wextra)
 
 add_subdirectory(app)
 

@@ -1,3 +1,10 @@
 add_executable(pdshell main.cpp)
 target_link_libraries(pdshell PRIVATE pdshell_lib)
 target_compile_options(pdshell PRIVATE -Wall -Wextra)
+
+if(PDSHELL_ENABLE_MPI)
+  add_executable(pdshell_mpi main.cpp ${PROJECT_SOURCE_DIR}/src/parallel/comm.cpp)
+  target_compile_definitions(pdshell_mpi PRIVATE PDSHELL_HAVE_MPI)
+  target_link_libraries(pdshell_mpi PRIVATE pdshell_lib MPI::MPI_CXX)
+  target_compile_options(pdshell_mpi PRIVATE -Wall -Wextra)
+endif()

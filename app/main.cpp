@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "io/case.hpp"
@@ -15,6 +17,8 @@
 #include "io/output.hpp"
 #include "io/vtu.hpp"
 #include "model/shell_model.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/partition.hpp"
 #include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
 
@@ -23,7 +27,84 @@ using namespace pdshell;
 
 namespace {
 
-void log(const std::string& s) { std::cerr << "pdshell: " << s << std::endl; }
+int g_rank = 0;       // this process in a distributed run: only rank 0 logs and writes
+bool g_setup = true;  // reading and checking the case: the same on every process
+void log(const std::string& s) {
+  if (g_rank == 0) std::cerr << "pdshell: " << s << std::endl;
+}
+
+// Where written results come from: the one model of a serial run, or (distributed) the owned
+// points of every process gathered on rank 0 in global order, which alone writes — the same
+// files as a serial run. Every member is collective: all processes call it.
+struct Results {
+  const ShellModel& model;
+  const Partition* part = nullptr;
+  PointCloud* global = nullptr;  // distributed: the whole cloud (temperatures refreshed here)
+
+  bool writes() const { return !part || part->comm.rank() == 0; }
+  // Global q and φ on rank 0 (and the global cloud's temperatures).
+  void gather(const std::vector<double>& q, std::vector<double>& gq, std::vector<double>& phi) const {
+    const auto& cl = model.cloud();
+    const std::vector<double> d = model.damage();
+    constexpr int w = kDofsPerPoint + 2;
+    std::vector<double> mine(std::size_t(w) * part->n_owned);
+    for (Index P = 0; P < part->n_owned; ++P) {
+      for (int a = 0; a < kDofsPerPoint; ++a) mine[w * P + a] = q[kDofsPerPoint * P + a];
+      mine[w * P + 6] = d[P];
+      mine[w * P + 7] = cl.temperature[P];
+    }
+    const std::vector<double> all = part->gather_points(mine.data(), w);
+    if (!writes()) return;
+    const Index n = part->n_global_points();
+    gq.resize(std::size_t(kDofsPerPoint) * n);
+    phi.resize(n);
+    for (Index p = 0; p < n; ++p) {
+      for (int a = 0; a < kDofsPerPoint; ++a) gq[kDofsPerPoint * p + a] = all[w * p + a];
+      phi[p] = all[w * p + 6];
+      global->temperature[p] = all[w * p + 7];
+    }
+  }
+  void points_csv(const fs::path& path, const std::vector<double>& q) const {
+    if (!part) return write_points_csv(path, model, q);
+    std::vector<double> gq, phi;
+    gather(q, gq, phi);
+    if (writes()) write_points_csv(path, *global, gq, phi);
+  }
+  void vtu(const fs::path& path, const std::vector<double>& q) const {
+    if (!part) return write_result_vtu(path, model, q);
+    std::vector<double> gq, phi;
+    gather(q, gq, phi);
+    if (writes()) write_result_vtu(path, *global, gq, phi);
+  }
+  void summary(const fs::path& path, const SolveResult& res, const RunInfo& info) const {
+    if (!part) return write_summary(path, model, res, info);
+    std::int64_t broken = 0;
+    for (auto s : model.bonds().intact) broken += s == 0;
+    broken = part->comm.sum(broken);
+    SolveResult g = res;
+    std::vector<double> phi;
+    gather(res.q, g.q, phi);
+    if (writes()) write_summary(path, *global, part->n_global_bonds(), broken, g, info);
+  }
+  // Checkpoints hold the global state (any process count can continue them).
+  void checkpoint(const fs::path& path, const ExplicitState& s) const {
+    if (!part) return write_checkpoint(path, s);
+    ExplicitState g = s;
+    g.q = part->gather_points(s.q.data(), kDofsPerPoint);
+    g.v = part->gather_points(s.v.data(), kDofsPerPoint);
+    g.intact = part->gather_bonds(s.intact);
+    if (writes()) write_checkpoint(path, g);
+  }
+  ExplicitState restart(const fs::path& path) const {
+    if (!part) return read_checkpoint(path, model.n_dofs(), model.bonds().n_bonds());
+    ExplicitState s = read_checkpoint(path, std::int64_t{kDofsPerPoint} * part->n_global_points(),
+                                      part->n_global_bonds());
+    s.q = part->local_points(s.q, kDofsPerPoint);
+    s.v = part->local_points(s.v, kDofsPerPoint);
+    s.intact = part->local_bonds(s.intact, model.bonds().offset);
+    return s;
+  }
+};
 
 StaticProblem make_problem(const ShellModel& model, Case& c) {
   StaticProblem pb;
@@ -35,7 +116,53 @@ StaticProblem make_problem(const ShellModel& model, Case& c) {
   return pb;
 }
 
-void describe(const Case& c, const ShellModel& model) {
+// Distributed runs: this process's share of the case. The partition numbers the points; the
+// case's per-point and per-DOF arrays are cut to the local cloud; `global` keeps the whole cloud.
+std::unique_ptr<Partition> distribute_case(Case& c, const Comm& comm, PointCloud& global) {
+  if (c.cloud.owner_offset.size() != static_cast<std::size_t>(c.cloud.n_points()) + 1)
+    c.cloud.finalize();
+  PointCloud local;
+  auto part = std::make_unique<Partition>(partition_cloud(c.cloud, comm, local));
+  global = std::move(c.cloud);
+  c.cloud = std::move(local);
+  const auto& gp = part->global_point;
+  auto take = [&](auto& v, int stride) {
+    if (v.empty()) return;
+    std::remove_reference_t<decltype(v)> l(gp.size() * stride);
+    for (std::size_t P = 0; P < gp.size(); ++P)
+      for (int a = 0; a < stride; ++a) l[stride * P + a] = v[std::size_t(stride) * gp[P] + a];
+    v = std::move(l);
+  };
+  take(c.f_ext, kDofsPerPoint);
+  take(c.fixed, kDofsPerPoint);
+  take(c.prescribed, kDofsPerPoint);
+  take(c.initial_velocity, kDofsPerPoint);
+  for (auto& l : c.explicit_dynamics.temperature) take(l.dT, 1);
+  c.channels.clear();  // quasi-static only
+  return part;
+}
+
+void describe(const Case& c, const ShellModel& model, const Partition* part = nullptr,
+              const PointCloud* global = nullptr) {
+  if (part) {
+    std::vector<std::vector<double>> all;
+    const double halo = model.n_points() - part->n_owned;
+    part->comm.gather({double(part->n_owned), halo, double(model.bonds().n_bonds()),
+                       model.memory_bytes() / 1e6},
+                      all);
+    if (g_rank != 0) return;
+    Index n_fict = 0;
+    for (auto f : global->fictitious) n_fict += f;
+    log(fmt::format("case '{}': {} parts, {} material points (+{} fictitious), {} bonds, {} DOFs",
+                    c.name, global->parts.size(), global->n_points() - n_fict, n_fict,
+                    part->n_global_bonds(), std::int64_t{kDofsPerPoint} * global->n_points()));
+    std::string per;
+    for (std::size_t r = 0; r < all.size(); ++r)
+      per += fmt::format("{}{}: {:.0f} owned + {:.0f} halo points, {:.0f} bonds, {:.1f} MB",
+                         r ? "; " : "", r, all[r][0], all[r][1], all[r][2], all[r][3]);
+    log(fmt::format("distributed over {} processes (rank {})", all.size(), per));
+    return;
+  }
   const auto& cloud = model.cloud();
   Index n_fict = 0, n_joint = 0;
   for (auto f : cloud.fictitious) n_fict += f;
@@ -83,27 +210,27 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
 // Explicit dynamics: a PVD series (one VTU per output under DIR/series/), energy.csv and
 // checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run.
 SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& model,
-                         const fs::path& dir, const std::string& restart) {
+                         const Results& out, const fs::path& dir, const std::string& restart) {
   ExplicitState st;
   if (!restart.empty()) {
-    st = read_checkpoint(restart, model.n_dofs(), model.bonds().n_bonds());
+    st = out.restart(restart);
     log(fmt::format("restarting from {} at step {} (t = {:.6g} s)", restart, st.step, st.time));
   } else {
     st = initial_explicit_state(pb, {}, c.initial_velocity);
   }
-  fs::create_directories(dir / "series");
+  if (out.writes()) fs::create_directories(dir / "series");
   auto frame_name = [](long step) { return fmt::format("series/step_{:08d}.vtu", step); };
   ExplicitCallbacks cb;
   cb.progress = log;
   cb.output = [&](const ExplicitState& s) {
     if (c.output.vtu) {
-      write_result_vtu(dir / frame_name(s.step), model, s.q);
+      out.vtu(dir / frame_name(s.step), s.q);
       std::vector<std::pair<double, std::string>> frames;
       for (long k : s.output_steps) frames.push_back({k * s.dt, frame_name(k)});
-      write_pvd(dir / "result.pvd", frames);
+      if (out.writes()) write_pvd(dir / "result.pvd", frames);
     }
   };
-  cb.checkpoint = [&](const ExplicitState& s) { write_checkpoint(dir / "checkpoint.bin", s); };
+  cb.checkpoint = [&](const ExplicitState& s) { out.checkpoint(dir / "checkpoint.bin", s); };
   // Damage snapshots (output.snapshots, s): points CSVs in DIR/snapshots/ at the first step with
   // t >= each time; a restart skips the times its checkpoint has passed (taken before).
   const auto& snap_t = c.output.snapshots;
@@ -111,15 +238,15 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   std::size_t next_snap = 0;
   while (next_snap < snap_t.size() && st.step > 0 && snap_t[next_snap] <= st.time * (1 + 1e-12))
     ++next_snap;
-  if (!snap_t.empty()) fs::create_directories(dir / "snapshots");
+  if (!snap_t.empty() && out.writes()) fs::create_directories(dir / "snapshots");
   cb.step = [&](const ExplicitState& s) {
     if (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) {
       while (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) ++next_snap;
-      write_points_csv(snap_file(next_snap - 1), model, s.q);
+      out.points_csv(snap_file(next_snap - 1), s.q);
     }
   };
   SolveResult res = solve_explicit(pb, model, c.explicit_dynamics, st, cb);
-  if (c.output.plots && !snap_t.empty()) {
+  if (c.output.plots && !snap_t.empty() && out.writes()) {
     std::vector<fs::path> csvs;
     std::vector<double> times;
     for (std::size_t i = 0; i < snap_t.size(); ++i)
@@ -129,7 +256,8 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
       if (!note.empty()) log(note);
     }
   }
-  write_checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
+  out.checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
+  if (!out.writes()) return res;
   const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "contact",
                                          "external_work", "total"};
   std::vector<std::vector<double>> rows;
@@ -145,9 +273,23 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   const auto t0 = std::chrono::steady_clock::now();
   Case c = read_case(file, sets);
   if (!outdir.empty()) c.output.dir = outdir;
+  const Comm comm = Comm::world();
+  std::unique_ptr<Partition> part;
+  PointCloud global;
+  if (comm.distributed()) {
+    if (c.solver.type != "explicit" && c.solver.type != "adr")
+      throw Error("solver.type", fmt::format("'{}' is not distributed yet; run it with one process "
+                                             "(mpirun -np 1), or use explicit or adr on several",
+                                             c.solver.type));
+    part = distribute_case(c, comm, global);
+  }
   ShellModel model(std::move(c.cloud), c.model);
-  describe(c, model);
+  if (part) distribute_model(model, *part);
+  g_setup = false;  // from here on an error may concern one process only
+  describe(c, model, part.get(), &global);
   StaticProblem pb = make_problem(model, c);
+  pb.partition = part.get();
+  const Results out{model, part.get(), &global};
   log(fmt::format("solving with {} ...", c.solver.type));
   if (!restart.empty() && c.solver.type != "explicit")
     throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
@@ -182,7 +324,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   SolveResult res;
   if (c.solver.type == "explicit") {
-    res = run_explicit(c, pb, model, dir, restart);
+    res = run_explicit(c, pb, model, out, dir, restart);
     log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
   } else {
     res = c.solver.type == "quasi_static"
@@ -192,8 +334,8 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                     res.iterations, res.residual, res.wall_s));
   }
 
-  fs::create_directories(c.output.dir);
-  write_points_csv(dir / "points.csv", model, res.q);
+  if (out.writes()) fs::create_directories(c.output.dir);
+  out.points_csv(dir / "points.csv", res.q);
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
                                      "max_damage", "applied_x", "applied_y", "applied_z",
@@ -210,7 +352,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                       r.has_tip ? r.tip[2] : nan, r.equilibrium ? 1.0 : 0.0});
     write_csv_rows(dir / "history.csv", cols, rows);
   }
-  if (c.output.vtu) write_result_vtu(dir / "result.vtu", model, res.q);
+  if (c.output.vtu) out.vtu(dir / "result.vtu", res.q);
   if (c.solver.type == "quasi_static") {
     // The final state closes the damage maps (the run may have stopped early on separation).
     if (!c.output.snapshots.empty() && !history.empty() &&
@@ -233,11 +375,11 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   RunInfo info{c.name, c.file,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
-  if (c.output.plots) {
+  if (c.output.plots && out.writes()) {
     const std::string note = make_plots(dir / "points.csv", dir, c.name);
     if (!note.empty()) log(note);
   }
-  write_summary(dir / "summary.json", model, res, info);
+  out.summary(dir / "summary.json", res, info);
   log(fmt::format("results in {}", dir.string()));
   return 0;
 }
@@ -245,6 +387,9 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
 }  // namespace
 
 int main(int argc, char** argv) {
+  MpiSession mpi(argc, argv);
+  const Comm world = Comm::world();
+  g_rank = world.rank();
   CLI::App app{"pdshell: peridynamic shell solver (6-DOF ordinary state-based shells)"};
   app.require_subcommand(1);
   std::string file, outdir, restart;
@@ -260,15 +405,25 @@ int main(int argc, char** argv) {
   check->add_option("case", file, "case file (YAML)")->required();
   check->add_option("--set", sets, "override a case key")->expected(1, 1000);
   CLI11_PARSE(app, argc, argv);
+  // Distributed: errors while reading and checking the case are the same on every process
+  // (rank 0 reports them); a later one may concern one process only: it is reported with its
+  // rank and ends the whole run.
+  auto report = [&](const std::string& what, const char* msg, int code) {
+    if (!world.distributed() || g_setup) {
+      if (g_rank == 0) std::cerr << "pdshell: " << what << ": " << msg << std::endl;
+      return code;
+    }
+    std::cerr << "pdshell: " << what << " (rank " << g_rank << "): " << msg << std::endl;
+    abort_run(code);
+    return code;
+  };
   try {
     if (run->parsed()) return cmd_run(file, outdir, sets, restart);
-    if (check->parsed()) return cmd_check(file, sets);
+    if (check->parsed()) return g_rank == 0 ? cmd_check(file, sets) : 0;
   } catch (const pdshell::Error& e) {
-    std::cerr << "pdshell: error: " << e.what() << std::endl;
-    return 2;
+    return report("error", e.what(), 2);
   } catch (const std::exception& e) {
-    std::cerr << "pdshell: internal error: " << e.what() << std::endl;
-    return 1;
+    return report("internal error", e.what(), 1);
   }
   return 0;
 }

@@ -17,10 +17,10 @@
 namespace pdshell {
 namespace {
 
-std::vector<Index> real_points(const ShellModel& model) {
+std::vector<Index> real_points(const PointCloud& cloud) {
   std::vector<Index> pts;
-  for (Index p = 0; p < model.n_points(); ++p)
-    if (!model.cloud().fictitious[p]) pts.push_back(p);
+  for (Index p = 0; p < cloud.n_points(); ++p)
+    if (!cloud.fictitious[p]) pts.push_back(p);
   return pts;
 }
 
@@ -28,9 +28,12 @@ std::vector<Index> real_points(const ShellModel& model) {
 
 void write_points_csv(const std::filesystem::path& path, const ShellModel& model,
                       const std::vector<double>& q) {
-  const auto pts = real_points(model);
-  const auto& cloud = model.cloud();
-  const std::vector<double> phi = model.damage();
+  write_points_csv(path, model.cloud(), q, model.damage());
+}
+
+void write_points_csv(const std::filesystem::path& path, const PointCloud& cloud,
+                      const std::vector<double>& q, const std::vector<double>& phi) {
+  const auto pts = real_points(cloud);
   std::vector<std::string> names = {"x", "y", "z", "ux", "uy", "uz", "rx", "ry", "rz",
                                     "damage", "part", "joint", "thickness", "temperature"};
   std::vector<std::vector<double>> cols(names.size(), std::vector<double>(pts.size()));
@@ -52,9 +55,12 @@ void write_points_csv(const std::filesystem::path& path, const ShellModel& model
 
 void write_result_vtu(const std::filesystem::path& path, const ShellModel& model,
                       const std::vector<double>& q) {
-  const auto pts = real_points(model);
-  const auto& cloud = model.cloud();
-  const std::vector<double> phi = model.damage();
+  write_result_vtu(path, model.cloud(), q, model.damage());
+}
+
+void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud,
+                      const std::vector<double>& q, const std::vector<double>& phi) {
+  const auto pts = real_points(cloud);
   std::vector<std::array<double, 3>> x(pts.size());
   PointField disp{"displacement", 3, std::vector<double>(3 * pts.size())};
   PointField rot{"rotation", 3, std::vector<double>(3 * pts.size())};
@@ -84,7 +90,15 @@ void write_result_vtu(const std::filesystem::path& path, const ShellModel& model
 
 void write_summary(const std::filesystem::path& path, const ShellModel& model,
                    const SolveResult& result, const RunInfo& info) {
-  const auto pts = real_points(model);
+  std::int64_t broken = 0;
+  for (auto s : model.bonds().intact) broken += s == 0;
+  write_summary(path, model.cloud(), model.bonds().n_bonds(), broken, result, info);
+}
+
+void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
+                   std::int64_t n_bonds, std::int64_t n_broken, const SolveResult& result,
+                   const RunInfo& info) {
+  const auto pts = real_points(cloud);
   std::vector<double> maxabs(kDofsPerPoint, 0.0);
   for (Index p : pts)
     for (int a = 0; a < kDofsPerPoint; ++a)
@@ -100,9 +114,10 @@ void write_summary(const std::filesystem::path& path, const ShellModel& model,
       .add("total_wall_s", info.total_wall_s)
       .add("stop_reason", result.stop_reason)
       .add("points", static_cast<std::int64_t>(pts.size()))
-      .add("fictitious_points", static_cast<std::int64_t>(model.n_points() - pts.size()))
-      .add("bonds", static_cast<std::int64_t>(model.bonds().n_bonds()))
-      .add("dofs", static_cast<std::int64_t>(model.n_dofs()));
+      .add("fictitious_points", static_cast<std::int64_t>(cloud.n_points() - pts.size()))
+      .add("bonds", n_bonds)
+      .add("broken_bonds", n_broken)
+      .add("dofs", std::int64_t{kDofsPerPoint} * cloud.n_points());
   j.begin_object("max_abs");
   for (int a = 0; a < kDofsPerPoint; ++a) j.add(kDofNames[a], maxabs[a]);
   j.end_object();

@@ -23,6 +23,15 @@ void write_result_vtu(const std::filesystem::path& path, const ShellModel& model
                       const std::vector<double>& q);
 void write_summary(const std::filesystem::path& path, const ShellModel& model,
                    const SolveResult& result, const RunInfo& info);
+// The same from the point data, the DOFs q and the damage φ per point (a distributed run's
+// results gathered on rank 0, with the whole cloud); n_bonds / n_broken: directed bonds.
+void write_points_csv(const std::filesystem::path& path, const PointCloud& cloud,
+                      const std::vector<double>& q, const std::vector<double>& phi);
+void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud,
+                      const std::vector<double>& q, const std::vector<double>& phi);
+void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
+                   std::int64_t n_bonds, std::int64_t n_broken, const SolveResult& result,
+                   const RunInfo& info);
 // Runs the plot script; returns a one-line note (empty on success).
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
                        const std::string& title);

@@ -175,6 +175,7 @@ void ShellModel::dilatations(const double* q, double* theta, double* theta_b) co
     theta[k] = c_.d[k] * s + 2.0 * alpha * T[P];
     theta_b[k] = c_.d[k] * sb;
   }
+  if (dilatation_exchange_) dilatation_exchange_(theta, theta_b);
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {

@@ -15,6 +15,7 @@
 // tests/test_joints.cpp). Both agree when h_k = h_j.
 #pragma once
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "family/bonds.hpp"
@@ -64,6 +65,12 @@ class ShellModel {
 
   // Phase 1: dilatations θ_k and θb_k per owner (MODEL.md §3).
   void dilatations(const double* q, double* theta, double* theta_b) const;
+  // Distributed runs (parallel/partition.hpp): `fn` is called at the end of every dilatations()
+  // (so also inside internal_forces, energies and bond breaking) with θ and θb of all owners, to
+  // replace those of owners whose family lives on another process. A collective call.
+  void set_dilatation_exchange(std::function<void(double* theta, double* theta_b)> fn) {
+    dilatation_exchange_ = std::move(fn);
+  }
   // Phase 2: nodal internal forces/moments f (size n_dofs), f = −∂U/∂q (drilling: see header).
   // Uses internal scratch space; not re-entrant on the same object.
   void internal_forces(const double* q, double* f) const;
@@ -100,6 +107,7 @@ class ShellModel {
   Bonds bonds_;
   OwnerConstants c_;
   mutable std::vector<double> theta_, theta_b_, apd_, aqd_;
+  std::function<void(double*, double*)> dilatation_exchange_;
 };
 
 }  // namespace pdshell

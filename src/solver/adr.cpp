@@ -15,10 +15,7 @@ namespace pdshell {
 // translations and one by the three rotations of a point, so the mass is frame invariant.
 std::vector<double> adr_masses(const StaticProblem& problem) {
   const ShellModel& model = *problem.model;
-  std::vector<double> m = stiffness_row_abs_sums(model);
-  for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      m[kDofsPerPoint * g.partner + a] += m[kDofsPerPoint * g.point + a];
+  std::vector<double> m = problem.row_abs_sums();  // folded rows: a bound of the rows of Tᵀ K T
   for (Index P = 0; P < model.n_points(); ++P) {
     for (int g = 0; g < 2; ++g) {
       double* mp = &m[kDofsPerPoint * P + 3 * g];
@@ -33,13 +30,16 @@ std::vector<double> adr_masses(const StaticProblem& problem) {
 // v^{1/2} = Δt F^0 / (2 λ):
 static void adr_start(const StaticProblem& pb, const std::vector<double>& lam,
                       const std::vector<double>& f, std::vector<double>& v) {
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = pb.fixed[i] ? 0.0 : 0.5 * f[i] / lam[i];
+  // Owned DOFs only (distributed runs): halo entries are copies, refreshed by the residual.
+  const std::int64_t n = pb.n_owned_dofs();
+  for (std::int64_t i = 0; i < n; ++i) v[i] = pb.fixed[i] ? 0.0 : 0.5 * f[i] / lam[i];
 }
 
 // q += v on the free DOFs (fixed ones have v = 0), then f = r(q); f_old keeps the previous f.
 static void adr_move(const StaticProblem& pb, std::vector<double>& q, const std::vector<double>& v,
                      std::vector<double>& f, std::vector<double>& f_old) {
-  for (std::size_t i = 0; i < q.size(); ++i) q[i] += v[i];
+  const std::int64_t n = pb.n_owned_dofs();
+  for (std::int64_t i = 0; i < n; ++i) q[i] += v[i];
   std::swap(f, f_old);
   pb.residual(q.data(), f.data());
 }
@@ -49,7 +49,7 @@ static void adr_move(const StaticProblem& pb, std::vector<double>& q, const std:
 static void adr_damp(const StaticProblem& pb, const std::vector<double>& lam,
                      const std::vector<double>& q, std::vector<double>& v,
                      const std::vector<double>& f, const std::vector<double>& f_old) {
-  const std::int64_t n = pb.n_dofs();
+  const std::int64_t n = pb.n_owned_dofs();
   double num = 0.0, den = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : num, den)
   for (std::int64_t i = 0; i < n; ++i) {
@@ -58,6 +58,9 @@ static void adr_damp(const StaticProblem& pb, const std::vector<double>& lam,
     num += q[i] * k1 * q[i];
     den += q[i] * q[i];
   }
+  double nd[2] = {num, den};
+  pb.sum(nd, 2);
+  num = nd[0], den = nd[1];
   const double c = std::min((num > 0.0 && den > 0.0) ? 2.0 * std::sqrt(num / den) : 0.0, 1.99);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i)

@@ -61,13 +61,9 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
 }
 
 double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& M) {
-  const ShellModel& model = *problem.model;
-  std::vector<double> S = stiffness_row_abs_sums(model);
-  for (const auto& g : problem.ghosts())  // folded rows: a bound of the rows of Tᵀ K T
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      S[kDofsPerPoint * g.partner + a] += S[kDofsPerPoint * g.point + a];
+  std::vector<double> S = problem.row_abs_sums();  // folded rows: a bound of the rows of Tᵀ K T
   double w2 = 0.0;
-  for (Index P = 0; P < model.n_points(); ++P) {
+  for (Index P = 0; P < problem.n_owned_points(); ++P) {
     for (int grp = 0; grp < 2; ++grp) {
       double s = 0.0;
       bool any_free = false;
@@ -83,6 +79,7 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
       w2 = std::max(w2, s / m);
     }
   }
+  w2 = problem.max(w2);
   if (!(w2 > 0.0)) throw Error("solver", "explicit: the model has no stiffness on free DOFs");
   return 2.0 / std::sqrt(w2);
 }
@@ -92,8 +89,11 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
   StableStep out;
   out.gershgorin = gershgorin_time_step(problem, M);
   const double w2_bound = 4.0 / (out.gershgorin * out.gershgorin);
-  const std::int64_t n = problem.n_dofs();
-  const Index n_pts = problem.model->n_points();
+  // Distributed runs: the owned DOFs (the first n_own) are iterated; the halo's come with each
+  // residual. Sums run in the global DOF order (ordered_sums), so every process count takes the
+  // same step, bit for bit.
+  const std::int64_t n = problem.n_dofs(), n_own = problem.n_owned_dofs();
+  const Index n_pts = problem.n_owned_points();
   // y = M x on free DOFs (the lumped inertia of explicit.hpp), K x = −r(x) with no loads.
   auto mass_times = [&](const std::vector<double>& x, std::vector<double>& y) {
     for (Index P = 0; P < n_pts; ++P) {
@@ -106,23 +106,29 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
                            : I[3 * k] * x[b + 3] + I[3 * k + 1] * x[b + 4] + I[3 * k + 2] * x[b + 5];
     }
   };
-  std::vector<double> x(n), r(n), r0(n), zero(n, 0.0), Mx(n), a(n);
+  std::vector<double> x(n), r(n), r0(n), zero(n, 0.0), Mx(n), a(n), terms(2 * n_own);
   // f(0) carries the thermal forces; K x = −(f(x) − f(0)) removes them.
   problem.residual(zero.data(), r0.data(), 0.0);
-  for (std::int64_t i = 0; i < n; ++i) x[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(i));
+  for (std::int64_t i = 0; i < n_own; ++i)
+    x[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(problem.global_dof(i)));
   double lam = 0.0, lam_prev10 = 0.0;
   bool converged = false;
   int it = 0;
   for (; it < max_iterations; ++it) {
     problem.residual(x.data(), r.data(), 0.0);
     mass_times(x, Mx);
-    double xKx = 0.0, xMx = 0.0;  // serial: deterministic
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (problem.fixed[i]) continue;
+    for (std::int64_t i = 0; i < n_own; ++i) {  // serial sums: deterministic
+      if (problem.fixed[i]) {
+        terms[2 * i] = terms[2 * i + 1] = 0.0;
+        continue;
+      }
       r[i] -= r0[i];
-      xKx -= x[i] * r[i];
-      xMx += x[i] * Mx[i];
+      terms[2 * i] = x[i] * r[i];
+      terms[2 * i + 1] = x[i] * Mx[i];
     }
+    double sums[2];
+    problem.ordered_sums(terms, 2, sums);
+    const double xKx = -sums[0], xMx = sums[1];
     if (!(xMx > 0.0)) break;
     lam = xKx / xMx;
     if (!std::isfinite(lam)) break;
@@ -136,7 +142,7 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
     }
     // x ← M⁻¹ K x, normalised in the M norm.
     std::vector<double>& y = r;
-    for (std::int64_t i = 0; i < n; ++i) y[i] = -y[i];
+    for (std::int64_t i = 0; i < n_own; ++i) y[i] = -y[i];
     for (Index P = 0; P < n_pts; ++P) {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
       for (int k = 0; k < 3; ++k)
@@ -146,11 +152,12 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
         a[b + 3 + k] = J[3 * k] * y[b + 3] + J[3 * k + 1] * y[b + 4] + J[3 * k + 2] * y[b + 5];
     }
     mass_times(a, Mx);
-    double aMa = 0.0;
-    for (std::int64_t i = 0; i < n; ++i) aMa += a[i] * Mx[i];
+    for (std::int64_t i = 0; i < n_own; ++i) terms[2 * i] = a[i] * Mx[i], terms[2 * i + 1] = 0.0;
+    problem.ordered_sums(terms, 2, sums);
+    const double aMa = sums[0];
     if (!(aMa > 0.0) || !std::isfinite(aMa)) break;
     const double s = 1.0 / std::sqrt(aMa);
-    for (std::int64_t i = 0; i < n; ++i) x[i] = a[i] * s;
+    for (std::int64_t i = 0; i < n_own; ++i) x[i] = a[i] * s;
   }
   out.iterations = it;
   if (converged && lam > 0.0) out.power = 2.0 / std::sqrt(lam);
@@ -214,7 +221,7 @@ struct Dynamics {
   double contact(const double* q, double* r) const {
     double E = 0.0;
     const auto& x = pb.model->cloud().x;
-    const Index n_pts = pb.model->n_points();
+    const Index n_pts = pb.n_owned_points();  // this process's share of E (summed by the caller)
     for (std::size_t c = 0; c < planes.size(); ++c) {
       const Vec3& p0 = planes[c].point;
       const Vec3& nn = planes[c].normal;
@@ -236,7 +243,7 @@ struct Dynamics {
 
   // a = M⁻¹ r on free DOFs (r from residual: zero on fixed DOFs).
   void accelerations(const double* r, double* a) const {
-    const Index n_pts = pb.model->n_points();
+    const Index n_pts = pb.n_owned_points();
 #pragma omp parallel for schedule(static)
     for (Index P = 0; P < n_pts; ++P) {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
@@ -249,8 +256,8 @@ struct Dynamics {
   }
 
   double kinetic(const std::vector<double>& v) const {
-    double T = 0.0;  // serial: reproducible
-    const Index n_pts = pb.model->n_points();
+    double T = 0.0;  // serial: reproducible (this process's share)
+    const Index n_pts = pb.n_owned_points();
     for (Index P = 0; P < n_pts; ++P) {
       const double* w = &v[std::int64_t{kDofsPerPoint} * P];
       const auto& I = M.inertia[P];
@@ -298,9 +305,9 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     for (Index P = 0; P < model.n_points(); ++P) {
       if (!(M.mass[P] > 0.0)) continue;
       k[P] = pl.stiffness > 0.0 ? pl.stiffness : pl.stiffness_factor * M.mass[P] * est.omega2;
-      w2 = std::max(w2, k[P] / M.mass[P]);
+      if (P < problem.n_owned_points()) w2 = std::max(w2, k[P] / M.mass[P]);
     }
-    w2_contact += w2;
+    w2_contact += problem.max(w2);
     dyn.k_contact.push_back(std::move(k));
   }
   const double dt_crit = 2.0 / std::sqrt(est.omega2 + w2_contact);
@@ -342,6 +349,8 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   std::vector<double>& q = st.q;
   std::vector<double>& v = st.v;
   std::vector<double> r(n), a(n);
+  // Distributed runs advance their owned DOFs (the first n_own); halo DOFs are copies.
+  const std::int64_t n_own = problem.n_owned_dofs();
 
   auto lam_at = [&](double t) { return history_factor(settings.history, t); };
   auto apply_prescribed = [&](double lam) {
@@ -353,9 +362,9 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     EnergyRow e;
     e.step = st.step;
     e.time = st.time;
-    e.kinetic = dyn.kinetic(v);
-    e.strain = model.strain_energy(q.data());
-    e.contact = dyn.contact(q.data(), nullptr);
+    e.kinetic = problem.sum(dyn.kinetic(v));
+    e.strain = problem.strain_energy(q.data());
+    e.contact = problem.sum(dyn.contact(q.data(), nullptr));
     e.external_work = st.external_work;
     st.energy.push_back(e);
   };
@@ -392,7 +401,10 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   if (st.step == 0) {
     st.time = 0.0;
     apply_prescribed(lam);
-    if (breaking) model.break_overstressed_bonds(q.data());
+    if (breaking) {
+      problem.exchange(q.data());
+      model.break_overstressed_bonds(q.data());
+    }
   }
   problem.residual(q.data(), r.data(), lam);
   dyn.contact(q.data(), r.data());
@@ -404,14 +416,15 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   }
 
   auto last_report = Clock::now();
-  std::int64_t broken_total = 0;
+  double broken_total = 0;  // directed bonds, all processes
   for (auto s : model.bonds().intact) broken_total += s == 0;
+  broken_total = problem.sum(broken_total);
   while (st.step < n_steps) {
     const long step = st.step + 1;
     const double t_new = step * dt;
     const double lam_new = lam_at(t_new);
     double dW = 0.0;  // serial: the same sum in the same order on every run (restarts)
-    for (std::int64_t i = 0; i < n; ++i) {
+    for (std::int64_t i = 0; i < n_own; ++i) {
       if (problem.fixed[i]) continue;
       v[i] += 0.5 * dt * (a[i] - c * v[i]);
       const double dq = dt * v[i];
@@ -420,18 +433,26 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     }
     apply_prescribed(lam_new);
     set_temperature(t_new);
-    if (breaking) broken_total += model.break_overstressed_bonds(q.data());
+    double new_broken = 0.0;
+    if (breaking) {
+      problem.exchange(q.data());
+      new_broken = double(model.break_overstressed_bonds(q.data()));
+    }
     problem.residual(q.data(), r.data(), lam_new);
     dyn.contact(q.data(), r.data());
     dyn.accelerations(r.data(), a.data());
     bool finite = true;
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
 #pragma omp parallel for schedule(static) reduction(&& : finite)
-    for (std::int64_t i = 0; i < n; ++i) {
+    for (std::int64_t i = 0; i < n_own; ++i) {
       if (!problem.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
       finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
     }
-    if (!finite)
+    double step_sums[3] = {dW, finite ? 0.0 : 1.0, new_broken};  // one reduction per step
+    problem.sum(step_sums, 3);
+    dW = step_sums[0];
+    broken_total += step_sums[2];
+    if (step_sums[1] > 0.0)
       throw Error("solver", fmt::format("explicit: NaN or Inf in the state at step {} (t = {:.6g} "
                                         "s, dt = {:.6g} s); the time step may be unstable or the "
                                         "loads unbounded",

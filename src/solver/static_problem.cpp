@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "model/stiffness.hpp"
 
 namespace pdshell {
 
@@ -22,6 +23,7 @@ void StaticProblem::expand(double* q) const {
 
 void StaticProblem::residual(double* q, double* r, double load_factor) const {
   expand(q);
+  exchange(q);
   model->internal_forces(q, r);
   for (const auto& g : ghosts())
     for (int a = 0; a < kDofsPerPoint; ++a)
@@ -33,11 +35,36 @@ void StaticProblem::residual(double* q, double* r, double load_factor) const {
 
 double StaticProblem::norm_free(const double* r) const {
   double s = 0.0;
-  const std::int64_t n = n_dofs();
+  const std::int64_t n = n_owned_dofs();
 #pragma omp parallel for schedule(static) reduction(+ : s)
   for (std::int64_t i = 0; i < n; ++i)
     if (!fixed[i]) s += r[i] * r[i];
-  return std::sqrt(s);
+  return std::sqrt(sum(s));
+}
+
+void StaticProblem::ordered_sums(const std::vector<double>& terms, int k, double* out) const {
+  if (partition) return partition->ordered_sums(terms, k, out);
+  for (int s = 0; s < k; ++s) out[s] = 0.0;
+  for (std::size_t i = 0; i < terms.size(); ++i) out[i % k] += terms[i];
+}
+
+double StaticProblem::strain_energy(double* q) const {
+  if (!partition) return model->strain_energy(q);
+  exchange(q);
+  const std::vector<double> W = model->energy_density(q);
+  const auto& cl = model->cloud();
+  double U = 0.0;
+  for (Index k = 0; k < partition->n_owned_owners; ++k) U += cl.owner_area[k] * W[k];
+  return sum(U);
+}
+
+std::vector<double> StaticProblem::row_abs_sums() const {
+  std::vector<double> S = stiffness_row_abs_sums(*model);
+  if (partition) partition->fold_points(S.data(), kDofsPerPoint);
+  for (const auto& g : ghosts())
+    for (int a = 0; a < kDofsPerPoint; ++a)
+      S[kDofsPerPoint * g.partner + a] += S[kDofsPerPoint * g.point + a];
+  return S;
 }
 
 double history_factor(const std::vector<std::pair<double, double>>& h, double t) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/shell_model.hpp"
+#include "parallel/partition.hpp"
 
 namespace pdshell {
 
@@ -29,14 +30,50 @@ struct StaticProblem {
   // (f_p += sign ∘ f_g), so the reduced problem is the energy minimum over the material DOFs.
   const std::vector<Ghost>& ghosts() const { return model->cloud().ghosts; }
 
+  // Distributed runs (parallel/partition.hpp): this process's share; the model and the arrays
+  // above are then those of its local cloud (owned points first, then the halo). nullptr: one
+  // process holds everything, and the helpers below are the serial loops.
+  const Partition* partition = nullptr;
+
   std::int64_t n_dofs() const { return model->n_dofs(); }
+  // The DOFs this process advances: its owned points' (the first ones); all when serial.
+  std::int64_t n_owned_dofs() const {
+    return partition ? std::int64_t{kDofsPerPoint} * partition->n_owned : n_dofs();
+  }
+  Index n_owned_points() const { return partition ? partition->n_owned : model->n_points(); }
+  // Global index of local DOF i.
+  std::int64_t global_dof(std::int64_t i) const {
+    return partition ? std::int64_t{kDofsPerPoint} * partition->global_point[i / kDofsPerPoint] +
+                           i % kDofsPerPoint
+                     : i;
+  }
+  // Sums and maxima over the processes (the value itself when serial).
+  double sum(double v) const { return partition ? partition->comm.sum(v) : v; }
+  void sum(double* v, int n) const {
+    if (partition) partition->comm.sum(v, n);
+  }
+  double max(double v) const { return partition ? partition->comm.max(v) : v; }
+  // Σ over the owned DOFs of all processes in the global DOF order (the serial loop's sum, bit
+  // for bit, whatever the number of processes).
+  // k sums at once: terms[k·i + s] is DOF i's term of sum s; out[s] the results.
+  void ordered_sums(const std::vector<double>& terms, int k, double* out) const;
+  // Halo DOFs of q from their owners (no-op when serial).
+  void exchange(double* q) const {
+    if (partition) partition->exchange_points(q, kDofsPerPoint);
+  }
+  // Total strain energy U of the whole structure [J] (q expanded; its halo is refreshed).
+  double strain_energy(double* q) const;
+  // Gershgorin rows Σ_j |K_ij| (model/stiffness.hpp) of the structure, with the rows of halo
+  // points added to their owners' and mirrored rows to their partners' (a bound of Tᵀ K T).
+  std::vector<double> row_abs_sums() const;
   // q with the prescribed values on fixed DOFs and zeros elsewhere.
   std::vector<double> initial_state() const;
   // Sets the ghost DOFs of q from their partners.
   void expand(double* q) const;
-  // r = f_int(q) + load_factor · f_ext on free DOFs, 0 on fixed ones; expands q first.
+  // r = f_int(q) + load_factor · f_ext on free DOFs, 0 on fixed ones; expands q first (and
+  // refreshes its halo).
   void residual(double* q, double* r, double load_factor = 1.0) const;
-  // L2 norm over free DOFs.
+  // L2 norm over free DOFs (owned ones, all processes).
   double norm_free(const double* r) const;
 };
 
