@@ -21,6 +21,12 @@ gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
+# The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
+if(PDSHELL_ENABLE_MPI)
+  add_test(NAME mpi_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compare.sh
+           $<TARGET_FILE:pdshell_mpi> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_compare PROPERTIES PROCESSORS 2)
+endif()
 
 # Every example runs at coarse resolution (STYLE.md "Examples"). example_test(NAME CASE DIR
 # SETTINGS...) runs `pdshell run examples/CASE -o <build>/DIR --set SETTINGS...`.

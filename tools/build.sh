@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Configure and build pdshell (Release) into build/.
+# Configure and build pdshell (Release) into build/; arguments go to cmake.
+# With -DPDSHELL_ENABLE_MPI=ON it also builds build/app/pdshell_mpi (and installs OpenMPI).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$here/tools/ensure_deps.sh"
+mpi=""
+case " $* " in *" -DPDSHELL_ENABLE_MPI=ON "*) mpi=mpi ;; esac
+bash "$here/tools/ensure_deps.sh" $mpi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 cmake --build "$here/build" -j "$jobs" 2>&1 | grep -E "error|warning|Error" || true

@@ -108,8 +108,8 @@ std::vector<std::int64_t> Comm::all_gather(const std::vector<std::int64_t>& loca
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
   for (int r = 1; r < size_; ++r) displ[r] = displ[r - 1] + counts[r - 1];
   std::vector<std::int64_t> all(std::size_t(displ[size_ - 1]) + counts[size_ - 1]);
-  MPI_Allgatherv(local.data(), n, MPI_INT64_T, all.data(), counts.data(), displ.data(),
-                 MPI_INT64_T, MPI_COMM_WORLD);
+  MPI_Allgatherv(local.data(), n, MPI_INT64_T, all.data(), counts.data(), displ.data(), MPI_INT64_T,
+                 MPI_COMM_WORLD);
   return all;
 }
 

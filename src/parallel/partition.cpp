@@ -60,8 +60,7 @@ Partition partition_cloud(const PointCloud& global, const Comm& comm, PointCloud
     root[p] = r;
   }
   std::vector<double> w(n, 0.0);
-  for (Index p = 0; p < n; ++p)
-    w[root[p]] += global.owner_offset[p + 1] - global.owner_offset[p];
+  for (Index p = 0; p < n; ++p) w[root[p]] += global.owner_offset[p + 1] - global.owner_offset[p];
   std::vector<Index> pts;
   for (Index p = 0; p < n; ++p)
     if (root[p] == p) pts.push_back(p);
@@ -112,12 +111,12 @@ Partition partition_cloud(const PointCloud& global, const Comm& comm, PointCloud
   // Local numbering: owned points, then halo points, each in global order.
   std::vector<Index> local_of(n, -1);
   for (Index p = 0; p < n; ++p)
-    if (part.rank_of[p] == me) local_of[p] = static_cast<Index>(part.global_point.size()),
-                               part.global_point.push_back(p);
+    if (part.rank_of[p] == me)
+      local_of[p] = static_cast<Index>(part.global_point.size()), part.global_point.push_back(p);
   part.n_owned = static_cast<Index>(part.global_point.size());
   for (Index p = 0; p < n; ++p)
-    if (halo[p]) local_of[p] = static_cast<Index>(part.global_point.size()),
-                 part.global_point.push_back(p);
+    if (halo[p])
+      local_of[p] = static_cast<Index>(part.global_point.size()), part.global_point.push_back(p);
 
   local = PointCloud{};
   local.parts = global.parts;
@@ -142,8 +141,14 @@ Partition partition_cloud(const PointCloud& global, const Comm& comm, PointCloud
       part.n_owned_owners = static_cast<Index>(local.owner_point.size());
   }
   if (part.n_owned == 0) part.n_owned_owners = 0;
+  // Owned mirrored points first (their DOFs are expanded and their forces folded here); the halo
+  // ones follow only so that ShellModel gives them no energy of their own, as in the global
+  // model (distribute_model drops them again; their partner may not be local: -1).
   for (const auto& gh : global.ghosts)
     if (part.rank_of[gh.point] == me)
+      local.ghosts.push_back({local_of[gh.point], local_of[gh.partner], gh.sign});
+  for (const auto& gh : global.ghosts)
+    if (part.rank_of[gh.point] != me && halo[gh.point])
       local.ghosts.push_back({local_of[gh.point], local_of[gh.partner], gh.sign});
 
   for (int s = 0; s < np; ++s) {
@@ -198,10 +203,15 @@ void distribute_model(ShellModel& model, Partition& part) {
       nb.xi[j] = b.xi[i];
       nb.intact[j] = b.intact[i];
       nb.weight[j] = b.weight[i];
-      for (int c = 0; c < 3; ++c) nb.t[3 * j + c] = b.t[3 * i + c], nb.n[3 * j + c] = b.n[3 * i + c];
+      for (int c = 0; c < 3; ++c)
+        nb.t[3 * j + c] = b.t[3 * i + c], nb.n[3 * j + c] = b.n[3 * i + c];
     }
   }
   model.bonds() = std::move(nb);
+  auto& gh = model.cloud().ghosts;  // the halo's mirrored points: see partition_cloud
+  gh.erase(
+      std::remove_if(gh.begin(), gh.end(), [&](const Ghost& g) { return g.point >= part.n_owned; }),
+      gh.end());
 
   // Global bond numbering: every owner's family size, owner by owner.
   std::vector<std::int64_t> sizes;
@@ -211,7 +221,8 @@ void distribute_model(ShellModel& model, Partition& part) {
   const std::vector<std::int64_t> all = part.comm.all_gather(sizes);
   const Index n_global_owners = part.global_owner_offset.back();
   part.global_bond_offset.assign(n_global_owners + 1, 0);
-  for (std::size_t a = 0; a + 1 < all.size(); a += 2) part.global_bond_offset[all[a] + 1] = all[a + 1];
+  for (std::size_t a = 0; a + 1 < all.size(); a += 2)
+    part.global_bond_offset[all[a] + 1] = all[a + 1];
   for (Index o = 0; o < n_global_owners; ++o)
     part.global_bond_offset[o + 1] += part.global_bond_offset[o];
   if (part.comm.distributed())

@@ -30,12 +30,12 @@ class ShellModel;
 class Partition {
  public:
   Comm comm;
-  Index n_owned = 0;                      // local points [0, n_owned) are owned, the rest halo
-  Index n_owned_owners = 0;               // local owners [0, n_owned_owners) are owned
-  std::vector<Index> global_point;        // local point -> global point
-  std::vector<Index> global_owner;        // local owner -> global owner
-  std::vector<int> rank_of;               // global point -> owning process (every process)
-  std::vector<Index> global_owner_offset; // global point -> its first global owner
+  Index n_owned = 0;                          // local points [0, n_owned) are owned, the rest halo
+  Index n_owned_owners = 0;                   // local owners [0, n_owned_owners) are owned
+  std::vector<Index> global_point;            // local point -> global point
+  std::vector<Index> global_owner;            // local owner -> global owner
+  std::vector<int> rank_of;                   // global point -> owning process (every process)
+  std::vector<Index> global_owner_offset;     // global point -> its first global owner
   std::vector<BondIndex> global_bond_offset;  // global owner -> its first global bond (size +1)
 
   Index n_global_points() const { return static_cast<Index>(rank_of.size()); }

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# The same cases on 1 and 2 MPI processes (docs/cluster.md): an explicit plate with a load
+# history, a temperature history, mirrored layers and bond breaking, and an ADR static plate.
+# Explicit: max |Δq| / max |q| ≤ 1e-10 (measured: 0, the runs agree bit for bit) and the same
+# broken bonds; a checkpoint written on 2 processes continues on 1 to the uninterrupted run's
+# end. ADR: both runs reach the relative residual 1e-6, in a different number of iterations (its
+# damping is a global sum, summed in another order); their q differ by ≤ 1e-4 of max |q|
+# (measured 1e-7 for u, 4e-6 for r; at that residual either is 2.4e-4 (u) and 1.8e-2 (r) from
+# the converged solution). A solver that is not distributed is refused.
+# Usage: mpi_compare.sh PDSHELL_MPI MPIEXEC
+set -u
+exe="$1"
+mpiexec="${2:-mpirun}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Idle processes yield the core (CI machines have 2 cores shared with other tests).
+export OMPI_MCA_mpi_yield_when_idle=1
+run() { local np=$1; shift; "$mpiexec" -np "$np" --oversubscribe "$exe" run "$@"; }
+
+cat > "$tmp/explicit.yaml" <<'YAML'
+material: {E: 200.0e9, nu: 0.3, rho: 7850.0, alpha: 1.2e-5, Gc: 0.2}
+shell:
+  geometry: {type: plate, length: 0.12, width: 0.12, nx: 12, ny: 12}
+  thickness: 0.01
+  clamped: [left]
+  supports:
+    - {edge: bottom, mirror: [uy, rx, rz]}
+initial_velocity:
+  - {box: [[0.06, -1, -1], [1, 1, 1]], velocity: [0, 0, 20.0]}
+loads:
+  - {type: edge_load, edge: right, force_per_length: [2.0e5, 0.0, 0.0]}
+  - {type: gravity, acceleration: [0, 0, -9.81]}
+temperature:
+  - {value: 30.0, where: "x > 0.08", history: [[0, 0], [4.0e-4, 1]]}
+solver: {type: explicit, end_time: 8.0e-4, output_every: 60, energy_every: 7,
+         checkpoint_every: 50, damping: 200.0, history: [[0, 0], [4.0e-4, 1], [8.0e-4, 0.5]]}
+output: {plots: false}
+YAML
+cat > "$tmp/adr.yaml" <<'YAML'
+material: {E: 70.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 0.16, width: 0.08, nx: 16, ny: 8}
+  thickness: 0.004
+  clamped: [left]
+loads:
+  - {type: edge_load, edge: right, force_per_length: [1.0e4, 0.0, -100.0]}
+solver: {type: adr, tolerance: 1.0e-6}
+output: {plots: false}
+YAML
+
+# max |a − b| / max |a| over the DOF columns of two points.csv files (the same points).
+compare() {
+  python3 - "$1" "$2" "$3" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+tol = float(sys.argv[3])
+if len(a) != len(b) or any(x[c] != y[c] for x, y in zip(a, b) for c in ("x", "y", "z")):
+    print("FAIL: the points differ"); sys.exit(1)
+worst = 0.0
+for grp in (("ux", "uy", "uz"), ("rx", "ry", "rz")):
+    m = max(abs(float(x[c])) for x in a for c in grp)
+    d = max(abs(float(x[c]) - float(y[c])) for x, y in zip(a, b) for c in grp)
+    worst = max(worst, d / m if m > 0 else d)
+dmg = max(abs(float(x["damage"]) - float(y["damage"])) for x, y in zip(a, b))
+ok = worst <= tol and dmg <= tol
+print(f"{'ok  ' if ok else 'FAIL:'} max relative difference {worst:.3e} (tolerance {tol:g}), "
+      f"damage {dmg:.3e}")
+sys.exit(0 if ok else 1)
+PY
+}
+broken() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['broken_bonds'])" "$1"; }
+
+for np in 1 2; do
+  run $np "$tmp/explicit.yaml" -o "$tmp/e$np" 2>"$tmp/e$np.log" || { echo "FAIL: explicit on $np"; cat "$tmp/e$np.log"; exit 1; }
+done
+echo -n "explicit 1 vs 2 processes: "; compare "$tmp/e1/points.csv" "$tmp/e2/points.csv" 1e-10 || fail=1
+b1=$(broken "$tmp/e1/summary.json"); b2=$(broken "$tmp/e2/summary.json")
+if [ "$b1" = "$b2" ] && [ "$b1" -gt 0 ]; then echo "ok   broken bonds $b1 on both"
+else echo "FAIL: broken bonds $b1 (1 process) vs $b2 (2)"; fail=1; fi
+grep -q "distributed over 2 processes" "$tmp/e2.log" || { echo "FAIL: no distribution line"; fail=1; }
+# Restart across process counts: half on 2 processes, the rest on 1.
+run 2 "$tmp/explicit.yaml" -o "$tmp/r" --set solver.end_time=3.44e-4 2>/dev/null || { echo "FAIL: first half"; fail=1; }
+run 1 "$tmp/explicit.yaml" -o "$tmp/r" --restart "$tmp/r/checkpoint.bin" 2>/dev/null || { echo "FAIL: restart"; fail=1; }
+for f in points.csv result.vtu result.pvd; do
+  if cmp -s "$tmp/e1/$f" "$tmp/r/$f"; then echo "ok   $f identical after 2 → 1 process restart"
+  else echo "FAIL: $f differs after the 2 → 1 process restart"; fail=1; fi
+done
+
+for np in 1 2; do
+  run $np "$tmp/adr.yaml" -o "$tmp/a$np" 2>"$tmp/a$np.log" || { echo "FAIL: adr on $np"; cat "$tmp/a$np.log"; exit 1; }
+done
+echo -n "adr 1 vs 2 processes: "; compare "$tmp/a1/points.csv" "$tmp/a2/points.csv" 1e-4 || fail=1
+
+out=$(run 2 "$tmp/adr.yaml" -o "$tmp/bad" --set solver.type=implicit 2>&1) && { echo "FAIL: implicit on 2 accepted"; fail=1; }
+case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   implicit on 2 processes refused" ;;
+  *) echo "FAIL: implicit message: $out"; fail=1 ;; esac
+[ $fail -eq 0 ] && echo "mpi compare: all passed"
+exit $fail
