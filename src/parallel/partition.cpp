@@ -177,37 +177,44 @@ void distribute_model(ShellModel& model, Partition& part) {
     throw Error("model.lattice_correction",
                 "is not distributed yet (its factors come from the fullest family of the whole "
                 "part); run with one process or switch it off");
-  const Bonds& b = model.bonds();
+  // In place, so the halo's families never coexist with a copy of the owned ones: the owned
+  // owners come first, so their bonds are the front of every array; each family is reordered
+  // through a small buffer, the rest cut off.
+  Bonds& b = model.bonds();
   const Index n_own = model.cloud().n_owners();
-  Bonds nb;
-  nb.offset.assign(n_own + 1, 0);
-  for (Index k = 0; k < n_own; ++k)
-    nb.offset[k + 1] = nb.offset[k] + (k < part.n_owned_owners ? b.offset[k + 1] - b.offset[k] : 0);
-  const BondIndex m = nb.offset[n_own];
-  nb.nbr.resize(m);
-  nb.xi.resize(m);
-  nb.t.resize(3 * m);
-  nb.n.resize(3 * m);
-  nb.intact.resize(m);
-  nb.weight.resize(m);
+  const BondIndex m = b.offset[part.n_owned_owners];
   std::vector<BondIndex> idx;
+  Bonds fam;  // one family's arrays, reordered
   for (Index k = 0; k < part.n_owned_owners; ++k) {
-    idx.resize(b.offset[k + 1] - b.offset[k]);
-    std::iota(idx.begin(), idx.end(), b.offset[k]);
+    const BondIndex b0 = b.offset[k], nk = b.offset[k + 1] - b0;
+    idx.resize(nk);
+    std::iota(idx.begin(), idx.end(), b0);
     std::sort(idx.begin(), idx.end(), [&](BondIndex x, BondIndex y) {
       return part.global_owner[b.nbr[x]] < part.global_owner[b.nbr[y]];
     });
-    for (std::size_t a = 0; a < idx.size(); ++a) {
-      const BondIndex i = idx[a], j = nb.offset[k] + BondIndex(a);
-      nb.nbr[j] = b.nbr[i];
-      nb.xi[j] = b.xi[i];
-      nb.intact[j] = b.intact[i];
-      nb.weight[j] = b.weight[i];
+    fam.nbr.resize(nk), fam.xi.resize(nk), fam.intact.resize(nk), fam.weight.resize(nk);
+    fam.t.resize(3 * nk), fam.n.resize(3 * nk);
+    for (BondIndex a = 0; a < nk; ++a) {
+      const BondIndex i = idx[a];
+      fam.nbr[a] = b.nbr[i], fam.xi[a] = b.xi[i], fam.intact[a] = b.intact[i];
+      fam.weight[a] = b.weight[i];
       for (int c = 0; c < 3; ++c)
-        nb.t[3 * j + c] = b.t[3 * i + c], nb.n[3 * j + c] = b.n[3 * i + c];
+        fam.t[3 * a + c] = b.t[3 * i + c], fam.n[3 * a + c] = b.n[3 * i + c];
     }
+    std::copy(fam.nbr.begin(), fam.nbr.end(), b.nbr.begin() + b0);
+    std::copy(fam.xi.begin(), fam.xi.end(), b.xi.begin() + b0);
+    std::copy(fam.intact.begin(), fam.intact.end(), b.intact.begin() + b0);
+    std::copy(fam.weight.begin(), fam.weight.end(), b.weight.begin() + b0);
+    std::copy(fam.t.begin(), fam.t.end(), b.t.begin() + 3 * b0);
+    std::copy(fam.n.begin(), fam.n.end(), b.n.begin() + 3 * b0);
   }
-  model.bonds() = std::move(nb);
+  for (Index k = part.n_owned_owners; k < n_own; ++k) b.offset[k + 1] = m;
+  auto cut = [](auto& v, std::size_t size) {
+    v.resize(size);
+    v.shrink_to_fit();
+  };
+  cut(b.nbr, m), cut(b.xi, m), cut(b.intact, m), cut(b.weight, m);
+  cut(b.t, 3 * m), cut(b.n, 3 * m);
   auto& gh = model.cloud().ghosts;  // the halo's mirrored points: see partition_cloud
   gh.erase(
       std::remove_if(gh.begin(), gh.end(), [&](const Ghost& g) { return g.point >= part.n_owned; }),
