@@ -14,6 +14,7 @@ add_executable(pdshell_tests
   test_explicit.cpp
   test_fracture.cpp
   test_dynamics.cpp
+  test_partition.cpp
 )
 target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

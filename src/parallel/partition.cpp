@@ -43,10 +43,14 @@ void bisect(const PointCloud& g, const std::vector<double>& w, std::vector<Index
 }  // namespace
 
 Partition partition_cloud(const PointCloud& global, const Comm& comm, PointCloud& local) {
-  Partition part;
+  Partition part = partition_cloud(global, comm.rank(), comm.size(), local);
   part.comm = comm;
+  return part;
+}
+
+Partition partition_cloud(const PointCloud& global, int me, int np, PointCloud& local) {
+  Partition part;
   const Index n = global.n_points();
-  const int me = comm.rank(), np = comm.size();
   if (static_cast<Index>(global.owner_offset.size()) != n + 1)
     throw Error("partition", "internal: the point cloud is not finalised");
 

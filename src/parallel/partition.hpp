@@ -76,6 +76,9 @@ class Partition {
 // owned points and halo, with their owners and the mirrored points whose point is owned).
 // Throws pdshell::Error for options that are not distributed (lattice correction).
 Partition partition_cloud(const PointCloud& global, const Comm& comm, PointCloud& local);
+// The share of process `rank` of `size` without communicating (the partition itself needs none;
+// unit tests look at every process's share from one process). The result's comm is serial.
+Partition partition_cloud(const PointCloud& global, int rank, int size, PointCloud& local);
 
 // Makes `model` (built on the local cloud) this process's share: drops the halo owners'
 // families, orders the owned ones as in the global model, numbers bonds globally and installs the
