@@ -287,6 +287,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   if (part) distribute_model(model, *part);
   g_setup = false;  // from here on an error may concern one process only
   describe(c, model, part.get(), &global);
+  if (part && part->comm.rank() != 0) global = PointCloud{};  // only rank 0 writes
   StaticProblem pb = make_problem(model, c);
   pb.partition = part.get();
   const Results out{model, part.get(), &global};

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The same cases on 1 and 2 MPI processes (docs/cluster.md): an explicit plate with a load
+# The same cases on 1, 2 (and 3) MPI processes (docs/cluster.md): an explicit plate with a load
 # history, a temperature history, mirrored layers and bond breaking, and an ADR static plate.
 # Explicit: max |Δq| / max |q| ≤ 1e-10 (measured: 0, the runs agree bit for bit) and the same
 # broken bonds; a checkpoint written on 2 processes continues on 1 to the uninterrupted run's
@@ -73,13 +73,17 @@ PY
 }
 broken() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['broken_bonds'])" "$1"; }
 
-for np in 1 2; do
+for np in 1 2 3; do
   run $np "$tmp/explicit.yaml" -o "$tmp/e$np" 2>"$tmp/e$np.log" || { echo "FAIL: explicit on $np"; cat "$tmp/e$np.log"; exit 1; }
 done
-echo -n "explicit 1 vs 2 processes: "; compare "$tmp/e1/points.csv" "$tmp/e2/points.csv" 1e-10 || fail=1
-b1=$(broken "$tmp/e1/summary.json"); b2=$(broken "$tmp/e2/summary.json")
-if [ "$b1" = "$b2" ] && [ "$b1" -gt 0 ]; then echo "ok   broken bonds $b1 on both"
-else echo "FAIL: broken bonds $b1 (1 process) vs $b2 (2)"; fail=1; fi
+b1=$(broken "$tmp/e1/summary.json")
+[ "$b1" -gt 0 ] || { echo "FAIL: no bond broke"; fail=1; }
+for np in 2 3; do  # 3: a process with two neighbours, a bisection into unequal halves
+  echo -n "explicit 1 vs $np processes: "; compare "$tmp/e1/points.csv" "$tmp/e$np/points.csv" 1e-10 || fail=1
+  bn=$(broken "$tmp/e$np/summary.json")
+  if [ "$b1" = "$bn" ]; then echo "ok   broken bonds $b1 on 1 and $np processes"
+  else echo "FAIL: broken bonds $b1 (1 process) vs $bn ($np)"; fail=1; fi
+done
 grep -q "distributed over 2 processes" "$tmp/e2.log" || { echo "FAIL: no distribution line"; fail=1; }
 # Restart across process counts: half on 2 processes, the rest on 1.
 run 2 "$tmp/explicit.yaml" -o "$tmp/r" --set solver.end_time=3.44e-4 2>/dev/null || { echo "FAIL: first half"; fail=1; }
