@@ -10,7 +10,8 @@ is read from the solver's progress lines as they arrive, which leaves out the se
 build and the stable-step power iteration, reported apart).
 Quasi-static: the Griffith centre-crack plate (tests/data/griffith.yaml, displacement control,
 implicit equilibrium and breaking rounds per step) at nx = N, ny = 1.5 N for each N of
---quasi-static; the time per load step is the solve's time (from the "solving with" line to
+--quasi-static, 40 steps up to 1.0 σc (the crack starts to grow but does not run through: the
+step where it runs across the plate costs more than all others together and ends the run); the time per load step is the solve's time (from the "solving with" line to
 the solver's summary line, as they arrive) over the number of steps, a mean over the whole
 history (the steps where the crack runs take more rounds), with the run's solver iterations and
 preconditioner factorisations.
@@ -151,10 +152,11 @@ def quasi_static(sizes, threads, d):
         ny = int(round(1.5 * n))
         t_start, marks, log = progress_marks(
             [PDSHELL, "run", case, "-o", os.path.join(d, f"q{n}"), "--set",
-             f"shell.geometry.nx={n}", f"shell.geometry.ny={ny}"],
+             f"shell.geometry.nx={n}", f"shell.geometry.ny={ny}",
+             "solver.history=[[0,0],[1,0.7],[2,1.0]]", "solver.steps=40"],
             env, r"(?:solving with|quasi-static: \d+ solver iterations in all)()")
         wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", log)[-1]
-        steps = int(re.search(r"quasi-static step\s+\d+/(\d+)", log).group(1))
+        steps = len(re.findall(r"quasi-static step\s+\d+/", log))  # ≤ 200 steps: every step reports
         total = re.search(r"quasi-static: (\d+) solver iterations in all, (\d+) preconditioner", log)
         per_step = (marks[-1][0] - marks[0][0]) / steps
         info = (f"{total.group(1)} solver iterations, {total.group(2)} factorisations over "
