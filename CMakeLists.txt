@@ -27,6 +27,7 @@ add_library(pdshell_lib STATIC
   src/geometry/gmsh.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp
+  src/model/force_kernel.cpp
   src/model/stiffness.cpp
   src/model/damage.cpp
   src/solver/static_problem.cpp

@@ -58,11 +58,12 @@ double streamed_bytes_per_bond(const ShellModel& m) {
   // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k, θ and θb written.
   const double owner1 = bytes_of(b.offset) + bytes_of(c.owner_point) + bytes_of(k.alpha) +
                         bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + 2 * d;
-  // Owner loop between the passes: A, d, a1, θ, a2, T, owner_point, ab, θb; apd, aqd written.
-  const double owner_mid = 8 * d + bytes_of(c.owner_point) + 2 * d;
-  // Pass 2 per owner: offset, A, h, α, apd, aqd, A_b, A_bb, A_cs, A_ct; per point: owner_offset,
-  // q_k, f_k written.
-  const double owner2 = bytes_of(b.offset) + 9 * d;
+  // Owner loop between the passes: A, h, d, a1, θ, a2, T, owner_point, ab, θb, A_b, α, A_cs,
+  // A_bb, A_ct read; the 64-byte coefficient record (force_kernel.hpp) written.
+  const double owner_mid = 14 * d + bytes_of(c.owner_point) + sizeof(kernel::Coefficients);
+  // Pass 2 per owner: offset and the coefficient record; per point: owner_offset, q_k, f_k
+  // written.
+  const double owner2 = bytes_of(b.offset) + sizeof(kernel::Coefficients);
   const double point2 = bytes_of(c.owner_offset) + 2 * q;
   const double n_b = static_cast<double>(b.n_bonds());
   return bond + ((owner1 + owner_mid + owner2) * c.n_owners() + point2 * c.n_points()) / n_b;
@@ -114,6 +115,7 @@ void run(benchmark::State& state, const std::string& geometry) {
   }
   const double bonds = static_cast<double>(m.bonds().n_bonds());
   // One bond evaluation = one directed bond of one full internal-force evaluation (both passes).
+  state.SetLabel(kernel::isa());  // the instruction set the kernel ran with
   state.counters["points"] = m.n_points();
   state.counters["bonds"] = bonds;
   state.counters["bond_evals/s"] =

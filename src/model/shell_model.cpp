@@ -1,5 +1,6 @@
 #include "model/shell_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -50,8 +51,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
         (*v)[k] = 0.0;
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
-  apd_.assign(n_own, 0.0);
-  aqd_.assign(n_own, 0.0);
+  coef_.assign(n_own, kernel::Coefficients{});
 }
 
 void ShellModel::apply_lattice_correction() {
@@ -151,30 +151,44 @@ inline BondMeasures measure(const double* qk, const double* qj, const double* t,
 
 }  // namespace
 
-void ShellModel::dilatations(const double* q, double* theta, double* theta_b) const {
-  const Index n_own = cloud_.n_owners();
-  const auto& op = cloud_.owner_point;
-  const double* T = cloud_.temperature.data();
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < n_own; ++k) {
-    const Index P = op[k];
-    const double* qk = q + kDofsPerPoint * P;
-    const double alpha = c_.alpha[k];
-    const double hk = cloud_.owner_thickness[k];
-    double s = 0.0, sb = 0.0;
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      if (!bonds_.intact[i]) continue;
-      const Index j = bonds_.nbr[i];
-      const Index Q = op[j];
-      const BondMeasures m =
-          measure(qk, q + kDofsPerPoint * Q, &bonds_.t[3 * i], &bonds_.n[3 * i], bonds_.xi[i]);
-      const double Vj = hk * cloud_.owner_area[j];  // see shell_model.hpp: own thickness
-      s += (m.e - alpha * 0.5 * (T[P] + T[Q])) * Vj;
-      sb += m.eb * Vj;
+kernel::Args ShellModel::kernel_args(const double* q) const {
+  kernel::Args a;
+  a.q = q;
+  a.T = cloud_.temperature.data();
+  a.thermal = false;
+  for (double T : cloud_.temperature)
+    if (T != 0.0) {
+      a.thermal = true;
+      break;
     }
-    theta[k] = c_.d[k] * s + 2.0 * alpha * T[P];
-    theta_b[k] = c_.d[k] * sb;
-  }
+  a.owner_point = cloud_.owner_point.data();
+  a.owner_offset = cloud_.owner_offset.data();
+  a.owner_area = cloud_.owner_area.data();
+  a.owner_thickness = cloud_.owner_thickness.data();
+  a.alpha = c_.alpha.data();
+  a.d = c_.d.data();
+  a.offset = bonds_.offset.data();
+  a.nbr = bonds_.nbr.data();
+  a.t = bonds_.t.data();
+  a.n = bonds_.n.data();
+  a.xi = bonds_.xi.data();
+  a.intact = bonds_.intact.data();
+  a.weight = bonds_.weight.data();
+  a.coef = coef_.data();
+  return a;
+}
+
+namespace {
+// Owners / points per OpenMP work item: the split does not change any result.
+constexpr Index kBlock = 256;
+}  // namespace
+
+void ShellModel::dilatations(const double* q, double* theta, double* theta_b) const {
+  const kernel::Args a = kernel_args(q);
+  const Index n_own = cloud_.n_owners();
+#pragma omp parallel for schedule(static)
+  for (Index k0 = 0; k0 < n_own; k0 += kBlock)
+    kernel::dilatations(a, k0, std::min(n_own, k0 + kBlock), theta, theta_b);
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
@@ -182,56 +196,26 @@ void ShellModel::internal_forces(const double* q, double* f) const {
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();
-  // A_k P_k d_k and A_k Q_k d_k with P = 2 a1 θ − a2 T, Q = 2 ab θb (MODEL.md §4).
+  // Phase 2's per-owner coefficients (force_kernel.hpp), with P = 2 a1 θ − a2 T and
+  // Q = 2 ab θb of MODEL.md §4.
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
-    const double A = cloud_.owner_area[k];
-    apd_[k] = A * c_.d[k] * (2.0 * c_.a1[k] * theta_[k] - c_.a2[k] * T[op[k]]);
-    aqd_[k] = A * c_.d[k] * (2.0 * c_.ab[k] * theta_b_[k]);
+    const double A = cloud_.owner_area[k], h = cloud_.owner_thickness[k];
+    kernel::Coefficients& c = coef_[k];
+    c.pi = A * c_.d[k] * (2.0 * c_.a1[k] * theta_[k] - c_.a2[k] * T[op[k]]) * h;
+    c.b = 2.0 * c_.A_b[k] * h;
+    c.ba = 2.0 * c_.A_b[k] * c_.alpha[k] * h;
+    c.s = 0.5 * c_.A_cs[k] * h;
+    c.pib = A * c_.d[k] * (2.0 * c_.ab[k] * theta_b_[k]) * h;
+    c.bb = 2.0 * c_.A_bb[k] * h;
+    c.c = 0.5 * c_.A_ct[k] * h;
+    c.area = A;
   }
+  const kernel::Args a = kernel_args(q);
   const Index n_pts = cloud_.n_points();
 #pragma omp parallel for schedule(static)
-  for (Index P = 0; P < n_pts; ++P) {
-    const double* qk = q + kDofsPerPoint * P;
-    double fu[3] = {0, 0, 0}, fr[3] = {0, 0, 0};
-    for (Index k = cloud_.owner_offset[P]; k < cloud_.owner_offset[P + 1]; ++k) {
-      const double Ak = cloud_.owner_area[k], hk = cloud_.owner_thickness[k];
-      const double alpha_k = c_.alpha[k];
-      const double apd_k = apd_[k], aqd_k = aqd_[k], Ab_k = c_.A_b[k], Abb_k = c_.A_bb[k];
-      const double Acs_k = c_.A_cs[k], Act_k = c_.A_ct[k];
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-        if (!bonds_.intact[i]) continue;
-        const Index j = bonds_.nbr[i];
-        const Index Q = op[j];
-        const double* t = &bonds_.t[3 * i];
-        const double* n = &bonds_.n[3 * i];
-        const double xi = bonds_.xi[i];
-        const BondMeasures m = measure(qk, q + kDofsPerPoint * Q, t, n, xi);
-        // W_k's half weighs A_k (A_j h_k), W_j's half A_j (A_k h_j): each point's energy uses its
-        // own thickness (shell_model.hpp).
-        const double Vj = hk * cloud_.owner_area[j], Vk = cloud_.owner_thickness[j] * Ak;
-        const double Tkj = 0.5 * (T[P] + T[Q]);
-        const double inv = 1.0 / xi;
-        const double om = bonds_.weight[i];
-        // Membrane: both halves (W_k weighted A_k V_j, W_j weighted A_j V_k).
-        const double ft = (apd_k * inv + 2.0 * om * Ab_k * (m.e - alpha_k * Tkj)) * Vj +
-                          (apd_[j] * inv + 2.0 * om * c_.A_b[j] * (m.e - c_.alpha[j] * Tkj)) * Vk;
-        const double ws = 0.5 * om * (Acs_k * Vj + c_.A_cs[j] * Vk) * m.gamma;
-        const double fp = (aqd_k * inv + 2.0 * om * Abb_k * m.eb) * Vj +
-                          (aqd_[j] * inv + 2.0 * om * c_.A_bb[j] * m.eb) * Vk - 0.5 * xi * ws;
-        const double fn = -0.5 * xi * om * (Act_k * Vj + c_.A_ct[j] * Vk) * m.drill;
-        for (int c = 0; c < 3; ++c) {
-          fu[c] += ft * t[c] + ws * n[c];
-          fr[c] += fp * m.p[c] + fn * n[c];
-        }
-      }
-    }
-    double* fk = f + kDofsPerPoint * P;
-    for (int c = 0; c < 3; ++c) {
-      fk[c] = fu[c];
-      fk[3 + c] = fr[c];
-    }
-  }
+  for (Index p0 = 0; p0 < n_pts; p0 += kBlock)
+    kernel::forces(a, p0, std::min(n_pts, p0 + kBlock), f);
 }
 
 std::vector<double> ShellModel::energy_density(const double* q) const {
@@ -380,8 +364,9 @@ std::size_t ShellModel::memory_bytes() const {
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,
-                                                  &theta_, &theta_b_, &apd_, &aqd_})
+                                                  &theta_, &theta_b_})
     total += bytes(*v);
+  total += bytes(coef_);
   const std::size_t per_point = sizeof(double) * (3 + 1 + 6 * 6) + 1;
   const std::size_t per_owner = sizeof(double) * 6 + sizeof(Index) * 4;  // cloud's owner arrays
   return total + per_point * n_points() + per_owner * cloud_.n_owners();

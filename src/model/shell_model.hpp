@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "family/bonds.hpp"
+#include "model/force_kernel.hpp"
 #include "points/point_cloud.hpp"
 
 namespace pdshell {
@@ -94,12 +95,14 @@ class ShellModel {
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
+  kernel::Args kernel_args(const double* q) const;
 
   PointCloud cloud_;
   ModelOptions options_;
   Bonds bonds_;
   OwnerConstants c_;
-  mutable std::vector<double> theta_, theta_b_, apd_, aqd_;
+  mutable std::vector<double> theta_, theta_b_;
+  mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
 };
 
 }  // namespace pdshell

@@ -1,0 +1,247 @@
+#include "model/force_kernel.hpp"
+
+#include <cstdlib>
+#include <cstring>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PDSHELL_KERNEL_X86 1
+#include <immintrin.h>
+#endif
+
+namespace pdshell::kernel {
+namespace {
+
+// The scalar kernel (baseline x86-64 and any other target): the reference arithmetic, bond by
+// bond, that the SIMD variants (force_kernel_simd.inc) repeat lane by lane. A broken bond is
+// skipped as in the SIMD lanes, by a zero weight (μ selects; the result is the same).
+template <bool Thermal>
+void dilatation_scalar(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
+  const double* q = a.q;
+  const double* T = a.T;
+  const Index* op = a.owner_point;
+  for (Index k = k0; k < k1; ++k) {
+    const Index P = op[k];
+    const double* qk = q + kDofsPerPoint * P;
+    const double TP = Thermal ? T[P] : 0.0;
+    const double alpha = a.alpha[k];
+    double s = 0.0, sb = 0.0;
+    for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
+      const Index j = a.nbr[i];
+      const Index Q = op[j];
+      const double* qj = q + kDofsPerPoint * Q;
+      const double* t = a.t + 3 * i;
+      const double* n = a.n + 3 * i;
+      const double p0 = n[1] * t[2] - n[2] * t[1], p1 = n[2] * t[0] - n[0] * t[2],
+                   p2 = n[0] * t[1] - n[1] * t[0];
+      const double inv = 1.0 / a.xi[i];
+      double e = ((qj[0] - qk[0]) * t[0] + (qj[1] - qk[1]) * t[1] + (qj[2] - qk[2]) * t[2]) * inv;
+      const double eb =
+          ((qj[3] - qk[3]) * p0 + (qj[4] - qk[4]) * p1 + (qj[5] - qk[5]) * p2) * inv;
+      if constexpr (Thermal) e -= alpha * 0.5 * (TP + T[Q]);
+      const double Aj = a.intact[i] ? a.owner_area[j] : 0.0;
+      s += e * Aj;
+      sb += eb * Aj;
+    }
+    const double dh = a.d[k] * a.owner_thickness[k];
+    theta[k] = Thermal ? dh * s + 2.0 * alpha * TP : dh * s;
+    theta_b[k] = dh * sb;
+  }
+}
+
+template <bool Thermal>
+void force_scalar(const Args& a, Index p0, Index p1, double* f) {
+  const double* q = a.q;
+  const double* T = a.T;
+  const Index* op = a.owner_point;
+  for (Index P = p0; P < p1; ++P) {
+    const double* qk = q + kDofsPerPoint * P;
+    const double TP = Thermal ? T[P] : 0.0;
+    double fk[kDofsPerPoint] = {};
+    for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
+      const Coefficients& ck = a.coef[k];
+      const double Ak = ck.area;
+      for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
+        const Index j = a.nbr[i];
+        const Index Q = op[j];
+        const double* qj = q + kDofsPerPoint * Q;
+        const double* t = a.t + 3 * i;
+        const double* n = a.n + 3 * i;
+        const double p[3] = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2],
+                             n[0] * t[1] - n[1] * t[0]};
+        const double xi = a.xi[i];
+        const double inv = 1.0 / xi;
+        const double d[3] = {qj[0] - qk[0], qj[1] - qk[1], qj[2] - qk[2]};
+        const double sr[3] = {qj[3] + qk[3], qj[4] + qk[4], qj[5] + qk[5]};
+        const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
+        const double e = (d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) * inv;
+        const double lambda = (d[0] * p[0] + d[1] * p[1] + d[2] * p[2]) * inv;
+        const double eb = (dr[0] * p[0] + dr[1] * p[1] + dr[2] * p[2]) * inv;
+        const double gamma = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) * inv +
+                             0.5 * (sr[0] * p[0] + sr[1] * p[1] + sr[2] * p[2]);
+        const double drill = 0.5 * (sr[0] * n[0] + sr[1] * n[1] + sr[2] * n[2]) - lambda;
+        const Coefficients& cj = a.coef[j];
+        const double Aj = cj.area;
+        const bool ok = a.intact[i];
+        const double om = ok ? a.weight[i] : 0.0;
+        const double iv = ok ? inv : 0.0;
+        double ftm = (ck.b * Aj + cj.b * Ak) * e;
+        if constexpr (Thermal) ftm -= (ck.ba * Aj + cj.ba * Ak) * (0.5 * (TP + T[Q]));
+        const double ft = (ck.pi * Aj + cj.pi * Ak) * iv + om * ftm;
+        const double ws = om * (ck.s * Aj + cj.s * Ak) * gamma;
+        const double fp = (ck.pib * Aj + cj.pib * Ak) * iv + om * (ck.bb * Aj + cj.bb * Ak) * eb -
+                          0.5 * xi * ws;
+        const double fn = -xi * om * (ck.c * Aj + cj.c * Ak) * drill;
+        for (int c = 0; c < 3; ++c) {
+          fk[c] += ft * t[c] + ws * n[c];
+          fk[3 + c] += fp * p[c] + fn * n[c];
+        }
+      }
+    }
+    for (int c = 0; c < kDofsPerPoint; ++c) f[kDofsPerPoint * P + c] = fk[c];
+  }
+}
+
+void dilatations_baseline(const Args& a, Index k0, Index k1, double* th, double* thb) {
+  if (a.thermal)
+    dilatation_scalar<true>(a, k0, k1, th, thb);
+  else
+    dilatation_scalar<false>(a, k0, k1, th, thb);
+}
+void forces_baseline(const Args& a, Index p0, Index p1, double* f) {
+  if (a.thermal)
+    force_scalar<true>(a, p0, p1, f);
+  else
+    force_scalar<false>(a, p0, p1, f);
+}
+
+using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);
+using ForceFn = void (*)(const Args&, Index, Index, double*);
+struct Impl {
+  DilatationFn dilatations;
+  ForceFn forces;
+  const char* name;
+};
+
+}  // namespace
+
+#ifdef PDSHELL_KERNEL_X86
+// Gathers and loads for the SIMD variants (force_kernel_simd.inc).
+namespace avx2 {
+constexpr int W = 4;
+typedef double V __attribute__((vector_size(32)));
+typedef std::int64_t M __attribute__((vector_size(32)));
+typedef std::int32_t I __attribute__((vector_size(16)));
+#define PDSHELL_AVX2 [[gnu::target("avx2,fma")]] [[gnu::always_inline]] inline
+PDSHELL_AVX2 V gather(const double* base, I idx) {
+  return reinterpret_cast<V>(_mm256_mask_i32gather_pd(
+      _mm256_setzero_pd(), base, reinterpret_cast<__m128i>(idx), _mm256_set1_pd(-1.0), 8));
+}
+PDSHELL_AVX2 I gather(const Index* base, I idx) {
+  return reinterpret_cast<I>(_mm_mask_i32gather_epi32(
+      _mm_setzero_si128(), base, reinterpret_cast<__m128i>(idx), _mm_set1_epi32(-1), 4));
+}
+PDSHELL_AVX2 V load(const double* p) { return reinterpret_cast<V>(_mm256_loadu_pd(p)); }
+PDSHELL_AVX2 I load(const Index* p) {
+  return reinterpret_cast<I>(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+// x, y, z of 4 consecutive 3-vectors (p[0..11]).
+PDSHELL_AVX2 void load3(const double* p, V& x, V& y, V& z) {
+  const V a = load(p), b = load(p + 4), c = load(p + 8);
+  x = __builtin_shuffle(__builtin_shuffle(a, b, M{0, 3, 6, 0}), c, M{0, 1, 2, 5});
+  y = __builtin_shuffle(__builtin_shuffle(a, b, M{1, 4, 7, 0}), c, M{0, 1, 2, 6});
+  z = __builtin_shuffle(__builtin_shuffle(a, b, M{2, 5, 0, 0}), c, M{0, 1, 4, 7});
+}
+// ~0 where p[l] != 0, l < 4.
+PDSHELL_AVX2 M nonzero(const std::uint8_t* p) {
+  std::int32_t w;
+  std::memcpy(&w, p, sizeof w);
+  const M m = reinterpret_cast<M>(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(w)));
+  return m != 0;
+}
+#undef PDSHELL_AVX2
+}  // namespace avx2
+namespace avx512 {
+constexpr int W = 8;
+typedef double V __attribute__((vector_size(64)));
+typedef std::int64_t M __attribute__((vector_size(64)));
+typedef std::int32_t I __attribute__((vector_size(32)));
+#define PDSHELL_AVX512 \
+  [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] [[gnu::always_inline]] inline
+PDSHELL_AVX512 V gather(const double* base, I idx) {
+  return reinterpret_cast<V>(
+      _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, reinterpret_cast<__m256i>(idx), base, 8));
+}
+PDSHELL_AVX512 I gather(const Index* base, I idx) {
+  return reinterpret_cast<I>(_mm256_mask_i32gather_epi32(
+      _mm256_setzero_si256(), base, reinterpret_cast<__m256i>(idx), _mm256_set1_epi32(-1), 4));
+}
+PDSHELL_AVX512 V load(const double* p) { return reinterpret_cast<V>(_mm512_loadu_pd(p)); }
+PDSHELL_AVX512 I load(const Index* p) {
+  return reinterpret_cast<I>(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+}
+// x, y, z of 8 consecutive 3-vectors (p[0..23]).
+PDSHELL_AVX512 void load3(const double* p, V& x, V& y, V& z) {
+  const V a = load(p), b = load(p + 8), c = load(p + 16);
+  x = __builtin_shuffle(__builtin_shuffle(a, b, M{0, 3, 6, 9, 12, 15, 0, 0}), c,
+                        M{0, 1, 2, 3, 4, 5, 10, 13});
+  y = __builtin_shuffle(__builtin_shuffle(a, b, M{1, 4, 7, 10, 13, 0, 0, 0}), c,
+                        M{0, 1, 2, 3, 4, 8, 11, 14});
+  z = __builtin_shuffle(__builtin_shuffle(a, b, M{2, 5, 8, 11, 14, 0, 0, 0}), c,
+                        M{0, 1, 2, 3, 4, 9, 12, 15});
+}
+// ~0 where p[l] != 0, l < 8.
+PDSHELL_AVX512 M nonzero(const std::uint8_t* p) {
+  std::int64_t w;
+  std::memcpy(&w, p, sizeof w);
+  const M m = reinterpret_cast<M>(_mm512_maskz_cvtepu8_epi64(0xFF, _mm_cvtsi64_si128(w)));
+  return m != 0;
+}
+#undef PDSHELL_AVX512
+}  // namespace avx512
+
+#define PDSHELL_SIMD_NS avx2
+#define PDSHELL_SIMD_TARGET [[gnu::target("avx2,fma")]]
+#include "model/force_kernel_simd.inc"
+#undef PDSHELL_SIMD_NS
+#undef PDSHELL_SIMD_TARGET
+#define PDSHELL_SIMD_NS avx512
+#define PDSHELL_SIMD_TARGET [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]]
+#include "model/force_kernel_simd.inc"
+#undef PDSHELL_SIMD_NS
+#undef PDSHELL_SIMD_TARGET
+#endif
+
+namespace {
+
+Impl select_impl() {
+  const Impl baseline{dilatations_baseline, forces_baseline, "baseline"};
+#ifdef PDSHELL_KERNEL_X86
+  const Impl avx2{avx2::dilatations, avx2::forces, "avx2"};
+  const Impl avx512{avx512::dilatations, avx512::forces, "avx512"};
+  __builtin_cpu_init();
+  const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
+                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+  const char* want = std::getenv("PDSHELL_KERNEL_ISA");
+  if (want && std::strcmp(want, "baseline") == 0) return baseline;
+  if (want && std::strcmp(want, "avx2") == 0) return has_avx2 ? avx2 : baseline;
+  if (has_avx512) return avx512;
+  if (has_avx2) return avx2;
+#endif
+  return baseline;
+}
+
+const Impl& impl() {
+  static const Impl chosen = select_impl();
+  return chosen;
+}
+
+}  // namespace
+
+void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
+  impl().dilatations(a, k0, k1, theta, theta_b);
+}
+void forces(const Args& a, Index p0, Index p1, double* f) { impl().forces(a, p0, p1, f); }
+const char* isa() { return impl().name; }
+
+}  // namespace pdshell::kernel

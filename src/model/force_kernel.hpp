@@ -1,0 +1,69 @@
+// The inner loops of ShellModel's two force phases (MODEL.md §3–4; the global-axes bond measures
+// are in shell_model.hpp), as pure functions over ranges of owners / points.
+//
+// Phase 1, owner k:  θ_k  = d_k h_k Σ_j μ (e − α_k T_kj) A_j + 2 α_k T_k
+//                    θb_k = d_k h_k Σ_j μ e_b A_j
+// Phase 2, point P, bond k→j (V_j = h_k A_j, V_k = h_j A_k; every "X_k A_j + X_j A_k" pair is the
+// W_k half plus the W_j half of MODEL.md §4, with the neighbour volume of shell_model.hpp):
+//   f_t = μ/ξ (Π_k A_j + Π_j A_k) + μ ω [(B_k A_j + B_j A_k) e − (Bα_k A_j + Bα_j A_k) T_kj]
+//   f_n = μ ω (S_k A_j + S_j A_k) γ
+//   f_p = μ/ξ (Πb_k A_j + Πb_j A_k) + μ ω (Bb_k A_j + Bb_j A_k) e_b − ξ f_n / 2
+//   f_d = −μ ω ξ (C_k A_j + C_j A_k) D
+//   f_u += f_t t + f_n n,   f_r += f_p p + f_d n
+// with the per-owner coefficients of `Coefficients` (built after phase 1 from θ, θb).
+//
+// The bond loops are written without branches (μ selects, it does not skip) so that they
+// vectorise over the bonds of a family; they are compiled for the baseline x86-64 and, on x86,
+// also for AVX2+FMA and AVX-512 and picked once at run time from the CPU
+// (PDSHELL_KERNEL_ISA=baseline|avx2|avx512 forces one, for tests). Each owner's sums run in a
+// fixed order for a given instruction set, so results do not depend on the thread count.
+#pragma once
+#include <cstdint>
+
+#include "core/types.hpp"
+
+namespace pdshell::kernel {
+
+// Per-owner coefficients of phase 2, all multiplied by the owner's thickness h (so that
+// "X_k A_j" is X times the neighbour volume V_j = h_k A_j). One 64-byte record per owner: the
+// neighbour end of a bond is one gather per field from one cache line.
+struct Coefficients {
+  double pi;     // Π  = A d (2 a1 θ − a2 T) h
+  double b;      // B  = 2 A b h
+  double ba;     // Bα = 2 A b α h
+  double s;      // S  = A Cs h / 2
+  double pib;    // Πb = A d 2 ab θb h
+  double bb;     // Bb = 2 A bb h
+  double c;      // C  = A Ct h / 2
+  double area;   // A
+};
+static_assert(sizeof(Coefficients) == 64);
+
+struct Args {
+  const double* q = nullptr;           // DOFs, 6 per point
+  const double* T = nullptr;           // temperature change per point (read only when thermal)
+  bool thermal = false;                // false: every T is 0 (the α T terms vanish exactly)
+  const Index* owner_point = nullptr;
+  const Index* owner_offset = nullptr;  // point -> owners
+  const double* owner_area = nullptr;
+  const double* owner_thickness = nullptr;
+  const double* alpha = nullptr;       // per owner
+  const double* d = nullptr;           // per owner
+  const BondIndex* offset = nullptr;   // owner -> bonds
+  const Index* nbr = nullptr;
+  const double* t = nullptr;           // 3 per bond
+  const double* n = nullptr;           // 3 per bond
+  const double* xi = nullptr;
+  const std::uint8_t* intact = nullptr;
+  const double* weight = nullptr;
+  const Coefficients* coef = nullptr;  // per owner (phase 2 only)
+};
+
+// Phase 1 for owners [k0, k1).
+void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
+// Phase 2 for points [p0, p1): writes f[6p .. 6p+5] of those points only.
+void forces(const Args& a, Index p0, Index p1, double* f);
+// The instruction set the kernels run with: "avx512", "avx2" or "baseline".
+const char* isa();
+
+}  // namespace pdshell::kernel

@@ -1,0 +1,204 @@
+// One SIMD variant of the two force phases (force_kernel.hpp), written with GCC/Clang vector
+// extensions: one lane per bond, W bonds of one family at a time. Included by force_kernel.cpp
+// once per instruction set with
+//   PDSHELL_SIMD_NS      namespace of this variant (holding W, V, M, I and the loads below)
+//   PDSHELL_SIMD_TARGET  function attribute that selects the instruction set
+// The arithmetic is that of the scalar kernel in force_kernel.cpp, bond by bond; only the order
+// of the family sums differs (W lane sums, then the lanes in order), the same for any thread count.
+
+namespace PDSHELL_SIMD_NS {
+
+// Provided by the includer in this namespace, for this instruction set: W, the vector types
+// V (W doubles), M (W int64 lane masks), I (W int32 indices), and
+//   V gather(const double* base, I idx)       base[idx[l]]
+//   I gather(const Index* base, I idx)        base[idx[l]]
+//   V load(const double* p)  I load(const Index* p)   W consecutive values
+//   void load3(const double* p, V& x, V& y, V& z)      W consecutive 3-vectors
+//   M nonzero(const std::uint8_t* p)                    ~0 where p[l] != 0
+
+#define PDSHELL_SIMD_FN PDSHELL_SIMD_TARGET [[gnu::always_inline]] inline
+
+PDSHELL_SIMD_FN V splat(double x) {
+  V v;
+  for (int l = 0; l < W; ++l) v[l] = x;
+  return v;
+}
+
+PDSHELL_SIMD_FN double hsum(V v) {
+  double s = 0.0;
+  for (int l = 0; l < W; ++l) s += v[l];
+  return s;
+}
+
+PDSHELL_SIMD_FN V select(M m, V x) { return reinterpret_cast<V>(m & reinterpret_cast<M>(x)); }
+
+// Lanes of the chunk of bonds [c, c + W) of a family ending at b1: lanes past the end repeat
+// the last bond (lane offset `lo`) and are masked out like broken bonds.
+struct Lanes {
+  I lo;     // bond offset from c per lane
+  M live;   // ~0 for lanes inside the family
+  bool full;
+};
+
+struct LaneTable {
+  I lo[W + 1];
+  M live[W + 1];
+  LaneTable() {
+    for (int rem = 1; rem <= W; ++rem)
+      for (int l = 0; l < W; ++l) {
+        lo[rem][l] = l < rem ? l : rem - 1;
+        live[rem][l] = l < rem ? -1 : 0;
+      }
+  }
+};
+inline const LaneTable lane_table;
+
+PDSHELL_SIMD_FN Lanes lanes(BondIndex c, BondIndex b1) {
+  const int rem = b1 - c < W ? static_cast<int>(b1 - c) : W;
+  return {lane_table.lo[rem], lane_table.live[rem], rem == W};
+}
+
+// Per-bond data of a chunk: loads for a full chunk, gathers of the repeated last bond otherwise.
+PDSHELL_SIMD_FN V bond_values(const double* p, BondIndex c, const Lanes& ln) {
+  return ln.full ? load(p + c) : gather(p + c, ln.lo);
+}
+// The bond vectors (t or n) of a chunk, x, y, z components.
+PDSHELL_SIMD_FN void bond_vectors(const double* p, BondIndex c, const Lanes& ln, V& x, V& y, V& z) {
+  const double* pc = p + 3 * c;
+  if (ln.full) return load3(pc, x, y, z);
+  const I i3 = ln.lo * 3;
+  x = gather(pc, i3), y = gather(pc + 1, i3), z = gather(pc + 2, i3);
+}
+PDSHELL_SIMD_FN I bond_indices(const Index* p, BondIndex c, const Lanes& ln) {
+  return ln.full ? load(p + c) : gather(p + c, ln.lo);
+}
+PDSHELL_SIMD_FN M intact_mask(const std::uint8_t* intact, BondIndex c, const Lanes& ln) {
+  if (ln.full) return nonzero(intact + c);
+  M m;
+  for (int l = 0; l < W; ++l) m[l] = intact[c + ln.lo[l]] ? -1 : 0;
+  return m & ln.live;
+}
+
+template <bool Thermal>
+PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, double* theta,
+                                         double* theta_b) {
+  const double* q = a.q;
+  const double* T = a.T;
+  const Index* op = a.owner_point;
+  for (Index k = k0; k < k1; ++k) {
+    const Index P = op[k];
+    const double* qk = q + kDofsPerPoint * P;
+    const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
+    const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
+    const double TP = Thermal ? T[P] : 0.0;
+    const double alpha = a.alpha[k];
+    V s = splat(0.0), sb = splat(0.0);
+    const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
+    for (BondIndex c = b0; c < b1; c += W) {
+      const Lanes ln = lanes(c, b1);
+      const I jo = bond_indices(a.nbr, c, ln);
+      const I jt = gather(op, jo);
+      const I jq = jt * kDofsPerPoint;
+      const M ok = intact_mask(a.intact, c, ln);
+      V t0, t1, t2, n0, n1, n2;
+      bond_vectors(a.t, c, ln, t0, t1, t2);
+      bond_vectors(a.n, c, ln, n0, n1, n2);
+      const V p0 = n1 * t2 - n2 * t1, p1 = n2 * t0 - n0 * t2, p2 = n0 * t1 - n1 * t0;
+      const V inv = 1.0 / bond_values(a.xi, c, ln);
+      V e = ((gather(q, jq) - u0) * t0 + (gather(q + 1, jq) - u1) * t1 +
+             (gather(q + 2, jq) - u2) * t2) * inv;
+      const V eb = ((gather(q + 3, jq) - r0) * p0 + (gather(q + 4, jq) - r1) * p1 +
+                    (gather(q + 5, jq) - r2) * p2) * inv;
+      if constexpr (Thermal) e -= alpha * 0.5 * (TP + gather(T, jt));
+      const V Aj = select(ok, gather(a.owner_area, jo));
+      s += e * Aj;
+      sb += eb * Aj;
+    }
+    const double dh = a.d[k] * a.owner_thickness[k];
+    theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
+    theta_b[k] = dh * hsum(sb);
+  }
+}
+
+template <bool Thermal>
+PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f) {
+  const double* q = a.q;
+  const double* T = a.T;
+  const Index* op = a.owner_point;
+  const double* cf = &a.coef[0].pi;  // field f of owner j at cf[8 j + f]
+  for (Index P = p0; P < p1; ++P) {
+    const double* qk = q + kDofsPerPoint * P;
+    const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
+    const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
+    const double TP = Thermal ? T[P] : 0.0;
+    double fk[kDofsPerPoint] = {};
+    for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
+      const Coefficients ck = a.coef[k];
+      const double Ak = ck.area;
+      V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
+      const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
+      for (BondIndex c = b0; c < b1; c += W) {
+        const Lanes ln = lanes(c, b1);
+        const I jo = bond_indices(a.nbr, c, ln);
+        const I jt = gather(op, jo);
+        const I jq = jt * kDofsPerPoint;
+        const I jc = jo * 8;
+        const M ok = intact_mask(a.intact, c, ln);
+        V t0, t1, t2, n0, n1, n2;
+        bond_vectors(a.t, c, ln, t0, t1, t2);
+        bond_vectors(a.n, c, ln, n0, n1, n2);
+        const V p0 = n1 * t2 - n2 * t1, p1 = n2 * t0 - n0 * t2, p2 = n0 * t1 - n1 * t0;
+        const V xi = bond_values(a.xi, c, ln);
+        const V inv = 1.0 / xi;
+        const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
+        const V w0 = gather(q + 3, jq), w1 = gather(q + 4, jq), w2 = gather(q + 5, jq);
+        const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
+        const V s0 = w0 + r0, s1 = w1 + r1, s2 = w2 + r2;
+        const V g0 = w0 - r0, g1 = w1 - r1, g2 = w2 - r2;
+        const V e = (d0 * t0 + d1 * t1 + d2 * t2) * inv;
+        const V lambda = (d0 * p0 + d1 * p1 + d2 * p2) * inv;
+        const V eb = (g0 * p0 + g1 * p1 + g2 * p2) * inv;
+        const V gamma = (d0 * n0 + d1 * n1 + d2 * n2) * inv + 0.5 * (s0 * p0 + s1 * p1 + s2 * p2);
+        const V drill = 0.5 * (s0 * n0 + s1 * n1 + s2 * n2) - lambda;
+        const V Aj = gather(cf + 7, jc);
+        const V om = select(ok, bond_values(a.weight, c, ln));
+        const V iv = select(ok, inv);
+        V ftm = (ck.b * Aj + gather(cf + 1, jc) * Ak) * e;
+        if constexpr (Thermal)
+          ftm -= (ck.ba * Aj + gather(cf + 2, jc) * Ak) * (0.5 * (TP + gather(T, jt)));
+        const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv + om * ftm;
+        const V ws = om * (ck.s * Aj + gather(cf + 3, jc) * Ak) * gamma;
+        const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv +
+                     om * (ck.bb * Aj + gather(cf + 5, jc) * Ak) * eb - 0.5 * xi * ws;
+        const V fn = -xi * om * (ck.c * Aj + gather(cf + 6, jc) * Ak) * drill;
+        fu0 += ft * t0 + ws * n0;
+        fu1 += ft * t1 + ws * n1;
+        fu2 += ft * t2 + ws * n2;
+        fr0 += fp * p0 + fn * n0;
+        fr1 += fp * p1 + fn * n1;
+        fr2 += fp * p2 + fn * n2;
+      }
+      fk[0] += hsum(fu0), fk[1] += hsum(fu1), fk[2] += hsum(fu2);
+      fk[3] += hsum(fr0), fk[4] += hsum(fr1), fk[5] += hsum(fr2);
+    }
+    for (int c = 0; c < kDofsPerPoint; ++c) f[kDofsPerPoint * P + c] = fk[c];
+  }
+}
+
+PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
+  if (a.thermal)
+    dilatation_body<true>(a, k0, k1, th, thb);
+  else
+    dilatation_body<false>(a, k0, k1, th, thb);
+}
+
+PDSHELL_SIMD_TARGET void forces(const Args& a, Index p0, Index p1, double* f) {
+  if (a.thermal)
+    force_body<true>(a, p0, p1, f);
+  else
+    force_body<false>(a, p0, p1, f);
+}
+
+#undef PDSHELL_SIMD_FN
+
+}  // namespace PDSHELL_SIMD_NS
