@@ -18,35 +18,9 @@
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
 
-// OpenBLAS (CHOLMOD's BLAS on Debian) runs its own thread pool. Its threads help the
-// factorisation but slow the many small BLAS calls of the triangular solves inside GMRES when
-// OpenMP threads run the kernel beside them (measured, §7.1 at 150²: GMRES 2.84 s with 2 BLAS
-// threads, 2.09 s with 1). Weak: absent with another BLAS, and then nothing is changed.
-extern "C" void openblas_set_num_threads(int) __attribute__((weak));
-extern "C" int openblas_get_num_threads() __attribute__((weak));
-
 namespace pdshell {
 
 namespace {
-
-// Sets OpenBLAS to one thread for its lifetime (no-op without OpenBLAS).
-class SerialBlas {
- public:
-  SerialBlas() {
-    if (openblas_set_num_threads && openblas_get_num_threads) {
-      saved_ = openblas_get_num_threads();
-      openblas_set_num_threads(1);
-    }
-  }
-  ~SerialBlas() {
-    if (saved_ > 0) openblas_set_num_threads(saved_);
-  }
-  SerialBlas(const SerialBlas&) = delete;
-  SerialBlas& operator=(const SerialBlas&) = delete;
-
- private:
-  int saved_ = 0;
-};
 
 using Vec = Eigen::VectorXd;
 using ColMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -98,6 +72,155 @@ Eigen::VectorXi point_ordering(const ShellModel& model, const std::vector<std::i
   return perm;
 }
 
+// The preconditioner's supernodal factor L (P A Pᵀ = L Lᵀ, from CHOLMOD) with its values stored in
+// single precision and its triangular solves done here, summing in double. The solves stream
+// the factor twice per GMRES iteration and were the largest part of an iteration; half the bytes
+// halve them. Only the preconditioner is rounded: GMRES is flexible and measures the true
+// residual, so the solution and its tolerance are unchanged (§7.1 at 150²: same iteration count).
+class FactorSolver {
+ public:
+  void assign(const cholmod_factor& L);
+  // x = (L Lᵀ)⁻¹ b in the factor's own ordering, b and x of size n (may alias).
+  void solve(const double* b, double* x) const;
+  std::size_t bytes() const { return x_.size() * sizeof(float) + s_.size() * sizeof(int); }
+
+ private:
+  int n_ = 0, n_super_ = 0;
+  std::vector<int> super_, pi_, s_, perm_;
+  std::vector<std::int64_t> px_;
+  std::vector<float> x_;
+  mutable std::vector<double> y_, tmp_;
+};
+
+void FactorSolver::assign(const cholmod_factor& L) {
+  if (!L.is_super || L.xtype != CHOLMOD_REAL || L.itype != CHOLMOD_INT || L.dtype != CHOLMOD_DOUBLE)
+    throw Error("solver", "internal: unexpected CHOLMOD factor type");
+  n_ = static_cast<int>(L.n);
+  n_super_ = static_cast<int>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  super_.assign(super, super + n_super_ + 1);
+  pi_.assign(pi, pi + n_super_ + 1);
+  px_.assign(px, px + n_super_ + 1);
+  const int* s = static_cast<const int*>(L.s);
+  s_.assign(s, s + pi[n_super_]);
+  perm_.resize(n_);
+  const int* P = static_cast<const int*>(L.Perm);
+  for (int k = 0; k < n_; ++k) perm_[k] = P ? P[k] : k;
+  const double* x = static_cast<const double*>(L.x);
+  x_.assign(x, x + px[n_super_]);
+  int max_rows = 0;
+  for (int sn = 0; sn < n_super_; ++sn) max_rows = std::max(max_rows, pi[sn + 1] - pi[sn]);
+  y_.assign(n_, 0.0);
+  tmp_.assign(max_rows, 0.0);
+
+}
+
+// The two triangular solves of FactorSolver, compiled per instruction set (solve_factor below).
+struct FactorView {
+  int n, n_super;
+  const int *super, *pi, *s, *perm;
+  const std::int64_t* px;
+  const float* x;
+  double *y, *tmp;
+};
+
+[[gnu::always_inline]] inline void solve_factor_body(const FactorView& F, const double* b,
+                                                     double* x) {
+  const int n_ = F.n, n_super_ = F.n_super;
+  const int *super_ = F.super, *pi_ = F.pi, *s_ = F.s, *perm_ = F.perm;
+  const std::int64_t* px_ = F.px;
+  const float* x_ = F.x;
+  double* y = F.y;
+  double* tmp = F.tmp;
+  for (int k = 0; k < n_; ++k) y[k] = b[perm_[k]];
+  // Forward: L y = P b, supernode by supernode (column-major nsrow × nscol blocks).
+  for (int sn = 0; sn < n_super_; ++sn) {
+    const int k1 = super_[sn], nscol = super_[sn + 1] - k1;
+    const int psi = pi_[sn], nsrow = pi_[sn + 1] - psi, nb = nsrow - nscol;
+    const float* Ls = x_ + px_[sn];
+    for (int j = 0; j < nscol; ++j) {
+      const float* col = Ls + std::int64_t{j} * nsrow;
+      const double yj = y[k1 + j] / col[j];
+      y[k1 + j] = yj;
+      for (int i = j + 1; i < nscol; ++i) y[k1 + i] -= col[i] * yj;
+    }
+    if (nb == 0) continue;
+    std::fill(tmp, tmp + nb, 0.0);
+    for (int j = 0; j < nscol; ++j) {
+      const float* col = Ls + std::int64_t{j} * nsrow + nscol;
+      const double yj = y[k1 + j];
+      for (int i = 0; i < nb; ++i) tmp[i] += col[i] * yj;
+    }
+    const int* rows = s_ + psi + nscol;
+    for (int i = 0; i < nb; ++i) y[rows[i]] -= tmp[i];
+  }
+  // Backward: Lᵀ z = y.
+  for (int sn = n_super_ - 1; sn >= 0; --sn) {
+    const int k1 = super_[sn], nscol = super_[sn + 1] - k1;
+    const int psi = pi_[sn], nsrow = pi_[sn + 1] - psi, nb = nsrow - nscol;
+    const float* Ls = x_ + px_[sn];
+    if (nb > 0) {
+      const int* rows = s_ + psi + nscol;
+      for (int i = 0; i < nb; ++i) tmp[i] = y[rows[i]];
+      for (int j = 0; j < nscol; ++j) {
+        const float* col = Ls + std::int64_t{j} * nsrow + nscol;
+        double sum = 0.0;  // vector partial sums (a fixed order for a given build)
+#pragma omp simd reduction(+ : sum)
+        for (int i = 0; i < nb; ++i) sum += col[i] * tmp[i];
+        y[k1 + j] -= sum;
+      }
+    }
+    for (int j = nscol - 1; j >= 0; --j) {
+      const float* col = Ls + std::int64_t{j} * nsrow;
+      double v = 0.0;
+#pragma omp simd reduction(+ : v)
+      for (int i = j + 1; i < nscol; ++i) v += col[i] * y[k1 + i];
+      y[k1 + j] = (y[k1 + j] - v) / col[j];
+    }
+  }
+  for (int k = 0; k < n_; ++k) x[perm_[k]] = y[k];
+}
+
+void solve_factor_baseline(const FactorView& F, const double* b, double* x) {
+  solve_factor_body(F, b, x);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+[[gnu::target("avx2,fma")]] void solve_factor_avx2(const FactorView& F, const double* b,
+                                                   double* x) {
+  solve_factor_body(F, b, x);
+}
+[[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] void solve_factor_avx512(
+    const FactorView& F, const double* b, double* x) {
+  solve_factor_body(F, b, x);
+}
+#endif
+
+void FactorSolver::solve(const double* b, double* x) const {
+  const FactorView F{n_,         n_super_,   super_.data(), pi_.data(),  s_.data(),
+                     perm_.data(), px_.data(), x_.data(),     y_.data(), tmp_.data()};
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const auto fn = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512dq"))
+      return solve_factor_avx512;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return solve_factor_avx2;
+    return solve_factor_baseline;
+  }();
+  fn(F, b, x);
+#else
+  solve_factor_baseline(F, b, x);
+#endif
+}
+
+// Exposes the factor of Eigen's CHOLMOD wrapper.
+class SupernodalLLT : public Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> {
+ public:
+  const cholmod_factor* factor() const { return m_cholmodFactor; }
+};
+
 }  // namespace
 
 static SolveResult solve_implicit_once(const StaticProblem& problem,
@@ -105,7 +228,8 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
                                       ImplicitWorkspace* ws, const std::vector<double>* guess);
 
 struct ImplicitWorkspace::Impl {
-  Eigen::CholmodSupernodalLLT<ColMatrix, Eigen::Lower> llt;
+  std::unique_ptr<SupernodalLLT> llt = std::make_unique<SupernodalLLT>();  // freed once copied
+  FactorSolver factor;
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
   std::vector<std::uint8_t> fixed;  // the DOF pattern it was built for
   double radius = 0.0;
@@ -165,7 +289,7 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
                                  ImplicitWorkspace::Impl& P) {
   using Clock = std::chrono::steady_clock;
   const ShellModel& model = *problem.model;
-  auto& cm = P.llt.cholmod();
+  auto& cm = P.llt->cholmod();
   cm.nmethods = 1;
   cm.print = 0;  // our own message explains a failed factorisation
   cm.method[0].ordering = CHOLMOD_NATURAL;
@@ -184,20 +308,22 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
       progress(fmt::format("implicit: assembled and ordered {} nonzeros in {:.2f} s", Kc.nonZeros(),
                            std::chrono::duration<double>(Clock::now() - t0).count()));
   }
-  P.llt.analyzePattern(M);
+  P.llt->analyzePattern(M);
   if (progress && settings.progress_interval_s > 0.0)
     progress(fmt::format("implicit: ordering done at {:.2f} s",
                          std::chrono::duration<double>(Clock::now() - t0).count()));
-  P.llt.factorize(M);
-  if (P.llt.info() != Eigen::Success)
+  P.llt->factorize(M);
+  if (P.llt->info() != Eigen::Success)
     throw Error(settings.preconditioner_radius > 0.0 ? "solver.preconditioner" : "constraints",
                 "the stiffness matrix is singular: the structure is not sufficiently constrained "
                 "(add clamped edges or constraints that remove every rigid-body motion)");
   if (progress && settings.progress_interval_s > 0.0)
     progress(fmt::format("implicit: factorised at {:.2f} s; factor nnz {:.3g}, flops {:.3g}, ordering {}", std::chrono::duration<double>(Clock::now() - t0).count(),
-                         P.llt.cholmod().lnz, P.llt.cholmod().fl, P.llt.cholmod().selected));
+                         P.llt->cholmod().lnz, P.llt->cholmod().fl, P.llt->cholmod().selected));
   M.resize(0, 0);
   M.data().squeeze();
+  P.factor.assign(*P.llt->factor());
+  P.llt.reset();
 
 }
 
@@ -247,7 +373,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     own->fixed = problem.fixed;
     own->radius = settings.preconditioner_radius;
   }
-  auto& llt = reuse ? ws->impl->llt : own->llt;
+  const FactorSolver& factor = reuse ? ws->impl->factor : own->factor;
   const auto& perm = reuse ? ws->impl->perm : own->perm;
   res.setup_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (progress && settings.progress_interval_s > 0.0 && !reuse)
@@ -262,7 +388,6 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     for (std::int64_t a = 0; a < nf; ++a) y[a] = -(fbuf[free_dofs[a]] - f0[free_dofs[a]]);
   };
 
-  const SerialBlas serial_blas;  // for the triangular solves below
   // Flexible GMRES(restart), x0 = 0.
   Vec x = Vec::Zero(nf), r = b, w;
   std::vector<Vec> V, Z;
@@ -270,6 +395,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   Vec cs(restart), sn(restart), g(restart + 1);
   long total_it = 0;
   double rel = 1.0;
+  double precond_s = 0.0, operator_s = 0.0;  // time in preconditioner solves and K products
   auto last_report = Clock::now();
   double prev_cycle = 2.0;
   bool stagnated = false;
@@ -289,8 +415,14 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     g[0] = beta;
     int j = 0;
     for (; j < restart && total_it < max_it; ++j, ++total_it) {
-      Z.push_back(perm.inverse() * llt.solve(perm * V[j]));
+      const auto tp = Clock::now();
+      Vec pv = perm * V[j];
+      factor.solve(pv.data(), pv.data());
+      Z.push_back(perm.inverse() * pv);
+      const auto tk = Clock::now();
       apply_K(Z[j], w);
+      precond_s += std::chrono::duration<double>(tk - tp).count();
+      operator_s += std::chrono::duration<double>(Clock::now() - tk).count();
       for (int i = 0; i <= j; ++i) {
         H(i, j) = w.dot(V[i]);
         w -= H(i, j) * V[i];
@@ -346,6 +478,11 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
       ws->impl->stale = true;  // renew it before the next solve
     }
   }
+  if (progress && settings.progress_interval_s > 0.0)
+    progress(fmt::format("implicit: GMRES {:.2f} s, of which preconditioner solves {:.2f} s and "
+                         "operator products {:.2f} s",
+                         std::chrono::duration<double>(Clock::now() - t0).count() - res.setup_s,
+                         precond_s, operator_s));
   for (std::int64_t a = 0; a < nf; ++a) res.q[free_dofs[a]] += x[a];
   problem.expand(res.q.data());
   res.iterations = total_it;
