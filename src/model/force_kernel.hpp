@@ -44,6 +44,7 @@ struct Args {
   const double* T = nullptr;           // temperature change per point (read only when thermal)
   bool thermal = false;                // false: every T is 0 (the α T terms vanish exactly)
   const Index* owner_point = nullptr;
+  bool one_owner_per_point = false;     // true: owner k is point k (owner_point is the identity)
   const Index* owner_offset = nullptr;  // point -> owners
   const double* owner_area = nullptr;
   const double* owner_thickness = nullptr;

@@ -79,7 +79,7 @@ PDSHELL_SIMD_FN M intact_mask(const std::uint8_t* intact, BondIndex c, const Lan
   return m & ln.live;
 }
 
-template <bool Thermal>
+template <bool Thermal, bool Identity>
 PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, double* theta,
                                          double* theta_b) {
   const double* q = a.q;
@@ -97,7 +97,7 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
     for (BondIndex c = b0; c < b1; c += W) {
       const Lanes ln = lanes(c, b1);
       const I jo = bond_indices(a.nbr, c, ln);
-      const I jt = gather(op, jo);
+      const I jt = Identity ? jo : gather(op, jo);
       const I jq = jt * kDofsPerPoint;
       const M ok = intact_mask(a.intact, c, ln);
       V t0, t1, t2, n0, n1, n2;
@@ -120,7 +120,7 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
   }
 }
 
-template <bool Thermal>
+template <bool Thermal, bool Identity>
 PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f) {
   const double* q = a.q;
   const double* T = a.T;
@@ -140,7 +140,7 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
       for (BondIndex c = b0; c < b1; c += W) {
         const Lanes ln = lanes(c, b1);
         const I jo = bond_indices(a.nbr, c, ln);
-        const I jt = gather(op, jo);
+        const I jt = Identity ? jo : gather(op, jo);
         const I jq = jt * kDofsPerPoint;
         const I jc = jo * 8;
         const M ok = intact_mask(a.intact, c, ln);
@@ -186,17 +186,22 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
 }
 
 PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
+  // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
-    dilatation_body<true>(a, k0, k1, th, thb);
+    dilatation_body<true, false>(a, k0, k1, th, thb);
+  else if (a.one_owner_per_point)
+    dilatation_body<false, true>(a, k0, k1, th, thb);
   else
-    dilatation_body<false>(a, k0, k1, th, thb);
+    dilatation_body<false, false>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void forces(const Args& a, Index p0, Index p1, double* f) {
   if (a.thermal)
-    force_body<true>(a, p0, p1, f);
+    force_body<true, false>(a, p0, p1, f);
+  else if (a.one_owner_per_point)
+    force_body<false, true>(a, p0, p1, f);
   else
-    force_body<false>(a, p0, p1, f);
+    force_body<false, false>(a, p0, p1, f);
 }
 
 #undef PDSHELL_SIMD_FN

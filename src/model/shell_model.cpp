@@ -52,6 +52,9 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
   coef_.assign(n_own, kernel::Coefficients{});
+  one_owner_per_point_ = n_own == cloud_.n_points();
+  for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
+    one_owner_per_point_ = cloud_.owner_point[k] == k;
 }
 
 void ShellModel::apply_lattice_correction() {
@@ -162,6 +165,7 @@ kernel::Args ShellModel::kernel_args(const double* q) const {
       break;
     }
   a.owner_point = cloud_.owner_point.data();
+  a.one_owner_per_point = one_owner_per_point_;
   a.owner_offset = cloud_.owner_offset.data();
   a.owner_area = cloud_.owner_area.data();
   a.owner_thickness = cloud_.owner_thickness.data();

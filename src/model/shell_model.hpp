@@ -103,6 +103,7 @@ class ShellModel {
   OwnerConstants c_;
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
+  bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
 };
 
 }  // namespace pdshell
