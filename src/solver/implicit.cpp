@@ -102,14 +102,29 @@ void FactorSolver::assign(const cholmod_factor& L) {
   const int* px = static_cast<const int*>(L.px);
   super_.assign(super, super + n_super_ + 1);
   pi_.assign(pi, pi + n_super_ + 1);
-  px_.assign(px, px + n_super_ + 1);
+  px_.assign(n_super_ + 1, 0);
   const int* s = static_cast<const int*>(L.s);
   s_.assign(s, s + pi[n_super_]);
   perm_.resize(n_);
   const int* P = static_cast<const int*>(L.Perm);
   for (int k = 0; k < n_; ++k) perm_[k] = P ? P[k] : k;
+  // Only the lower trapezoid of each supernode: column j keeps rows j..nsrow-1 (CHOLMOD stores
+  // the whole nsrow × nscol block, whose upper triangle is unused: 19% of it here).
   const double* x = static_cast<const double*>(L.x);
-  x_.assign(x, x + px[n_super_]);
+  for (int sn = 0; sn < n_super_; ++sn) {
+    const std::int64_t nscol = super[sn + 1] - super[sn], nsrow = pi[sn + 1] - pi[sn];
+    px_[sn + 1] = px_[sn] + nscol * nsrow - nscol * (nscol - 1) / 2;
+  }
+  x_.resize(px_[n_super_]);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int sn = 0; sn < n_super_; ++sn) {
+    const int nscol = super[sn + 1] - super[sn], nsrow = pi[sn + 1] - pi[sn];
+    float* out = x_.data() + px_[sn];
+    for (int j = 0; j < nscol; ++j) {
+      const double* col = x + px[sn] + std::int64_t{j} * nsrow;
+      for (int i = j; i < nsrow; ++i) *out++ = static_cast<float>(col[i]);
+    }
+  }
   int max_rows = 0;
   for (int sn = 0; sn < n_super_; ++sn) max_rows = std::max(max_rows, pi[sn + 1] - pi[sn]);
   y_.assign(n_, 0.0);
@@ -140,18 +155,20 @@ struct FactorView {
     const int k1 = super_[sn], nscol = super_[sn + 1] - k1;
     const int psi = pi_[sn], nsrow = pi_[sn + 1] - psi, nb = nsrow - nscol;
     const float* Ls = x_ + px_[sn];
-    for (int j = 0; j < nscol; ++j) {
-      const float* col = Ls + std::int64_t{j} * nsrow;
-      const double yj = y[k1 + j] / col[j];
+    // Column j (rows j..nsrow-1) starts at Ls + j nsrow - j (j - 1) / 2.
+    const float* col = Ls;
+    for (int j = 0; j < nscol; col += nsrow - j, ++j) {
+      const double yj = y[k1 + j] / col[0];
       y[k1 + j] = yj;
-      for (int i = j + 1; i < nscol; ++i) y[k1 + i] -= col[i] * yj;
+      for (int i = j + 1; i < nscol; ++i) y[k1 + i] -= col[i - j] * yj;
     }
     if (nb == 0) continue;
     std::fill(tmp, tmp + nb, 0.0);
-    for (int j = 0; j < nscol; ++j) {
-      const float* col = Ls + std::int64_t{j} * nsrow + nscol;
+    col = Ls;
+    for (int j = 0; j < nscol; col += nsrow - j, ++j) {
+      const float* below = col + (nscol - j);
       const double yj = y[k1 + j];
-      for (int i = 0; i < nb; ++i) tmp[i] += col[i] * yj;
+      for (int i = 0; i < nb; ++i) tmp[i] += below[i] * yj;
     }
     const int* rows = s_ + psi + nscol;
     for (int i = 0; i < nb; ++i) y[rows[i]] -= tmp[i];
@@ -164,20 +181,21 @@ struct FactorView {
     if (nb > 0) {
       const int* rows = s_ + psi + nscol;
       for (int i = 0; i < nb; ++i) tmp[i] = y[rows[i]];
-      for (int j = 0; j < nscol; ++j) {
-        const float* col = Ls + std::int64_t{j} * nsrow + nscol;
+      const float* col = Ls;
+      for (int j = 0; j < nscol; col += nsrow - j, ++j) {
+        const float* below = col + (nscol - j);
         double sum = 0.0;  // vector partial sums (a fixed order for a given build)
 #pragma omp simd reduction(+ : sum)
-        for (int i = 0; i < nb; ++i) sum += col[i] * tmp[i];
+        for (int i = 0; i < nb; ++i) sum += below[i] * tmp[i];
         y[k1 + j] -= sum;
       }
     }
     for (int j = nscol - 1; j >= 0; --j) {
-      const float* col = Ls + std::int64_t{j} * nsrow;
+      const float* col = Ls + std::int64_t{j} * nsrow - std::int64_t{j} * (j - 1) / 2;
       double v = 0.0;
 #pragma omp simd reduction(+ : v)
-      for (int i = j + 1; i < nscol; ++i) v += col[i] * y[k1 + i];
-      y[k1 + j] = (y[k1 + j] - v) / col[j];
+      for (int i = j + 1; i < nscol; ++i) v += col[i - j] * y[k1 + i];
+      y[k1 + j] = (y[k1 + j] - v) / col[0];
     }
   }
   for (int k = 0; k < n_; ++k) x[perm_[k]] = y[k];
