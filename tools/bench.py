@@ -111,6 +111,8 @@ def main():
 
     print(f"# pdshell kernel benchmark, PDSHELL_BENCH_N={n} ({n}x{n} points per geometry)")
     print(f"STREAM triad: 1 thread {bw[1] / 1e9:.2f} GB/s, 2 threads {bw[2] / 1e9:.2f} GB/s")
+    isa = res["Plate"][1].get("label", "?")
+    print(f"force kernel instruction set: {isa} (PDSHELL_KERNEL_ISA=baseline|avx2|avx512 forces one)")
     print()
     print("| geometry | threads | points | bonds | time / force eval | bond evals / s | "
           "streamed B / bond | memory-bound rate | fraction | model B / bond | RSS B / bond | "
