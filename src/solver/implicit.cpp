@@ -83,13 +83,25 @@ class FactorSolver {
   // x = (L Lᵀ)⁻¹ b in the factor's own ordering, b and x of size n (may alias).
   void solve(const double* b, double* x) const;
   std::size_t bytes() const { return x_.size() * sizeof(float) + s_.size() * sizeof(int); }
+  // Shares of the factor in the two subtrees solved side by side (0, 0 when not split).
+  std::pair<double, double> split_shares() const {
+    if (split_ <= 0) return {0.0, 0.0};
+    const double all = static_cast<double>(px_[n_super_]);
+    return {px_[split_] / all, (px_[chain_] - px_[split_]) / all};
+  }
 
  private:
+  void split_tree();
+
   int n_ = 0, n_super_ = 0;
   std::vector<int> super_, pi_, s_, perm_;
   std::vector<std::int64_t> px_;
   std::vector<float> x_;
-  mutable std::vector<double> y_, tmp_;
+  // Two independent subtrees [0, split_) and [split_, chain_) below the root chain
+  // [chain_, n_super_) whose first column is top_ (split_ = 0: one serial sweep).
+  int split_ = 0, chain_ = 0, top_ = 0;
+  std::size_t tmp_size_ = 0;
+  mutable std::vector<double> y_, tmp_, buf_;
 };
 
 void FactorSolver::assign(const cholmod_factor& L) {
@@ -128,33 +140,29 @@ void FactorSolver::assign(const cholmod_factor& L) {
   int max_rows = 0;
   for (int sn = 0; sn < n_super_; ++sn) max_rows = std::max(max_rows, pi[sn + 1] - pi[sn]);
   y_.assign(n_, 0.0);
-  tmp_.assign(max_rows, 0.0);
-
+  split_ = chain_ = top_ = 0;
+  split_tree();
+  tmp_size_ = max_rows;
+  tmp_.assign(2 * tmp_size_, 0.0);
+  buf_.assign(split_ > 0 ? 2 * std::size_t(n_ - top_) : 0, 0.0);
 }
 
-// The two triangular solves of FactorSolver, compiled per instruction set (solve_factor below).
+// The two triangular solves of FactorSolver over ranges of supernodes, compiled per instruction
+// set (factor_fns below).
 struct FactorView {
-  int n, n_super;
-  const int *super, *pi, *s, *perm;
+  const int *super, *pi, *s;
   const std::int64_t* px;
   const float* x;
-  double *y, *tmp;
 };
 
-[[gnu::always_inline]] inline void solve_factor_body(const FactorView& F, const double* b,
-                                                     double* x) {
-  const int n_ = F.n, n_super_ = F.n_super;
-  const int *super_ = F.super, *pi_ = F.pi, *s_ = F.s, *perm_ = F.perm;
-  const std::int64_t* px_ = F.px;
-  const float* x_ = F.x;
-  double* y = F.y;
-  double* tmp = F.tmp;
-  for (int k = 0; k < n_; ++k) y[k] = b[perm_[k]];
-  // Forward: L y = P b, supernode by supernode (column-major nsrow × nscol blocks).
-  for (int sn = 0; sn < n_super_; ++sn) {
-    const int k1 = super_[sn], nscol = super_[sn + 1] - k1;
-    const int psi = pi_[sn], nsrow = pi_[sn + 1] - psi, nb = nsrow - nscol;
-    const float* Ls = x_ + px_[sn];
+// Forward substitution over supernodes [sn0, sn1): y ← L⁻¹ y on their columns; updates to rows
+// at or after `top` go to buf[row − top] (added, to be subtracted later) instead of y.
+[[gnu::always_inline]] inline void forward_body(const FactorView& F, int sn0, int sn1, double* y,
+                                                double* tmp, int top, double* buf) {
+  for (int sn = sn0; sn < sn1; ++sn) {
+    const int k1 = F.super[sn], nscol = F.super[sn + 1] - k1;
+    const int psi = F.pi[sn], nsrow = F.pi[sn + 1] - psi, nb = nsrow - nscol;
+    const float* Ls = F.x + F.px[sn];
     // Column j (rows j..nsrow-1) starts at Ls + j nsrow - j (j - 1) / 2.
     const float* col = Ls;
     for (int j = 0; j < nscol; col += nsrow - j, ++j) {
@@ -170,16 +178,26 @@ struct FactorView {
       const double yj = y[k1 + j];
       for (int i = 0; i < nb; ++i) tmp[i] += below[i] * yj;
     }
-    const int* rows = s_ + psi + nscol;
-    for (int i = 0; i < nb; ++i) y[rows[i]] -= tmp[i];
+    const int* rows = F.s + psi + nscol;
+    for (int i = 0; i < nb; ++i) {
+      if (rows[i] < top)
+        y[rows[i]] -= tmp[i];
+      else
+        buf[rows[i] - top] += tmp[i];
+    }
   }
-  // Backward: Lᵀ z = y.
-  for (int sn = n_super_ - 1; sn >= 0; --sn) {
-    const int k1 = super_[sn], nscol = super_[sn + 1] - k1;
-    const int psi = pi_[sn], nsrow = pi_[sn + 1] - psi, nb = nsrow - nscol;
-    const float* Ls = x_ + px_[sn];
+}
+
+// Backward substitution over supernodes [sn0, sn1), last first: y ← L⁻ᵀ y on their columns
+// (the rows below them are final).
+[[gnu::always_inline]] inline void backward_body(const FactorView& F, int sn0, int sn1, double* y,
+                                                 double* tmp) {
+  for (int sn = sn1 - 1; sn >= sn0; --sn) {
+    const int k1 = F.super[sn], nscol = F.super[sn + 1] - k1;
+    const int psi = F.pi[sn], nsrow = F.pi[sn + 1] - psi, nb = nsrow - nscol;
+    const float* Ls = F.x + F.px[sn];
     if (nb > 0) {
-      const int* rows = s_ + psi + nscol;
+      const int* rows = F.s + psi + nscol;
       for (int i = 0; i < nb; ++i) tmp[i] = y[rows[i]];
       const float* col = Ls;
       for (int j = 0; j < nscol; col += nsrow - j, ++j) {
@@ -198,39 +216,128 @@ struct FactorView {
       y[k1 + j] = (y[k1 + j] - v) / col[0];
     }
   }
-  for (int k = 0; k < n_; ++k) x[perm_[k]] = y[k];
 }
 
-void solve_factor_baseline(const FactorView& F, const double* b, double* x) {
-  solve_factor_body(F, b, x);
-}
+using ForwardFn = void (*)(const FactorView&, int, int, double*, double*, int, double*);
+using BackwardFn = void (*)(const FactorView&, int, int, double*, double*);
+#define PDSHELL_FACTOR_VARIANT(NAME, ATTR)                                                       \
+  ATTR void forward_##NAME(const FactorView& F, int a, int b, double* y, double* t, int top,   \
+                           double* buf) {                                                      \
+    forward_body(F, a, b, y, t, top, buf);                                                     \
+  }                                                                                            \
+  ATTR void backward_##NAME(const FactorView& F, int a, int b, double* y, double* t) {         \
+    backward_body(F, a, b, y, t);                                                              \
+  }
+PDSHELL_FACTOR_VARIANT(baseline, )
 #if defined(__x86_64__) && defined(__GNUC__)
-[[gnu::target("avx2,fma")]] void solve_factor_avx2(const FactorView& F, const double* b,
-                                                   double* x) {
-  solve_factor_body(F, b, x);
-}
-[[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] void solve_factor_avx512(
-    const FactorView& F, const double* b, double* x) {
-  solve_factor_body(F, b, x);
-}
+PDSHELL_FACTOR_VARIANT(avx2, [[gnu::target("avx2,fma")]])
+PDSHELL_FACTOR_VARIANT(avx512, [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]])
 #endif
+#undef PDSHELL_FACTOR_VARIANT
 
-void FactorSolver::solve(const double* b, double* x) const {
-  const FactorView F{n_,         n_super_,   super_.data(), pi_.data(),  s_.data(),
-                     perm_.data(), px_.data(), x_.data(),     y_.data(), tmp_.data()};
+struct FactorFns {
+  ForwardFn forward;
+  BackwardFn backward;
+};
+const FactorFns& factor_fns() {
+  static const FactorFns fns = [] {
 #if defined(__x86_64__) && defined(__GNUC__)
-  static const auto fn = [] {
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
         __builtin_cpu_supports("avx512dq"))
-      return solve_factor_avx512;
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return solve_factor_avx2;
-    return solve_factor_baseline;
-  }();
-  fn(F, b, x);
-#else
-  solve_factor_baseline(F, b, x);
+      return FactorFns{forward_avx512, backward_avx512};
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+      return FactorFns{forward_avx2, backward_avx2};
 #endif
+    return FactorFns{forward_baseline, backward_baseline};
+  }();
+  return fns;
+}
+
+void FactorSolver::split_tree() {
+  // Supernodal elimination tree: a supernode's parent holds its first row below the diagonal
+  // block. CHOLMOD's factor is postordered, so every subtree is a contiguous range.
+  std::vector<int> col_super(n_), parent(n_super_, -1), first(n_super_), n_children(n_super_, 0);
+  for (int sn = 0; sn < n_super_; ++sn)
+    for (int k = super_[sn]; k < super_[sn + 1]; ++k) col_super[k] = sn;
+  for (int sn = 0; sn < n_super_; ++sn) {
+    first[sn] = sn;
+    const int nscol = super_[sn + 1] - super_[sn];
+    if (pi_[sn + 1] - pi_[sn] > nscol) parent[sn] = col_super[s_[pi_[sn] + nscol]];
+  }
+  for (int sn = 0; sn < n_super_; ++sn)
+    if (parent[sn] >= 0) {
+      if (parent[sn] <= sn) return;  // not postordered: no split, serial solves
+      first[parent[sn]] = std::min(first[parent[sn]], first[sn]);
+      ++n_children[parent[sn]];
+    }
+  if (n_super_ == 0) return;
+  // Split a range of consecutive subtrees (whose roots are `roots`) at a subtree boundary,
+  // balancing the factor entries on both sides.
+  auto balance = [&](const std::vector<int>& roots, std::int64_t begin, std::int64_t end) {
+    int best = -1;
+    std::int64_t best_diff = end - begin;
+    for (int r : roots) {
+      const std::int64_t left = px_[first[r]] - begin, diff = std::abs((end - begin) - 2 * left);
+      if (first[r] > 0 && diff < best_diff) best = first[r], best_diff = diff;
+    }
+    return best;
+  };
+  std::vector<int> roots;
+  for (int sn = 0; sn < n_super_; ++sn)
+    if (parent[sn] < 0) roots.push_back(sn);
+  if (roots.size() > 1) {
+    // A forest: independent trees (a flat shell's membrane and bending DOFs decouple).
+    const int best = balance(roots, 0, px_[n_super_]);
+    if (best <= 0) return;
+    split_ = best;
+    chain_ = n_super_;
+    top_ = n_;
+    return;
+  }
+  // One tree: its root chain down to the first node with several children, whose subtrees
+  // are then split in two.
+  int node = n_super_ - 1;
+  while (node > 0 && n_children[node] == 1) node = node - 1;  // the only child is node − 1
+  if (n_children[node] < 2) return;
+  std::vector<int> children;
+  for (int sn = 0; sn < node; ++sn)
+    if (parent[sn] == node) children.push_back(sn);
+  const int best = balance(children, 0, px_[node]);
+  if (best <= 0) return;
+  split_ = best;
+  chain_ = node;
+  top_ = super_[node];
+}
+
+void FactorSolver::solve(const double* b, double* x) const {
+  const FactorView F{super_.data(), pi_.data(), s_.data(), px_.data(), x_.data()};
+  const FactorFns& fn = factor_fns();
+  double* y = y_.data();
+  for (int k = 0; k < n_; ++k) y[k] = b[perm_[k]];
+  if (split_ <= 0) {
+    fn.forward(F, 0, n_super_, y, tmp_.data(), n_, nullptr);
+    fn.backward(F, 0, n_super_, y, tmp_.data());
+  } else {
+    // Two independent subtrees [0, split_) and [split_, chain_), then the root chain. The
+    // subtrees' updates to the chain's rows are summed apart and applied in a fixed order, so the
+    // result does not depend on the number of threads.
+    double* buf[2] = {buf_.data(), buf_.data() + (n_ - top_)};
+    std::fill(buf_.begin(), buf_.end(), 0.0);
+#pragma omp parallel for schedule(static, 1)
+    for (int part = 0; part < 2; ++part)
+      fn.forward(F, part == 0 ? 0 : split_, part == 0 ? split_ : chain_, y,
+                 tmp_.data() + static_cast<std::size_t>(part) * tmp_size_, top_, buf[part]);
+    for (int part = 0; part < 2; ++part)
+      for (int r = top_; r < n_; ++r) y[r] -= buf[part][r - top_];
+    fn.forward(F, chain_, n_super_, y, tmp_.data(), n_, nullptr);
+    fn.backward(F, chain_, n_super_, y, tmp_.data());
+#pragma omp parallel for schedule(static, 1)
+    for (int part = 0; part < 2; ++part)
+      fn.backward(F, part == 0 ? 0 : split_, part == 0 ? split_ : chain_, y,
+                  tmp_.data() + static_cast<std::size_t>(part) * tmp_size_);
+  }
+  for (int k = 0; k < n_; ++k) x[perm_[k]] = y[k];
 }
 
 // Exposes the factor of Eigen's CHOLMOD wrapper.
@@ -342,6 +449,12 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
   M.data().squeeze();
   P.factor.assign(*P.llt->factor());
   P.llt.reset();
+  if (progress && settings.progress_interval_s > 0.0) {
+    const auto [a, b] = P.factor.split_shares();
+    progress(fmt::format("implicit: single-precision factor {:.0f} MB; triangular solves in two "
+                         "subtrees side by side holding {:.0f}% and {:.0f}% of it",
+                         P.factor.bytes() / 1e6, 100 * a, 100 * b));
+  }
 
 }
 
