@@ -8,6 +8,7 @@
 // spectrally close to K (the dilatation terms are a low-rank-per-point correction), so GMRES needs
 // a handful of iterations even for very thin shells (L/h = 1000).
 #include <Eigen/CholmodSupport>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -18,9 +19,33 @@
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
 
+// OpenBLAS (CHOLMOD's BLAS on Debian) runs its own thread pool; independent diagonal blocks are
+// factorised side by side with one BLAS thread each (weak: absent with another BLAS).
+extern "C" void openblas_set_num_threads(int) __attribute__((weak));
+extern "C" int openblas_get_num_threads() __attribute__((weak));
+
 namespace pdshell {
 
 namespace {
+
+// Sets OpenBLAS to one thread for its lifetime (no-op without OpenBLAS).
+class SerialBlas {
+ public:
+  SerialBlas() {
+    if (openblas_set_num_threads && openblas_get_num_threads) {
+      saved_ = openblas_get_num_threads();
+      openblas_set_num_threads(1);
+    }
+  }
+  ~SerialBlas() {
+    if (saved_ > 0) openblas_set_num_threads(saved_);
+  }
+  SerialBlas(const SerialBlas&) = delete;
+  SerialBlas& operator=(const SerialBlas&) = delete;
+
+ private:
+  int saved_ = 0;
+};
 
 using Vec = Eigen::VectorXd;
 using ColMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -354,7 +379,27 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
 
 struct ImplicitWorkspace::Impl {
   std::unique_ptr<SupernodalLLT> llt = std::make_unique<SupernodalLLT>();  // freed once copied
-  FactorSolver factor;
+  // Independent diagonal blocks of the (permuted) preconditioner, each with its factor; `dofs`
+  // (increasing) are the block's rows, empty for a single block holding everything.
+  struct Block {
+    std::vector<int> dofs;
+    FactorSolver factor;
+  };
+  std::vector<Block> blocks;
+  mutable std::vector<std::vector<double>> block_rhs;
+  // v ← M⁻¹ v (permuted order), the blocks side by side.
+  void solve(double* v) const {
+    if (blocks.size() == 1 && blocks[0].dofs.empty()) return blocks[0].factor.solve(v, v);
+    const int nb = static_cast<int>(blocks.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int c = 0; c < nb; ++c) {
+      const auto& d = blocks[c].dofs;
+      auto& r = block_rhs[c];
+      for (std::size_t a = 0; a < d.size(); ++a) r[a] = v[d[a]];
+      blocks[c].factor.solve(r.data(), r.data());
+      for (std::size_t a = 0; a < d.size(); ++a) v[d[a]] = r[a];
+    }
+  }
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
   std::vector<std::uint8_t> fixed;  // the DOF pattern it was built for
   double radius = 0.0;
@@ -433,29 +478,119 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
       progress(fmt::format("implicit: assembled and ordered {} nonzeros in {:.2f} s", Kc.nonZeros(),
                            std::chrono::duration<double>(Clock::now() - t0).count()));
   }
-  P.llt->analyzePattern(M);
+  // Connected components of M's graph: independent diagonal blocks (a flat shell's membrane and
+  // bending DOFs decouple), factorised side by side.
+  std::vector<int> comp(nf);
+  int n_comp = 0;
+  {
+    std::vector<int> up(nf);
+    std::iota(up.begin(), up.end(), 0);
+    auto find = [&](int i) {
+      while (up[i] != i) i = up[i] = up[up[i]];
+      return i;
+    };
+    for (int j = 0; j < M.outerSize(); ++j)
+      for (ColMatrix::InnerIterator it(M, j); it; ++it) {
+        const int a = find(static_cast<int>(it.row())), b = find(j);
+        if (a != b) up[std::max(a, b)] = std::min(a, b);
+      }
+    std::vector<int> id(nf, -1);
+    for (int i = 0; i < nf; ++i) {
+      const int r = find(i);
+      if (id[r] < 0) id[r] = n_comp++;
+      comp[i] = id[r];
+    }
+  }
+  // Split only into a few large blocks (a flat shell's two); anything else — e.g. DOFs left
+  // without stiffness by broken bonds, which make the matrix singular — goes to CHOLMOD whole,
+  // as before, so its failure is reported and handled the same way.
+  if (n_comp > 1) {
+    std::vector<std::int64_t> size(n_comp, 0);
+    for (int i = 0; i < nf; ++i) ++size[comp[i]];
+    if (n_comp > 4 || *std::min_element(size.begin(), size.end()) * 10 < nf) n_comp = 1;
+  }
+  P.blocks.assign(n_comp, {});
+  std::vector<ColMatrix> sub(n_comp);
+  if (n_comp == 1) {
+    sub[0] = std::move(M);
+  } else {
+    std::vector<int> local(nf);
+    for (int i = 0; i < nf; ++i) {
+      local[i] = static_cast<int>(P.blocks[comp[i]].dofs.size());
+      P.blocks[comp[i]].dofs.push_back(i);
+    }
+    std::vector<std::vector<Eigen::Triplet<double, int>>> trip(n_comp);
+    for (int j = 0; j < M.outerSize(); ++j)
+      for (ColMatrix::InnerIterator it(M, j); it; ++it)
+        trip[comp[j]].emplace_back(local[it.row()], local[j], it.value());
+    M.resize(0, 0);
+    M.data().squeeze();
+    for (int c = 0; c < n_comp; ++c) {
+      const int m = static_cast<int>(P.blocks[c].dofs.size());
+      sub[c].resize(m, m);
+      sub[c].setFromTriplets(trip[c].begin(), trip[c].end());
+      trip[c] = {};
+    }
+  }
   if (progress && settings.progress_interval_s > 0.0)
-    progress(fmt::format("implicit: ordering done at {:.2f} s",
+    progress(fmt::format("implicit: {} independent block{} at {:.2f} s", n_comp,
+                         n_comp > 1 ? "s" : "",
                          std::chrono::duration<double>(Clock::now() - t0).count()));
-  P.llt->factorize(M);
-  if (P.llt->info() != Eigen::Success)
+  double lnz = 0.0, flops = 0.0;
+  int failed = 0;
+  {
+    // One BLAS thread per block when several are factorised at once (the same BLAS threads
+    // whatever OMP_NUM_THREADS, so the factor does not depend on it).
+    std::unique_ptr<SerialBlas> serial;
+    if (n_comp > 1) serial = std::make_unique<SerialBlas>();
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : failed)
+    for (int c = 0; c < n_comp; ++c) {
+      SupernodalLLT llt;
+      auto& cmc = llt.cholmod();
+      cmc.nmethods = 1;
+      cmc.print = 0;
+      cmc.method[0].ordering = CHOLMOD_NATURAL;
+      llt.analyzePattern(sub[c]);
+      llt.factorize(sub[c]);
+      if (llt.info() != Eigen::Success) {
+        ++failed;
+        continue;
+      }
+#pragma omp critical(pdshell_factor_stats)
+      {
+        lnz += llt.cholmod().lnz;
+        flops += llt.cholmod().fl;
+      }
+      sub[c] = ColMatrix();
+      try {
+        P.blocks[c].factor.assign(*llt.factor());
+      } catch (...) {  // an unexpected factor type (reported as a failed factorisation)
+        ++failed;
+      }
+    }
+  }
+  if (failed)
     throw Error(settings.preconditioner_radius > 0.0 ? "solver.preconditioner" : "constraints",
                 "the stiffness matrix is singular: the structure is not sufficiently constrained "
                 "(add clamped edges or constraints that remove every rigid-body motion)");
-  if (progress && settings.progress_interval_s > 0.0)
-    progress(fmt::format("implicit: factorised at {:.2f} s; factor nnz {:.3g}, flops {:.3g}, ordering {}", std::chrono::duration<double>(Clock::now() - t0).count(),
-                         P.llt->cholmod().lnz, P.llt->cholmod().fl, P.llt->cholmod().selected));
-  M.resize(0, 0);
-  M.data().squeeze();
-  P.factor.assign(*P.llt->factor());
+  P.block_rhs.assign(n_comp, {});
+  for (int c = 0; c < n_comp; ++c) P.block_rhs[c].resize(P.blocks[c].dofs.size());
   P.llt.reset();
   if (progress && settings.progress_interval_s > 0.0) {
-    const auto [a, b] = P.factor.split_shares();
-    progress(fmt::format("implicit: single-precision factor {:.0f} MB; triangular solves in two "
-                         "subtrees side by side holding {:.0f}% and {:.0f}% of it",
-                         P.factor.bytes() / 1e6, 100 * a, 100 * b));
+    std::size_t bytes = 0;
+    for (const auto& bl : P.blocks) bytes += bl.factor.bytes();
+    progress(fmt::format("implicit: factorised at {:.2f} s; factor nnz {:.3g}, flops {:.3g}, "
+                         "single-precision copy {:.0f} MB",
+                         std::chrono::duration<double>(Clock::now() - t0).count(), lnz, flops,
+                         bytes / 1e6));
+    if (n_comp == 1) {
+      const auto [a, b] = P.blocks[0].factor.split_shares();
+      if (a > 0.0)
+        progress(fmt::format("implicit: triangular solves in two subtrees side by side holding "
+                             "{:.0f}% and {:.0f}% of the factor",
+                             100 * a, 100 * b));
+    }
   }
-
 }
 
 static SolveResult solve_implicit_once(const StaticProblem& problem,
@@ -504,7 +639,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     own->fixed = problem.fixed;
     own->radius = settings.preconditioner_radius;
   }
-  const FactorSolver& factor = reuse ? ws->impl->factor : own->factor;
+  const ImplicitWorkspace::Impl& precond = reuse ? *ws->impl : *own;
   const auto& perm = reuse ? ws->impl->perm : own->perm;
   res.setup_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (progress && settings.progress_interval_s > 0.0 && !reuse)
@@ -548,7 +683,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
     for (; j < restart && total_it < max_it; ++j, ++total_it) {
       const auto tp = Clock::now();
       Vec pv = perm * V[j];
-      factor.solve(pv.data(), pv.data());
+      precond.solve(pv.data());
       Z.push_back(perm.inverse() * pv);
       const auto tk = Clock::now();
       apply_K(Z[j], w);
