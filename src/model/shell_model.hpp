@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "family/bonds.hpp"
+#include "model/force_kernel.hpp"
 #include "points/point_cloud.hpp"
 
 namespace pdshell {
@@ -109,12 +110,16 @@ class ShellModel {
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
+  kernel::Args kernel_args(const double* q) const;
+  kernel::Args kernel_args(const double* q, const double* T) const;  // T: per-point temperatures
 
   PointCloud cloud_;
   ModelOptions options_;
   Bonds bonds_;
   OwnerConstants c_;
-  mutable std::vector<double> theta_, theta_b_, apd_, aqd_;
+  mutable std::vector<double> theta_, theta_b_;
+  mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
+  bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   std::function<void(double*, double*)> dilatation_exchange_;
 };
 
