@@ -14,6 +14,7 @@
 #include <numeric>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 #include "model/stiffness.hpp"
@@ -543,8 +544,7 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
     // whatever OMP_NUM_THREADS, so the factor does not depend on it).
     std::unique_ptr<SerialBlas> serial;
     if (n_comp > 1) serial = std::make_unique<SerialBlas>();
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : failed)
-    for (int c = 0; c < n_comp; ++c) {
+    auto factorise = [&](int c) {  // returns false on failure
       SupernodalLLT llt;
       auto& cmc = llt.cholmod();
       cmc.nmethods = 1;
@@ -552,10 +552,7 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
       cmc.method[0].ordering = CHOLMOD_NATURAL;
       llt.analyzePattern(sub[c]);
       llt.factorize(sub[c]);
-      if (llt.info() != Eigen::Success) {
-        ++failed;
-        continue;
-      }
+      if (llt.info() != Eigen::Success) return false;
 #pragma omp critical(pdshell_factor_stats)
       {
         lnz += llt.cholmod().lnz;
@@ -565,8 +562,17 @@ static void build_preconditioner(const StaticProblem& problem, const SolverSetti
       try {
         P.blocks[c].factor.assign(*llt.factor());
       } catch (...) {  // an unexpected factor type (reported as a failed factorisation)
-        ++failed;
+        return false;
       }
+      return true;
+    };
+    // CHOLMOD is only called from inside a parallel region when there are threads to share it
+    // (inside a one-thread region its own OpenMP loops were measured 10x slower here).
+    if (n_comp > 1 && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : failed)
+      for (int c = 0; c < n_comp; ++c) failed += factorise(c) ? 0 : 1;
+    } else {
+      for (int c = 0; c < n_comp; ++c) failed += factorise(c) ? 0 : 1;
     }
   }
   if (failed)
