@@ -330,6 +330,18 @@ TEST(Explicit, UnstableTimeStepRefused) {
     std::snprintf(buf, sizeof buf, "%.6g", dt_crit);
     EXPECT_NE(m.find(buf), std::string::npos) << m;
   }
+  // A user step at or below the Gershgorin bound skips the power iteration (reported).
+  s.dt = 0.5 * est.gershgorin;
+  s.end_time = 10 * s.dt;
+  std::string report;
+  ExplicitCallbacks cb;
+  cb.progress = [&](const std::string& m) { report += m + "\n"; };
+  s.progress_interval_s = 1e9;
+  st = initial_explicit_state(pb, {}, b.c.initial_velocity);
+  EXPECT_NO_THROW(solve_explicit(pb, b.model, s, st, cb));
+  EXPECT_NE(report.find("power iteration skipped"), std::string::npos) << report;
+  s.end_time = b.c.explicit_dynamics.end_time;
+  s.progress_interval_s = 0;
   // The automatic step (safety 0.8 × the estimate) runs stably.
   s.dt = 0.0;
   st = initial_explicit_state(pb, {}, b.c.initial_velocity);

@@ -293,7 +293,20 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     for (const auto& l : settings.temperature)
       if (std::int64_t(l.dT.size()) != model.n_points())
         throw Error("temperature", "internal: a temperature field of the wrong size");
-  const StableStep est = stable_time_steps(problem, M);
+  // A user step at or below the Gershgorin bound (a guaranteed lower bound of the stable limit)
+  // needs no power iteration, unless a contact spring takes its stiffness from ω_max.
+  bool auto_contact = false;
+  for (const auto& pl : settings.contact) auto_contact |= !(pl.stiffness > 0.0);
+  StableStep est;
+  if (settings.dt > 0.0 && !auto_contact) {
+    est.gershgorin = gershgorin_time_step(problem, M);
+    if (settings.dt <= est.gershgorin) {
+      est.omega2 = 4.0 / (est.gershgorin * est.gershgorin);
+      est.dt = est.gershgorin;
+      est.method = "Gershgorin";
+    }
+  }
+  if (!(est.dt > 0.0)) est = stable_time_steps(problem, M);
   // Contact springs: k per point, and their share of ω_max² (Weyl: ω² ≤ ω_K² + max k/m).
   Dynamics dyn{problem, M, n, settings.contact, {}};
   double w2_contact = 0.0;
@@ -332,8 +345,9 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     cb.progress(fmt::format("explicit: stable step 2/ω_max: power iteration {} ({} iterations), "
                             "Gershgorin bound {:.4g} s{}; using dt = {:.4g} s ({}), {} steps to "
                             "t = {:.4g} s{}",
-                            est.power > 0.0 ? fmt::format("{:.4g} s", est.power)
-                                            : std::string("did not converge"),
+                            est.power > 0.0      ? fmt::format("{:.4g} s", est.power)
+                            : est.iterations > 0 ? std::string("did not converge")
+                                                 : std::string("skipped (dt below the bound)"),
                             est.iterations, est.gershgorin,
                             settings.contact.empty()
                                 ? std::string()
