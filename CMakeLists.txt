@@ -5,6 +5,9 @@ option(PDSHELL_ENABLE_TESTS "Build the unit tests" ON)
 option(PDSHELL_ENABLE_BENCH "Build the benchmarks" ON)
 # Also build app/pdshell_mpi, the distributed pdshell (docs/cluster.md); app/pdshell stays serial.
 option(PDSHELL_ENABLE_MPI "Build pdshell_mpi (needs MPI: Debian libopenmpi-dev)" OFF)
+# With MPI: implicit solves on several processes through PETSc (Debian libpetsc-real-dev), when
+# pkg-config finds it.
+option(PDSHELL_ENABLE_PETSC "pdshell_mpi: distributed implicit solves through PETSc, if found" ON)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -21,6 +24,18 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 if(PDSHELL_ENABLE_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+  # PETSc (Debian libpetsc-real-dev) for implicit solves on several processes; optional: without
+  # it pdshell_mpi refuses them.
+  if(PDSHELL_ENABLE_PETSC)
+    pkg_check_modules(PETSC QUIET IMPORTED_TARGET PETSc)
+  else()
+    set(PETSC_FOUND FALSE)
+  endif()
+  if(PETSC_FOUND)
+    message(STATUS "pdshell_mpi: PETSc ${PETSC_VERSION} (distributed implicit solves)")
+  else()
+    message(STATUS "pdshell_mpi: PETSc not found; implicit solves on several processes refused")
+  endif()
 endif()
 find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

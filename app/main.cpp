@@ -21,6 +21,9 @@
 #include "parallel/partition.hpp"
 #include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
+#ifdef PDSHELL_HAVE_PETSC
+#include "solver/implicit_petsc.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace pdshell;
@@ -277,10 +280,20 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   std::unique_ptr<Partition> part;
   PointCloud global;
   if (comm.distributed()) {
-    if (c.solver.type != "explicit" && c.solver.type != "adr")
-      throw Error("solver.type", fmt::format("'{}' is not distributed yet; run it with one process "
-                                             "(mpirun -np 1), or use explicit or adr on several",
-                                             c.solver.type));
+#ifdef PDSHELL_HAVE_PETSC
+    const bool implicit_distributed = true;  // through PETSc
+#else
+    const bool implicit_distributed = false;
+#endif
+    if (c.solver.type != "explicit" && c.solver.type != "adr" &&
+        !(c.solver.type == "implicit" && implicit_distributed))
+      throw Error("solver.type",
+                  fmt::format("'{}' is not distributed yet; run it with one process (mpirun -np "
+                              "1), or use {} on several",
+                              c.solver.type,
+                              implicit_distributed ? "explicit, adr or implicit"
+                                                   : "explicit or adr (implicit needs a build "
+                                                     "with PETSc: docs/cluster.md)"));
     part = distribute_case(c, comm, global);
   }
   ShellModel model(std::move(c.cloud), c.model);
@@ -328,9 +341,14 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     res = run_explicit(c, pb, model, out, dir, restart);
     log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
   } else {
-    res = c.solver.type == "quasi_static"
-              ? solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history, on_step)
-              : solve_static(pb, c.solver, log);
+    if (c.solver.type == "quasi_static")
+      res = solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history, on_step);
+#ifdef PDSHELL_HAVE_PETSC
+    else if (c.solver.type == "implicit" && part)
+      res = solve_implicit_petsc(pb, c.solver, log);
+#endif
+    else
+      res = solve_static(pb, c.solver, log);
     log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
                     res.iterations, res.residual, res.wall_s));
   }
@@ -389,6 +407,9 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
 
 int main(int argc, char** argv) {
   MpiSession mpi(argc, argv);
+#ifdef PDSHELL_HAVE_PETSC
+  PetscSession petsc;  // after MPI (PETSc uses its MPI_COMM_WORLD), ended before it
+#endif
   const Comm world = Comm::world();
   g_rank = world.rank();
   CLI::App app{"pdshell: peridynamic shell solver (6-DOF ordinary state-based shells)"};

@@ -24,9 +24,19 @@ add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh 
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
+  set(petsc_flag "")
+  if(PETSC_FOUND)
+    set(petsc_flag petsc)
+  endif()
   add_test(NAME mpi_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compare.sh
-           $<TARGET_FILE:pdshell_mpi> ${MPIEXEC_EXECUTABLE})
+           $<TARGET_FILE:pdshell_mpi> ${MPIEXEC_EXECUTABLE} ${petsc_flag})
   set_tests_properties(mpi_compare PROPERTIES PROCESSORS 2)
+  # The distributed implicit solve (PETSc) against the serial one, when PETSc was found.
+  if(PETSC_FOUND)
+    add_test(NAME mpi_implicit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_implicit.sh
+             $<TARGET_FILE:pdshell> $<TARGET_FILE:pdshell_mpi> ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(mpi_implicit PROPERTIES PROCESSORS 2)
+  endif()
 endif()
 
 # Every example runs at coarse resolution (STYLE.md "Examples"). example_test(NAME CASE DIR

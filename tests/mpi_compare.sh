@@ -7,10 +7,11 @@
 # damping is a global sum, summed in another order); their q differ by ≤ 1e-4 of max |q|
 # (measured 1e-7 for u, 4e-6 for r; at that residual either is 2.4e-4 (u) and 1.8e-2 (r) from
 # the converged solution). A solver that is not distributed is refused.
-# Usage: mpi_compare.sh PDSHELL_MPI MPIEXEC
+# Usage: mpi_compare.sh PDSHELL_MPI MPIEXEC [petsc]   (petsc: pdshell_mpi was built with PETSc)
 set -u
 exe="$1"
 mpiexec="${2:-mpirun}"
+petsc="${3:-}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -100,8 +101,13 @@ for np in 1 2; do
 done
 echo -n "adr 1 vs 2 processes: "; compare "$tmp/a1/points.csv" "$tmp/a2/points.csv" 1e-4 || fail=1
 
-out=$(run 2 "$tmp/adr.yaml" -o "$tmp/bad" --set solver.type=implicit 2>&1) && { echo "FAIL: implicit on 2 accepted"; fail=1; }
-case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   implicit on 2 processes refused" ;;
-  *) echo "FAIL: implicit message: $out"; fail=1 ;; esac
+# Built without PETSc, implicit is refused too (with it: mpi_implicit.sh).
+refused="quasi_static"
+[ "$petsc" = petsc ] || refused="quasi_static implicit"
+for s in $refused; do
+  out=$(run 2 "$tmp/adr.yaml" -o "$tmp/bad" --set solver.type=$s 2>&1) && { echo "FAIL: $s on 2 accepted"; fail=1; }
+  case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   $s on 2 processes refused" ;;
+    *) echo "FAIL: $s message: $out"; fail=1 ;; esac
+done
 [ $fail -eq 0 ] && echo "mpi compare: all passed"
 exit $fail

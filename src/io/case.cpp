@@ -1059,6 +1059,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.solver.preconditioner_radius = solver.get_double("preconditioner_radius", 1.5);
   if (c.solver.preconditioner_radius != 0.0 && c.solver.preconditioner_radius < 1.0)
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
+  c.solver.petsc_options = solver.get_string("petsc_options", "");
   if (!c.channels.empty() && c.solver.type != "quasi_static")
     throw Error(file + ": " + c.channels.front().where,
                 "an entry's own history needs solver.type: quasi_static (other solvers scale "

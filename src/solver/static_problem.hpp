@@ -88,6 +88,8 @@ struct SolverSettings {
   // for ~4x more GMRES iterations (measured on §7.1 at 150x150), a net gain.
   double preconditioner_radius = 1.5;
   double progress_interval_s = 2.0; // 0 disables progress output
+  // Distributed implicit solves (PETSc, solver/implicit_petsc.hpp): extra PETSc options.
+  std::string petsc_options;
 };
 
 struct SolveResult {

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The distributed implicit solve (PETSc, solver/implicit_petsc.hpp; docs/cluster.md) against the
+# serial one: a clamped plate with a mirrored edge (ghost points folded onto their partners), an
+# edge load and a pressure, solved by the serial pdshell (CHOLMOD-preconditioned GMRES) and by
+# pdshell_mpi on 2 and 3 processes (PETSc GMRES, additive Schwarz), each to the relative residual
+# 1e-10. A solve to the relative residual ε is C·ε from the exact solution, C ≤ κ(K); measured
+# here against a 1e-13 solve, C ≈ 70 for u and 2e4 for r (in max |Δ| / max |·|: the rotations'
+# moments weigh little in the residual norm). So two runs differ by ≤ 2 C ε: 1.4e-8 (u) and 4e-6
+# (r); measured 1.2e-9 and 1.9e-6. Checked: u ≤ 1e-7, r ≤ 1e-4 (7x and 25x above that bound).
+# Also: solver.petsc_options reaches PETSc (point Jacobi does not converge in 5 iterations, and
+# the error says so), and quasi-static on several processes is refused.
+# Usage: mpi_implicit.sh PDSHELL PDSHELL_MPI MPIEXEC
+set -u
+serial="$1"
+exe="$2"
+mpiexec="${3:-mpirun}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_mpi_yield_when_idle=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+run() { local np=$1; shift; "$mpiexec" -np "$np" --oversubscribe "$exe" run "$@"; }
+
+cat > "$tmp/plate.yaml" <<'YAML'
+material: {E: 70.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 0.2, width: 0.1, nx: 30, ny: 15}
+  thickness: 0.004
+  clamped: [left]
+  supports:
+    - {edge: bottom, mirror: [uy, rx, rz]}
+loads:
+  - {type: edge_load, edge: right, force_per_length: [2.0e4, 1.0e3, -200.0]}
+  - {type: pressure, value: 2.0e3}
+solver: {type: implicit, tolerance: 1.0e-10}
+output: {plots: false}
+YAML
+
+compare() {
+  python3 - "$1" "$2" "$3" "$4" <<'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+tol = {"u": float(sys.argv[3]), "r": float(sys.argv[4])}
+if len(a) != len(b) or any(x[c] != y[c] for x, y in zip(a, b) for c in ("x", "y", "z")):
+    print("FAIL: the points differ"); sys.exit(1)
+worst = {}
+for name, grp in (("u", ("ux", "uy", "uz")), ("r", ("rx", "ry", "rz"))):
+    m = max(abs(float(x[c])) for x in a for c in grp)
+    d = max(abs(float(x[c]) - float(y[c])) for x, y in zip(a, b) for c in grp)
+    worst[name] = d / m
+ok = all(worst[k] <= tol[k] for k in tol)
+print(f"{'ok  ' if ok else 'FAIL:'} max relative difference u {worst['u']:.3e}, r {worst['r']:.3e} "
+      f"(tolerances {tol['u']:g}, {tol['r']:g})")
+sys.exit(0 if ok else 1)
+PY
+}
+iters() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['iterations'])" "$1"; }
+
+"$serial" run "$tmp/plate.yaml" -o "$tmp/s" 2>"$tmp/s.log" || { echo "FAIL: serial"; cat "$tmp/s.log"; exit 1; }
+for np in 2 3; do
+  run $np "$tmp/plate.yaml" -o "$tmp/p$np" 2>"$tmp/p$np.log" || { echo "FAIL: implicit on $np"; cat "$tmp/p$np.log"; exit 1; }
+  grep -q "PETSc gmres / asm" "$tmp/p$np.log" || { echo "FAIL: no PETSc line on $np"; cat "$tmp/p$np.log"; fail=1; }
+  echo -n "implicit serial vs $np processes ($(iters "$tmp/s/summary.json") vs $(iters "$tmp/p$np/summary.json") GMRES iterations): "
+  compare "$tmp/s/points.csv" "$tmp/p$np/points.csv" 1e-7 1e-4 || fail=1
+done
+# A PETSc option reaches the solver: point Jacobi does not converge in 5 iterations.
+out=$(run 2 "$tmp/plate.yaml" -o "$tmp/bad" --set solver.max_iterations=5 \
+      "solver.petsc_options=-pc_type jacobi" 2>&1) && { echo "FAIL: 5 Jacobi iterations converged"; fail=1; }
+case "$out" in *"PETSc gmres / jacobi"*"did not converge"*) echo "ok   solver.petsc_options honoured" ;;
+  *) echo "FAIL: petsc_options message: $out"; fail=1 ;; esac
+out=$(run 2 "$tmp/plate.yaml" -o "$tmp/bad" --set solver.type=quasi_static 2>&1) && { echo "FAIL: quasi_static on 2 accepted"; fail=1; }
+case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   quasi_static on 2 processes refused" ;;
+  *) echo "FAIL: quasi_static message: $out"; fail=1 ;; esac
+[ $fail -eq 0 ] && echo "mpi implicit: all passed"
+exit $fail
