@@ -106,8 +106,10 @@ PetscSession::PetscSession() {
 }
 PetscSession::~PetscSession() { PetscFinalize(); }
 
-SolveResult solve_implicit_petsc(const StaticProblem& problem, const SolverSettings& settings,
-                                 const ProgressFn& progress) {
+namespace {
+
+SolveResult solve_once(const StaticProblem& problem, const SolverSettings& settings,
+                       const ProgressFn& progress) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const ShellModel& model = *problem.model;
@@ -239,7 +241,11 @@ SolveResult solve_implicit_petsc(const StaticProblem& problem, const SolverSetti
   if (verbose) check(KSPMonitorSet(h.ksp, monitor, &mon, nullptr), "KSPMonitorSet");
   check(KSPSetFromOptions(h.ksp), "KSPSetFromOptions");
   check(KSPSetUp(h.ksp), "KSPSetUp");
-  check(PCSetUpOnBlocks(pc), "PCSetUpOnBlocks (factorising the preconditioner)");
+  try {
+    check(PCSetUpOnBlocks(pc), "PCSetUpOnBlocks (factorising the preconditioner)");
+  } catch (const Error& e) {
+    throw Error("solver.preconditioner", e.reason());
+  }
   res.setup_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (verbose) {
     KSPType kt = nullptr;
@@ -281,6 +287,27 @@ SolveResult solve_implicit_petsc(const StaticProblem& problem, const SolverSetti
                             "after {} iterations (tolerance {:.1e}; PETSc reason {})",
                             rel, its, tol, KSPConvergedReasons[reason]));
   return res;
+}
+
+}  // namespace
+
+SolveResult solve_implicit_petsc(const StaticProblem& problem, const SolverSettings& settings,
+                                 const ProgressFn& progress) {
+  // As the serial solver: a sparsified preconditioner that stalls, or is not positive definite
+  // (broken bonds; PETSc then ends the Krylov solve as failed), is replaced by the whole-family
+  // one. The convergence test is on global norms, so every process retries alike; an error of
+  // one process alone (solver.preconditioner) ends the run.
+  try {
+    return solve_once(problem, settings, progress);
+  } catch (const Error& e) {
+    if (settings.preconditioner_radius <= 0.0 || e.where() != "solver.max_iterations") throw;
+    if (progress)
+      progress(fmt::format("implicit (PETSc): {}; retrying with the whole-family preconditioner",
+                           e.reason()));
+  }
+  SolverSettings s = settings;
+  s.preconditioner_radius = 0.0;
+  return solve_once(problem, s, progress);
 }
 
 }  // namespace pdshell
