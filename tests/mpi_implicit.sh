@@ -4,9 +4,9 @@
 # edge load and a pressure, solved by the serial pdshell (CHOLMOD-preconditioned GMRES) and by
 # pdshell_mpi on 2 and 3 processes (PETSc GMRES, additive Schwarz), each to the relative residual
 # 1e-10. A solve to the relative residual ε is C·ε from the exact solution, C ≤ κ(K); measured
-# here against a 1e-13 solve, C ≈ 70 for u and 2e4 for r (in max |Δ| / max |·|: the rotations'
-# moments weigh little in the residual norm). So two runs differ by ≤ 2 C ε: 1.4e-8 (u) and 4e-6
-# (r); measured 1.2e-9 and 1.9e-6. Checked: u ≤ 1e-7, r ≤ 1e-4 (7x and 25x above that bound).
+# here against a 1e-13 solve, C ≤ 130 for u and 2e4 for r (in max |Δ| / max |·|: the rotations'
+# moments weigh little in the residual norm). So two runs differ by ≤ 2 C ε: 2.6e-8 (u) and 4e-6
+# (r); measured ≤ 1.2e-9 and 2.1e-6. Checked: u ≤ 1e-7, r ≤ 1e-4.
 # Also: solver.petsc_options reaches PETSc (point Jacobi does not converge in 5 iterations, and
 # the error says so), and quasi-static on several processes is refused.
 # Usage: mpi_implicit.sh PDSHELL PDSHELL_MPI MPIEXEC

@@ -26,20 +26,25 @@ void check(PetscErrorCode ierr, const char* call) {
   }
 }
 
-// The shell matrix's product: y = K x = −(r(q0 + x) − r(q0)) on the free owned DOFs.
+// The shell matrix's product on the free owned DOFs: the kernel is affine in q, so
+// K x = −(f_int(q0 + x) − f_int(q0)) = −(f_int(x) − f_int(0)) with x zero on fixed DOFs. The
+// second form subtracts no loads: f_int(0) is zero without thermal forces, and the product of
+// a small x keeps its relative precision (−(r(q0 + x) − r(q0)) loses ε ||f_ext|| / ||K x||, which
+// left the true residual above the tolerance that GMRES's estimate had reached).
 struct KernelOperator {
   const StaticProblem* problem = nullptr;
   std::vector<std::int64_t> free_dofs;  // local DOF of unknown a
   std::vector<double> q0, r0;           // base state and its residual (size n_dofs)
+  std::vector<double> f0;               // f_int(0) on free DOFs (thermal forces), else 0
   std::vector<double> full, fbuf;
   long products = 0;
 
   void apply(const double* x, double* y) {
-    full = q0;
-    for (std::size_t a = 0; a < free_dofs.size(); ++a) full[free_dofs[a]] += x[a];
-    problem->residual(full.data(), fbuf.data());  // refreshes the halo from the owners
+    std::fill(full.begin(), full.end(), 0.0);
+    for (std::size_t a = 0; a < free_dofs.size(); ++a) full[free_dofs[a]] = x[a];
+    problem->residual(full.data(), fbuf.data(), 0.0);  // refreshes the halo from the owners
     for (std::size_t a = 0; a < free_dofs.size(); ++a)
-      y[a] = -(fbuf[free_dofs[a]] - r0[free_dofs[a]]);
+      y[a] = -(fbuf[free_dofs[a]] - f0[free_dofs[a]]);
     ++products;
   }
 };
@@ -142,6 +147,9 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   op.r0.assign(n, 0.0);
   op.fbuf.assign(n, 0.0);
   problem.residual(op.q0.data(), op.r0.data());
+  op.full.assign(n, 0.0);
+  op.f0.assign(n, 0.0);
+  problem.residual(op.full.data(), op.f0.data(), 0.0);
   double bnorm = 0.0;
   for (std::int64_t i : op.free_dofs) bnorm += op.r0[i] * op.r0[i];
   bnorm = std::sqrt(comm.sum(bnorm));
@@ -236,7 +244,7 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   PC pc = nullptr;
   check(KSPGetPC(h.ksp, &pc), "KSPGetPC");
   check(PCSetType(pc, PCASM), "PCSetType");
-  check(PCASMSetOverlap(pc, 1), "PCASMSetOverlap");
+  check(PCASMSetOverlap(pc, 3), "PCASMSetOverlap");  // ≈ the horizon (3 spacings): docs/cluster.md
   Monitor mon{&progress, settings.progress_interval_s, bnorm, Clock::now()};
   if (verbose) check(KSPMonitorSet(h.ksp, monitor, &mon, nullptr), "KSPMonitorSet");
   check(KSPSetFromOptions(h.ksp), "KSPSetFromOptions");
