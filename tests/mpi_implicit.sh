@@ -6,7 +6,8 @@
 # 1e-10. A solve to the relative residual ε is C·ε from the exact solution, C ≤ κ(K); measured
 # here against a 1e-13 solve, C ≤ 130 for u and 2e4 for r (in max |Δ| / max |·|: the rotations'
 # moments weigh little in the residual norm). So two runs differ by ≤ 2 C ε: 2.6e-8 (u) and 4e-6
-# (r); measured ≤ 1.2e-9 and 2.1e-6. Checked: u ≤ 1e-7, r ≤ 1e-4.
+# (r); measured ≤ 1.2e-9 and 2.1e-6. Checked: u ≤ 1e-7, r ≤ 1e-4. A second plate has prescribed
+# displacements and a temperature field (C ≈ 30 for u, 1.1e5 for r; measured 1.3e-9, 1.4e-5).
 # Also: solver.petsc_options reaches PETSc (point Jacobi does not converge in 5 iterations, and
 # the error says so), and quasi-static on several processes is refused.
 # Usage: mpi_implicit.sh PDSHELL PDSHELL_MPI MPIEXEC
@@ -32,6 +33,22 @@ shell:
 loads:
   - {type: edge_load, edge: right, force_per_length: [2.0e4, 1.0e3, -200.0]}
   - {type: pressure, value: 2.0e3}
+solver: {type: implicit, tolerance: 1.0e-10}
+output: {plots: false}
+YAML
+
+# Prescribed values (q0 ≠ 0) and thermal forces (f_int(0) ≠ 0): the operator's base state.
+cat > "$tmp/thermal.yaml" <<'YAML'
+material: {E: 70.0e9, nu: 0.3, alpha: 2.3e-5}
+shell:
+  geometry: {type: plate, length: 0.2, width: 0.1, nx: 30, ny: 15}
+  thickness: 0.004
+  clamped: [left]
+constraints:
+  - {set: right, dofs: [ux], value: 2.0e-5}
+temperature: {expression: "40*x/0.2"}
+loads:
+  - {type: pressure, value: 1.0e3}
 solver: {type: implicit, tolerance: 1.0e-10}
 output: {plots: false}
 YAML
@@ -64,6 +81,10 @@ for np in 2 3; do
   echo -n "implicit serial vs $np processes ($(iters "$tmp/s/summary.json") vs $(iters "$tmp/p$np/summary.json") GMRES iterations): "
   compare "$tmp/s/points.csv" "$tmp/p$np/points.csv" 1e-7 1e-4 || fail=1
 done
+"$serial" run "$tmp/thermal.yaml" -o "$tmp/ts" 2>"$tmp/ts.log" || { echo "FAIL: serial thermal"; cat "$tmp/ts.log"; exit 1; }
+run 2 "$tmp/thermal.yaml" -o "$tmp/t2" 2>"$tmp/t2.log" || { echo "FAIL: thermal on 2"; cat "$tmp/t2.log"; exit 1; }
+echo -n "implicit thermal + prescribed, serial vs 2 processes: "
+compare "$tmp/ts/points.csv" "$tmp/t2/points.csv" 1e-7 1e-4 || fail=1
 # A PETSc option reaches the solver: point Jacobi does not converge in 5 iterations.
 out=$(run 2 "$tmp/plate.yaml" -o "$tmp/bad" --set solver.max_iterations=5 \
       "solver.petsc_options=-pc_type jacobi" 2>&1) && { echo "FAIL: 5 Jacobi iterations converged"; fail=1; }
