@@ -15,12 +15,7 @@ petsc="${3:-}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# Idle processes yield the core (CI machines have 2 cores shared with other tests).
-export OMPI_MCA_mpi_yield_when_idle=1
-# Containers often forbid the cross-process memory copy OpenMPI's shared-memory transport tries.
-export OMPI_MCA_btl_vader_single_copy_mechanism=none
-run() { local np=$1; shift; "$mpiexec" -np "$np" --oversubscribe "$exe" run "$@"; }
+source "$(dirname "${BASH_SOURCE[0]}")/mpi_env.sh"
 
 cat > "$tmp/explicit.yaml" <<'YAML'
 material: {E: 200.0e9, nu: 0.3, rho: 7850.0, alpha: 1.2e-5, Gc: 0.2}

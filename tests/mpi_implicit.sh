@@ -18,9 +18,7 @@ mpiexec="${3:-mpirun}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-export OMPI_MCA_mpi_yield_when_idle=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-run() { local np=$1; shift; "$mpiexec" -np "$np" --oversubscribe "$exe" run "$@"; }
+source "$(dirname "${BASH_SOURCE[0]}")/mpi_env.sh"
 
 cat > "$tmp/plate.yaml" <<'YAML'
 material: {E: 70.0e9, nu: 0.3}
