@@ -6,7 +6,14 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mpi=""
 case " $* " in *" -DPDSHELL_ENABLE_MPI=ON "*) mpi=mpi ;; esac
 bash "$here/tools/ensure_deps.sh" $mpi
+args=("$@")
+if [ -n "$mpi" ] && ! dpkg -s libopenmpi-dev >/dev/null 2>&1; then
+  echo "pdshell: WARNING: OpenMPI is missing: building without MPI (no pdshell_mpi, no MPI tests)" >&2
+  args=()
+  for a in "$@"; do [ "$a" = "-DPDSHELL_ENABLE_MPI=ON" ] || args+=("$a"); done
+  args+=(-DPDSHELL_ENABLE_MPI=OFF)
+fi
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release ${args[@]+"${args[@]}"} >/dev/null
 cmake --build "$here/build" -j "$jobs" 2>&1 | grep -E "error|warning|Error" || true
 test -x "$here/build/app/pdshell" || { echo "pdshell: build failed (run: cmake --build build)" >&2; exit 1; }
