@@ -15,7 +15,7 @@ petsc="${3:-}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-source "$(dirname "${BASH_SOURCE[0]}")/mpi_env.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/explicit.yaml" <<'YAML'
 material: {E: 200.0e9, nu: 0.3, rho: 7850.0, alpha: 1.2e-5, Gc: 0.2}
@@ -48,37 +48,15 @@ solver: {type: adr, tolerance: 1.0e-6}
 output: {plots: false}
 YAML
 
-# max |a − b| / max |a| over the DOF columns of two points.csv files (the same points).
-compare() {
-  python3 - "$1" "$2" "$3" <<'PY'
-import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
-tol = float(sys.argv[3])
-if len(a) != len(b) or any(x[c] != y[c] for x, y in zip(a, b) for c in ("x", "y", "z")):
-    print("FAIL: the points differ"); sys.exit(1)
-worst = 0.0
-for grp in (("ux", "uy", "uz"), ("rx", "ry", "rz")):
-    m = max(abs(float(x[c])) for x in a for c in grp)
-    d = max(abs(float(x[c]) - float(y[c])) for x, y in zip(a, b) for c in grp)
-    worst = max(worst, d / m if m > 0 else d)
-dmg = max(abs(float(x["damage"]) - float(y["damage"])) for x, y in zip(a, b))
-ok = worst <= tol and dmg <= tol
-print(f"{'ok  ' if ok else 'FAIL:'} max relative difference {worst:.3e} (tolerance {tol:g}), "
-      f"damage {dmg:.3e}")
-sys.exit(0 if ok else 1)
-PY
-}
-broken() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['broken_bonds'])" "$1"; }
 
 for np in 1 2 3; do
   run $np "$tmp/explicit.yaml" -o "$tmp/e$np" 2>"$tmp/e$np.log" || { echo "FAIL: explicit on $np"; cat "$tmp/e$np.log"; exit 1; }
 done
-b1=$(broken "$tmp/e1/summary.json")
+b1=$(summary_field "$tmp/e1/summary.json" broken_bonds)
 [ "$b1" -gt 0 ] || { echo "FAIL: no bond broke"; fail=1; }
 for np in 2 3; do  # 3: a process with two neighbours, a bisection into unequal halves
-  echo -n "explicit 1 vs $np processes: "; compare "$tmp/e1/points.csv" "$tmp/e$np/points.csv" 1e-10 || fail=1
-  bn=$(broken "$tmp/e$np/summary.json")
+  echo -n "explicit 1 vs $np processes: "; compare "$tmp/e1/points.csv" "$tmp/e$np/points.csv" 1e-10 1e-10 1e-10 || fail=1
+  bn=$(summary_field "$tmp/e$np/summary.json" broken_bonds)
   if [ "$b1" = "$bn" ]; then echo "ok   broken bonds $b1 on 1 and $np processes"
   else echo "FAIL: broken bonds $b1 (1 process) vs $bn ($np)"; fail=1; fi
 done
@@ -94,7 +72,7 @@ done
 for np in 1 2; do
   run $np "$tmp/adr.yaml" -o "$tmp/a$np" 2>"$tmp/a$np.log" || { echo "FAIL: adr on $np"; cat "$tmp/a$np.log"; exit 1; }
 done
-echo -n "adr 1 vs 2 processes: "; compare "$tmp/a1/points.csv" "$tmp/a2/points.csv" 1e-4 || fail=1
+echo -n "adr 1 vs 2 processes: "; compare "$tmp/a1/points.csv" "$tmp/a2/points.csv" 1e-4 1e-4 1e-4 || fail=1
 
 # Built without PETSc, implicit is refused too (with it: mpi_implicit.sh).
 refused="quasi_static"

@@ -18,7 +18,7 @@ mpiexec="${3:-mpirun}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-source "$(dirname "${BASH_SOURCE[0]}")/mpi_env.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/plate.yaml" <<'YAML'
 material: {E: 70.0e9, nu: 0.3}
@@ -51,32 +51,12 @@ solver: {type: implicit, tolerance: 1.0e-10}
 output: {plots: false}
 YAML
 
-compare() {
-  python3 - "$1" "$2" "$3" "$4" <<'PY'
-import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
-tol = {"u": float(sys.argv[3]), "r": float(sys.argv[4])}
-if len(a) != len(b) or any(x[c] != y[c] for x, y in zip(a, b) for c in ("x", "y", "z")):
-    print("FAIL: the points differ"); sys.exit(1)
-worst = {}
-for name, grp in (("u", ("ux", "uy", "uz")), ("r", ("rx", "ry", "rz"))):
-    m = max(abs(float(x[c])) for x in a for c in grp)
-    d = max(abs(float(x[c]) - float(y[c])) for x, y in zip(a, b) for c in grp)
-    worst[name] = d / m
-ok = all(worst[k] <= tol[k] for k in tol)
-print(f"{'ok  ' if ok else 'FAIL:'} max relative difference u {worst['u']:.3e}, r {worst['r']:.3e} "
-      f"(tolerances {tol['u']:g}, {tol['r']:g})")
-sys.exit(0 if ok else 1)
-PY
-}
-iters() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['iterations'])" "$1"; }
 
 "$serial" run "$tmp/plate.yaml" -o "$tmp/s" 2>"$tmp/s.log" || { echo "FAIL: serial"; cat "$tmp/s.log"; exit 1; }
 for np in 2 3; do
   run $np "$tmp/plate.yaml" -o "$tmp/p$np" 2>"$tmp/p$np.log" || { echo "FAIL: implicit on $np"; cat "$tmp/p$np.log"; exit 1; }
   grep -q "PETSc gmres / asm" "$tmp/p$np.log" || { echo "FAIL: no PETSc line on $np"; cat "$tmp/p$np.log"; fail=1; }
-  echo -n "implicit serial vs $np processes ($(iters "$tmp/s/summary.json") vs $(iters "$tmp/p$np/summary.json") GMRES iterations): "
+  echo -n "implicit serial vs $np processes ($(summary_field "$tmp/s/summary.json" iterations) vs $(summary_field "$tmp/p$np/summary.json" iterations) GMRES iterations): "
   compare "$tmp/s/points.csv" "$tmp/p$np/points.csv" 1e-7 1e-4 || fail=1
 done
 "$serial" run "$tmp/thermal.yaml" -o "$tmp/ts" 2>"$tmp/ts.log" || { echo "FAIL: serial thermal"; cat "$tmp/ts.log"; exit 1; }
