@@ -51,7 +51,19 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
         (*v)[k] = 0.0;
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
+  // Phase 2's per-owner record (force_kernel.hpp): its θ-independent part is fixed here,
+  // Π and Πb are set by every internal_forces.
   coef_.assign(n_own, kernel::Coefficients{});
+  for (Index k = 0; k < n_own; ++k) {
+    const double A = cloud_.owner_area[k], h = cloud_.owner_thickness[k];
+    kernel::Coefficients& c = coef_[k];
+    c.b = 2.0 * c_.A_b[k] * h;
+    c.ba = 2.0 * c_.A_b[k] * c_.alpha[k] * h;
+    c.s = 0.5 * c_.A_cs[k] * h;
+    c.bb = 2.0 * c_.A_bb[k] * h;
+    c.c = 0.5 * c_.A_ct[k] * h;
+    c.area = A;
+  }
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
@@ -197,7 +209,10 @@ void ShellModel::dilatations(const double* q, double* theta, double* theta_b) co
 
 void ShellModel::dilatations(const double* q, double* theta, double* theta_b,
                              const double* T) const {
-  const kernel::Args a = kernel_args(q, T);
+  dilatations(kernel_args(q, T), theta, theta_b);
+}
+
+void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta_b) const {
   const Index n_own = cloud_.n_owners();
 #pragma omp parallel for schedule(static)
   for (Index k0 = 0; k0 < n_own; k0 += kBlock)
@@ -206,26 +221,19 @@ void ShellModel::dilatations(const double* q, double* theta, double* theta_b,
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
-  dilatations(q, theta_.data(), theta_b_.data());
+  const kernel::Args a = kernel_args(q);
+  dilatations(a, theta_.data(), theta_b_.data());
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();
-  // Phase 2's per-owner coefficients (force_kernel.hpp), with P = 2 a1 θ − a2 T and
-  // Q = 2 ab θb of MODEL.md §4.
+  // The θ-dependent part of phase 2's per-owner record (the rest is set at construction), with
+  // P = 2 a1 θ − a2 T and Q = 2 ab θb of MODEL.md §4.
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
     const double A = cloud_.owner_area[k], h = cloud_.owner_thickness[k];
-    kernel::Coefficients& c = coef_[k];
-    c.pi = A * c_.d[k] * (2.0 * c_.a1[k] * theta_[k] - c_.a2[k] * T[op[k]]) * h;
-    c.b = 2.0 * c_.A_b[k] * h;
-    c.ba = 2.0 * c_.A_b[k] * c_.alpha[k] * h;
-    c.s = 0.5 * c_.A_cs[k] * h;
-    c.pib = A * c_.d[k] * (2.0 * c_.ab[k] * theta_b_[k]) * h;
-    c.bb = 2.0 * c_.A_bb[k] * h;
-    c.c = 0.5 * c_.A_ct[k] * h;
-    c.area = A;
+    coef_[k].pi = A * c_.d[k] * (2.0 * c_.a1[k] * theta_[k] - c_.a2[k] * T[op[k]]) * h;
+    coef_[k].pib = A * c_.d[k] * (2.0 * c_.ab[k] * theta_b_[k]) * h;
   }
-  const kernel::Args a = kernel_args(q);
   const Index n_pts = cloud_.n_points();
 #pragma omp parallel for schedule(static)
   for (Index p0 = 0; p0 < n_pts; p0 += kBlock)
