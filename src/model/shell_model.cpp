@@ -1,6 +1,7 @@
 #include "model/shell_model.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -174,8 +175,8 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   kernel::Args a;
   a.q = q;
   a.T = T;
-  a.thermal = false;
-  for (Index p = 0; p < cloud_.n_points(); ++p)
+  a.thermal = false;  // T == nullptr: no temperature
+  for (Index p = 0; T && p < cloud_.n_points(); ++p)
     if (T[p] != 0.0) {
       a.thermal = true;
       break;
@@ -204,12 +205,7 @@ constexpr Index kBlock = 256;
 }  // namespace
 
 void ShellModel::dilatations(const double* q, double* theta, double* theta_b) const {
-  dilatations(q, theta, theta_b, cloud_.temperature.data());
-}
-
-void ShellModel::dilatations(const double* q, double* theta, double* theta_b,
-                             const double* T) const {
-  dilatations(kernel_args(q, T), theta, theta_b);
+  dilatations(kernel_args(q), theta, theta_b);
 }
 
 void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta_b) const {
@@ -278,28 +274,25 @@ double ShellModel::strain_energy(const double* q) const {
   return U;
 }
 
-// Calls fn(k, i, j, g, m) for every intact directed bond i = k→j, in parallel over owners (fn may
+// Calls fn(k, i, j, g, m, Tkj) for every intact directed bond i = k→j, in parallel over owners (fn may
 // write bond i's own state), with g_kj = (ĝ_kj + ĝ_jk)/2 and the bond's measures m.
 template <class Fn>
 void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   const Index n_own = cloud_.n_owners();
   std::vector<double> theta(n_own), theta_b(n_own);
   // The total-strain reading measures the deformation alone: no temperature anywhere.
-  const std::vector<double> no_temperature(
-      options_.damage_from_mechanical_strain ? 0 : cloud_.n_points(), 0.0);
-  const double* T = options_.damage_from_mechanical_strain ? cloud_.temperature.data()
-                                                           : no_temperature.data();
-  dilatations(q, theta.data(), theta_b.data(), T);
+  const double* T = options_.damage_from_mechanical_strain ? cloud_.temperature.data() : nullptr;
+  dilatations(kernel_args(q, T), theta.data(), theta_b.data());
   const auto& op = cloud_.owner_point;
+  auto temp = [T](Index P) { return T ? T[P] : 0.0; };
   // One-sided micropotential of bond i seen from owner k (per unit area of k, per unit
-  // neighbour volume), times A_j A_k / Δx: ĝ_kj.
-  auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om) {
+  // neighbour volume), times A_j A_k / Δx: ĝ_kj; Tkj is the bond's temperature.
+  auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om, double Tkj) {
     const double Ak = cloud_.owner_area[k], Aj = cloud_.owner_area[j];
     const Index P = op[k];
-    const double Tkj = 0.5 * (T[P] + T[op[j]]);
     const double eps = m.e - c_.alpha[k] * Tkj;
     const double b = c_.A_b[k] / Ak, bb = c_.A_bb[k] / Ak, cs = c_.A_cs[k] / Ak;
-    const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * T[P]) * c_.d[k] +
+    const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * temp(P)) * c_.d[k] +
                             2 * om * b * xi * eps) * eps +
                      0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] + 2 * om * bb * xi * m.eb) * m.eb +
                      0.25 * om * cs * xi * m.gamma * m.gamma;
@@ -320,17 +313,17 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
           measure(q + kDofsPerPoint * P, q + kDofsPerPoint * op[j], &bonds_.t[3 * i],
                   &bonds_.n[3 * i], xi);
       // The reverse bond's measures: e, e_b equal, γ changes sign (squared: equal).
-      fn(k, i, j,
-         0.5 * (g_hat(k, j, m, xi, bonds_.weight[i]) + g_hat(j, k, m, xi, bonds_.weight[i])), m);
+      const double Tkj = 0.5 * (temp(P) + temp(op[j]));
+      const double om = bonds_.weight[i];
+      fn(k, i, j, 0.5 * (g_hat(k, j, m, xi, om, Tkj) + g_hat(j, k, m, xi, om, Tkj)), m, Tkj);
     }
   }
 }
 
 std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const {
   std::vector<double> g(bonds_.n_bonds(), 0.0);
-  visit_energy_release_rates(q, [&](Index, BondIndex i, Index, double gi, const BondMeasures&) {
-    g[i] = gi;
-  });
+  visit_energy_release_rates(
+      q, [&](Index, BondIndex i, Index, double gi, const BondMeasures&, double) { g[i] = gi; });
   return g;
 }
 
@@ -342,29 +335,24 @@ BondIndex ShellModel::break_overstressed_bonds(const double* q) {
     const double Gc = cloud_.materials.at(cloud_.owner_material[k]).Gc;
     gc[k] = Gc > 0.0 ? Gc / nc[cloud_.owner_part[k]] : 1e300;  // 1e300: never breaks
   }
-  const double* T = cloud_.temperature.data();
-  const double thermal = options_.damage_from_mechanical_strain ? 1.0 : 0.0;  // as in ĝ
-  const auto& op = cloud_.owner_point;
-  // Decided bond by bond from the state before any of them breaks, so the loop order (and the
-  // thread count) does not matter; a bond breaks if either end's material lets it.
-  std::vector<std::uint8_t> brk(bonds_.n_bonds(), 0);
-  visit_energy_release_rates(q, [&](Index k, BondIndex i, Index j, double g, const BondMeasures& m) {
+  // Decided bond by bond from q and the dilatations computed before any of them breaks, so the
+  // loop order (and the thread count) does not matter; a bond breaks if either end's material
+  // lets it. Each visit writes only its own bond's state.
+  std::atomic<BondIndex> n{0};
+  visit_energy_release_rates(q, [&](Index k, BondIndex i, Index j, double g, const BondMeasures& m,
+                                    double Tkj) {
     if (!(g > std::min(gc[k], gc[j]))) return;
     if (options_.tension_only_breaking) {
-      // Tension on either face: mechanical stretch plus the bending strain h/2 |e_b| of the
-      // thinner end (the reverse bond has the same stretch, curvature and temperature).
+      // Tension on either face: the stretch the criterion sees plus the bending strain h/2 |e_b|
+      // of the thinner end (the reverse bond has the same stretch, curvature and temperature).
       const double h = std::min(cloud_.owner_thickness[k], cloud_.owner_thickness[j]);
-      const double stretch = m.e - thermal * 0.5 * (c_.alpha[k] + c_.alpha[j]) * 0.5 *
-                                       (T[op[k]] + T[op[j]]) +
-                             0.5 * h * std::abs(m.eb);
+      const double stretch = m.e - 0.5 * (c_.alpha[k] + c_.alpha[j]) * Tkj + 0.5 * h * std::abs(m.eb);
       if (!(stretch > 0.0)) return;
     }
-    brk[i] = 1;
+    bonds_.intact[i] = 0;
+    n.fetch_add(1, std::memory_order_relaxed);
   });
-  BondIndex n = 0;
-  for (BondIndex i = 0; i < bonds_.n_bonds(); ++i)
-    if (brk[i]) bonds_.intact[i] = 0, ++n;
-  return n;
+  return n.load();
 }
 
 std::vector<double> ShellModel::damage() const {

@@ -105,15 +105,13 @@ class ShellModel {
   std::size_t memory_bytes() const;
 
  private:
-  // Phase 1 with the temperatures T (per point) in place of the cloud's.
-  void dilatations(const double* q, double* theta, double* theta_b, const double* T) const;
   // Phase 1 on prepared kernel arguments (then the distributed θ exchange).
   void dilatations(const kernel::Args& a, double* theta, double* theta_b) const;
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
   kernel::Args kernel_args(const double* q) const;
-  kernel::Args kernel_args(const double* q, const double* T) const;  // T: per-point temperatures
+  kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
 
   PointCloud cloud_;
   ModelOptions options_;
