@@ -85,10 +85,14 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
 }
 
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
-                             int max_iterations, double tolerance) {
+                             int max_iterations, double tolerance, double accept_dt) {
   StableStep out;
   out.gershgorin = gershgorin_time_step(problem, M);
   const double w2_bound = 4.0 / (out.gershgorin * out.gershgorin);
+  if (accept_dt > 0.0 && accept_dt <= out.gershgorin) {
+    out.dt = out.gershgorin, out.omega2 = w2_bound, out.method = "Gershgorin";
+    return out;
+  }
   // Distributed runs: the owned DOFs (the first n_own) are iterated; the halo's come with each
   // residual. Sums run in the global DOF order (ordered_sums), so every process count takes the
   // same step, bit for bit.
@@ -213,7 +217,6 @@ namespace {
 struct Dynamics {
   const StaticProblem& pb;
   const ExplicitMasses& M;
-  std::int64_t n;
   const std::vector<ContactPlane>& planes;
   std::vector<std::vector<double>> k_contact;  // per plane, per point [N/m]
 
@@ -297,18 +300,10 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   // needs no power iteration, unless a contact spring takes its stiffness from ω_max.
   bool auto_contact = false;
   for (const auto& pl : settings.contact) auto_contact |= !(pl.stiffness > 0.0);
-  StableStep est;
-  if (settings.dt > 0.0 && !auto_contact) {
-    est.gershgorin = gershgorin_time_step(problem, M);
-    if (settings.dt <= est.gershgorin) {
-      est.omega2 = 4.0 / (est.gershgorin * est.gershgorin);
-      est.dt = est.gershgorin;
-      est.method = "Gershgorin";
-    }
-  }
-  if (!(est.dt > 0.0)) est = stable_time_steps(problem, M);
+  const StableStep est =
+      stable_time_steps(problem, M, 1000, 1e-5, auto_contact ? 0.0 : settings.dt);
   // Contact springs: k per point, and their share of ω_max² (Weyl: ω² ≤ ω_K² + max k/m).
-  Dynamics dyn{problem, M, n, settings.contact, {}};
+  Dynamics dyn{problem, M, settings.contact, {}};
   double w2_contact = 0.0;
   for (const auto& pl : settings.contact) {
     if (!(std::abs(pl.normal.norm() - 1.0) < 1e-9))

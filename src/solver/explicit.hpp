@@ -92,8 +92,11 @@ struct StableStep {
 };
 // Power iteration: at most `max_iterations`, stopping when the Rayleigh quotient changes by less
 // than `tolerance` (relative) over 10 iterations. Deterministic (serial sums, fixed start).
+// `accept_dt` > 0 at or below the Gershgorin bound: that step is safe already, so the power
+// iteration is skipped (iterations 0, method "Gershgorin").
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& masses,
-                             int max_iterations = 1000, double tolerance = 1e-5);
+                             int max_iterations = 1000, double tolerance = 1e-5,
+                             double accept_dt = 0.0);
 // Δt_crit = stable_time_steps(...).dt. [s]
 double stable_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
 // Δt_crit from the Gershgorin bound alone. [s]
