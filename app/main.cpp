@@ -128,13 +128,8 @@ std::unique_ptr<Partition> distribute_case(Case& c, const Comm& comm, PointCloud
   auto part = std::make_unique<Partition>(partition_cloud(c.cloud, comm, local));
   global = std::move(c.cloud);
   c.cloud = std::move(local);
-  const auto& gp = part->global_point;
   auto take = [&](auto& v, int stride) {
-    if (v.empty()) return;
-    std::remove_reference_t<decltype(v)> l(gp.size() * stride);
-    for (std::size_t P = 0; P < gp.size(); ++P)
-      for (int a = 0; a < stride; ++a) l[stride * P + a] = v[std::size_t(stride) * gp[P] + a];
-    v = std::move(l);
+    if (!v.empty()) v = part->local_points(v, stride);
   };
   take(c.f_ext, kDofsPerPoint);
   take(c.fixed, kDofsPerPoint);

@@ -325,14 +325,6 @@ std::vector<std::uint8_t> Partition::gather_bonds(const std::vector<std::uint8_t
   return out;
 }
 
-std::vector<double> Partition::local_points(const std::vector<double>& global, int stride) const {
-  std::vector<double> out(global_point.size() * stride);
-  for (std::size_t P = 0; P < global_point.size(); ++P)
-    for (int c = 0; c < stride; ++c)
-      out[stride * P + c] = global[std::size_t(stride) * global_point[P] + c];
-  return out;
-}
-
 std::vector<std::uint8_t> Partition::local_bonds(const std::vector<std::uint8_t>& global,
                                                  const std::vector<BondIndex>& offset) const {
   std::vector<std::uint8_t> out(offset.back(), 0);

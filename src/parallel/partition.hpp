@@ -55,7 +55,14 @@ class Partition {
   // Owned owners' bond states on rank 0 in the global bond numbering (empty elsewhere).
   std::vector<std::uint8_t> gather_bonds(const std::vector<std::uint8_t>& local) const;
   // Local copies of global per-point (stride) and per-bond arrays (a restart read everywhere).
-  std::vector<double> local_points(const std::vector<double>& global, int stride) const;
+  template <class T>
+  std::vector<T> local_points(const std::vector<T>& global, int stride) const {
+    std::vector<T> out(global_point.size() * stride);
+    for (std::size_t P = 0; P < global_point.size(); ++P)
+      for (int c = 0; c < stride; ++c)
+        out[stride * P + c] = global[std::size_t(stride) * global_point[P] + c];
+    return out;
+  }
   std::vector<std::uint8_t> local_bonds(const std::vector<std::uint8_t>& global,
                                         const std::vector<BondIndex>& local_offset) const;
   // Σ of per-DOF terms (6 DOFs per owned point) in the global DOF order, the serial sum's order:

@@ -132,10 +132,12 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   double lam_prev = 0.0;
   long total_iterations = 0;
   const std::int64_t n = problem.n_dofs();
+  StaticProblem base = problem;  // each step's problem: channels folded into f_ext, prescribed
+  base.channels.clear();
   for (int step = 1; step <= qs.steps; ++step) {
     const double t = ta + (tb - ta) * step / qs.steps;
     const double lam = history_factor(qs.history, t);
-    StaticProblem pb = problem;
+    StaticProblem pb = base;
     for (std::int64_t i = 0; i < n; ++i) {
       pb.f_ext[i] *= lam;
       pb.prescribed[i] *= lam;
@@ -147,7 +149,6 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
         pb.prescribed[i] += lc * ch.prescribed[i];
       }
     }
-    pb.channels.clear();
     std::int64_t new_broken = 0;
     long iterations = 0;
     int rounds = 0;
