@@ -43,28 +43,31 @@ constexpr double bytes_of(const std::vector<T>&) {
 }
 
 // Bytes one internal-force evaluation streams from memory per directed bond, from the element
-// types of the arrays the two passes read (shell_model.cpp): the dilatation pass reads nbr,
-// intact, ξ, t, n; the force pass reads them again plus ω. Per-owner and per-point arrays
-// (read and written once per pass) are spread over the bonds per owner. Neighbour data
-// (q_j, A_j, h_j, the j constants) are gathers that the lattice order keeps in cache; not counted.
+// types of the arrays the two passes read (force_kernel_simd.inc): the dilatation pass reads
+// nbr, intact, 1/ξ and, unless the model is flat, t and n; the force pass reads them again plus
+// ξ (not flat) and ω (unless every ω = 1). Per-owner and per-point arrays (read and written once
+// per pass) are spread over the bonds per owner. Neighbour data (q_j, x_j, A_j, the j
+// constants) are gathers that the lattice order keeps in cache; not counted.
 double streamed_bytes_per_bond(const ShellModel& m) {
   const Bonds& b = m.bonds();
   const PointCloud& c = m.cloud();
   const OwnerConstants& k = m.constants();
-  const double per_pass = bytes_of(b.nbr) + bytes_of(b.intact) + bytes_of(b.xi) +
-                          3 * bytes_of(b.t) + 3 * bytes_of(b.n);
-  const double bond = 2 * per_pass + bytes_of(b.weight);
-  const double d = sizeof(double), q = kDofsPerPoint * d;
-  // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k, θ and θb written.
+  const bool flat = m.flat_frames();
+  const double frames = flat ? 0.0 : 3 * bytes_of(b.t) + 3 * bytes_of(b.n);
+  const double per_pass = bytes_of(b.nbr) + bytes_of(b.intact) + bytes_of(b.inv_xi) + frames;
+  const double bond = 2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) +
+                      (m.unit_weights() ? 0.0 : bytes_of(b.weight));
+  const double d = sizeof(double), q = kDofsPerPoint * d, x = flat ? 3 * d : 0.0;
+  // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k (x_k when flat), θ and θb written.
   const double owner1 = bytes_of(b.offset) + bytes_of(c.owner_point) + bytes_of(k.alpha) +
-                        bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + 2 * d;
+                        bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + x + 2 * d;
   // Owner loop between the passes: A, h, d, a1, θ, a2, T, owner_point, ab, θb, A_b, α, A_cs,
   // A_bb, A_ct read; the 64-byte coefficient record (force_kernel.hpp) written.
   const double owner_mid = 14 * d + bytes_of(c.owner_point) + sizeof(kernel::Coefficients);
   // Pass 2 per owner: offset and the coefficient record; per point: owner_offset, q_k, f_k
   // written.
   const double owner2 = bytes_of(b.offset) + sizeof(kernel::Coefficients);
-  const double point2 = bytes_of(c.owner_offset) + 2 * q;
+  const double point2 = bytes_of(c.owner_offset) + 2 * q + x;
   const double n_b = static_cast<double>(b.n_bonds());
   return bond + ((owner1 + owner_mid + owner2) * c.n_owners() + point2 * c.n_points()) / n_b;
 }
@@ -115,7 +118,8 @@ void run(benchmark::State& state, const std::string& geometry) {
   }
   const double bonds = static_cast<double>(m.bonds().n_bonds());
   // One bond evaluation = one directed bond of one full internal-force evaluation (both passes).
-  state.SetLabel(kernel::isa());  // the instruction set the kernel ran with
+  // The instruction set the kernel ran with, and "flat" where bond frames come from positions.
+  state.SetLabel(std::string(kernel::isa()) + (m.flat_frames() ? " flat" : ""));
   state.counters["points"] = m.n_points();
   state.counters["bonds"] = bonds;
   state.counters["bond_evals/s"] =

@@ -57,6 +57,7 @@ double rigid_residue(const ShellModel& m) {
 
 TEST(Curved, RigidMotionOfPanelIsForceFree) {
   auto b = test::build(panel_yaml(20, 20, 3.0, "[75, 90]"));
+  EXPECT_FALSE(b.model.flat_frames());  // the kernel streams the stored bond frames
   const double r = rigid_residue(b.model);
   std::printf("[ rigid    ] curved panel R = 3: rigid force / strain force = %.2e\n", r);
   EXPECT_LT(r, 1e-10);

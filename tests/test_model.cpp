@@ -366,5 +366,36 @@ TEST(Forces, IndependentOfThreadCount) {
   EXPECT_EQ(f1, f2);
 }
 
+// A flat model takes the kernel's fast path (bond frames from the positions: t, n and ξ are not
+// streamed; force_kernel.hpp), which gives the stored frames' forces to round-off, heated and
+// with broken bonds too. A curved model is never flat (Curved.* tests).
+TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
+  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  auto fast = build(yaml);
+  ::setenv("PDSHELL_KERNEL_FLAT", "0", 1);
+  auto stored = build(yaml);
+  ::unsetenv("PDSHELL_KERNEL_FLAT");
+  ASSERT_TRUE(fast.model.flat_frames());
+  ASSERT_FALSE(stored.model.flat_frames());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> q(fast.model.n_dofs()), f1(q.size()), f2(q.size());
+  for (auto& v : q) v = 1e-3 * U(rng);
+  for (BondIndex i = 0; i < fast.model.bonds().n_bonds(); i += 7)
+    fast.model.bonds().intact[i] = stored.model.bonds().intact[i] = 0;
+  for (bool heated : {false, true}) {
+    if (heated)
+      for (Index p = 0; p < fast.model.n_points(); ++p)
+        fast.model.cloud().temperature[p] = stored.model.cloud().temperature[p] = 40.0 * U(rng);
+    fast.model.internal_forces(q.data(), f1.data());
+    stored.model.internal_forces(q.data(), f2.data());
+    double err = 0.0, scale = 0.0;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      err = std::max(err, std::abs(f1[i] - f2[i])), scale = std::max(scale, std::abs(f2[i]));
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LT(err / scale, 1e-13) << (heated ? "heated" : "unheated");
+  }
+}
+
 }  // namespace
 }  // namespace pdshell

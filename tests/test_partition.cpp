@@ -88,6 +88,7 @@ void check_partition(const Case& c, int np) {
         const BondIndex i = lb.offset[k] + a, j = gb.offset[gk] + a;
         ASSERT_EQ(pr.global_owner[lb.nbr[i]], gb.nbr[j]);
         EXPECT_EQ(lb.xi[i], gb.xi[j]);
+        EXPECT_EQ(lb.inv_xi[i], gb.inv_xi[j]);
         EXPECT_EQ(lb.intact[i], gb.intact[j]);
         for (int d = 0; d < 3; ++d) EXPECT_EQ(lb.t[3 * i + d], gb.t[3 * j + d]);
         for (int d = 0; d < 3; ++d) EXPECT_EQ(lb.n[3 * i + d], gb.n[3 * j + d]);

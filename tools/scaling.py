@@ -27,7 +27,7 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PDSHELL = os.path.join(ROOT, "build", "app", "pdshell")
+PDSHELL = os.environ.get("PDSHELL", os.path.join(ROOT, "build", "app", "pdshell"))
 
 
 def load():

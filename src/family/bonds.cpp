@@ -82,6 +82,7 @@ Bonds build_bonds(const PointCloud& cloud, double join_angle_deg) {
   const BondIndex nb = b.offset[n_own];
   b.nbr.resize(nb);
   b.xi.resize(nb);
+  b.inv_xi.resize(nb);
   b.t.resize(3 * nb);
   b.n.resize(3 * nb);
   b.intact.assign(nb, 1);
@@ -95,6 +96,7 @@ Bonds build_bonds(const PointCloud& cloud, double join_angle_deg) {
       b.nbr[i] = q;
       const Vec3 d = cloud.x[cloud.owner_point[q]] - xk;
       b.xi[i] = d.norm();
+      b.inv_xi[i] = 1.0 / b.xi[i];
       // Bond frame normal: normalised mean of the two normals (MODEL.md §6).
       Vec3 nb_vec = cloud.owner_normal[o] + cloud.owner_normal[q];
       const double nn = nb_vec.norm();

@@ -13,6 +13,7 @@ struct Bonds {
   std::vector<BondIndex> offset;  // owner -> first bond, size n_owners + 1
   std::vector<Index> nbr;         // neighbour owner (same part)
   std::vector<double> xi;         // reference bond length |x_j - x_k| [m]
+  std::vector<double> inv_xi;     // 1 / xi (the force kernel multiplies: no division per bond)
   // Bond-frame unit vectors (MODEL.md §2, §6), 3 per bond: t = in-plane bond direction (bond
   // vector projected on the bond frame's tangent plane), n = bond normal; p = n x t.
   std::vector<double> t;

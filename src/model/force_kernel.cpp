@@ -33,7 +33,7 @@ void dilatation_scalar(const Args& a, Index k0, Index k1, double* theta, double*
       const double* n = a.n + 3 * i;
       const double p0 = n[1] * t[2] - n[2] * t[1], p1 = n[2] * t[0] - n[0] * t[2],
                    p2 = n[0] * t[1] - n[1] * t[0];
-      const double inv = 1.0 / a.xi[i];
+      const double inv = a.inv_xi[i];
       double e = ((qj[0] - qk[0]) * t[0] + (qj[1] - qk[1]) * t[1] + (qj[2] - qk[2]) * t[2]) * inv;
       const double eb =
           ((qj[3] - qk[3]) * p0 + (qj[4] - qk[4]) * p1 + (qj[5] - qk[5]) * p2) * inv;
@@ -144,12 +144,35 @@ PDSHELL_AVX2 V load(const double* p) { return reinterpret_cast<V>(_mm256_loadu_p
 PDSHELL_AVX2 I load(const Index* p) {
   return reinterpret_cast<I>(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
 }
-// x, y, z of 4 consecutive 3-vectors (p[0..11]).
-PDSHELL_AVX2 void load3(const double* p, V& x, V& y, V& z) {
-  const V a = load(p), b = load(p + 4), c = load(p + 8);
+// x, y, z of the 4 3-vectors held in a, b, c (12 consecutive values).
+PDSHELL_AVX2 void deinterleave3(V a, V b, V c, V& x, V& y, V& z) {
   x = __builtin_shuffle(__builtin_shuffle(a, b, M{0, 3, 6, 0}), c, M{0, 1, 2, 5});
   y = __builtin_shuffle(__builtin_shuffle(a, b, M{1, 4, 7, 0}), c, M{0, 1, 2, 6});
   z = __builtin_shuffle(__builtin_shuffle(a, b, M{2, 5, 0, 0}), c, M{0, 1, 4, 7});
+}
+// x, y, z of 4 consecutive 3-vectors (p[0..11]).
+PDSHELL_AVX2 void load3(const double* p, V& x, V& y, V& z) {
+  deinterleave3(load(p), load(p + 4), load(p + 8), x, y, z);
+}
+// The first `rem` (< 4) of 4 consecutive values, 0 in the other lanes (masked: nothing past
+// them is read).
+PDSHELL_AVX2 __m256i first_lanes(int cnt) {
+  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(cnt), _mm256_setr_epi64x(0, 1, 2, 3));
+}
+PDSHELL_AVX2 V load_first(const double* p, int rem) {
+  return reinterpret_cast<V>(_mm256_maskload_pd(p, first_lanes(rem)));
+}
+PDSHELL_AVX2 I load_first(const Index* p, int rem) {
+  const __m128i m = _mm_cmpgt_epi32(_mm_set1_epi32(rem), _mm_setr_epi32(0, 1, 2, 3));
+  return reinterpret_cast<I>(_mm_maskload_epi32(p, m));
+}
+// load3 of the first `rem` (< 4) 3-vectors, 0 in the other lanes.
+PDSHELL_AVX2 void load3_first(const double* p, int rem, V& x, V& y, V& z) {
+  const int n = 3 * rem;
+  const V a = reinterpret_cast<V>(_mm256_maskload_pd(p, first_lanes(n)));
+  const V b = reinterpret_cast<V>(_mm256_maskload_pd(p + 4, first_lanes(n - 4)));
+  const V c = reinterpret_cast<V>(_mm256_maskload_pd(p + 8, first_lanes(n - 8)));
+  deinterleave3(a, b, c, x, y, z);
 }
 // ~0 where p[l] != 0, l < 4.
 PDSHELL_AVX2 M nonzero(const std::uint8_t* p) {
@@ -179,15 +202,37 @@ PDSHELL_AVX512 V load(const double* p) { return reinterpret_cast<V>(_mm512_loadu
 PDSHELL_AVX512 I load(const Index* p) {
   return reinterpret_cast<I>(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
 }
-// x, y, z of 8 consecutive 3-vectors (p[0..23]).
-PDSHELL_AVX512 void load3(const double* p, V& x, V& y, V& z) {
-  const V a = load(p), b = load(p + 8), c = load(p + 16);
+// x, y, z of the 8 3-vectors held in a, b, c (24 consecutive values).
+PDSHELL_AVX512 void deinterleave3(V a, V b, V c, V& x, V& y, V& z) {
   x = __builtin_shuffle(__builtin_shuffle(a, b, M{0, 3, 6, 9, 12, 15, 0, 0}), c,
                         M{0, 1, 2, 3, 4, 5, 10, 13});
   y = __builtin_shuffle(__builtin_shuffle(a, b, M{1, 4, 7, 10, 13, 0, 0, 0}), c,
                         M{0, 1, 2, 3, 4, 8, 11, 14});
   z = __builtin_shuffle(__builtin_shuffle(a, b, M{2, 5, 8, 11, 14, 0, 0, 0}), c,
                         M{0, 1, 2, 3, 4, 9, 12, 15});
+}
+// x, y, z of 8 consecutive 3-vectors (p[0..23]).
+PDSHELL_AVX512 void load3(const double* p, V& x, V& y, V& z) {
+  deinterleave3(load(p), load(p + 8), load(p + 16), x, y, z);
+}
+// The first `rem` (< 8) of 8 consecutive values, 0 in the other lanes (masked: nothing past
+// them is read).
+PDSHELL_AVX512 __mmask8 first_lanes(int cnt) {
+  return cnt <= 0 ? 0 : cnt >= 8 ? 0xFF : static_cast<__mmask8>((1u << cnt) - 1);
+}
+PDSHELL_AVX512 V load_first(const double* p, int rem) {
+  return reinterpret_cast<V>(_mm512_maskz_loadu_pd(first_lanes(rem), p));
+}
+PDSHELL_AVX512 I load_first(const Index* p, int rem) {
+  return reinterpret_cast<I>(_mm256_maskz_loadu_epi32(first_lanes(rem), p));
+}
+// load3 of the first `rem` (< 8) 3-vectors, 0 in the other lanes.
+PDSHELL_AVX512 void load3_first(const double* p, int rem, V& x, V& y, V& z) {
+  const int n = 3 * rem;
+  const V a = reinterpret_cast<V>(_mm512_maskz_loadu_pd(first_lanes(n), p));
+  const V b = reinterpret_cast<V>(_mm512_maskz_loadu_pd(first_lanes(n - 8), p + 8));
+  const V c = reinterpret_cast<V>(_mm512_maskz_loadu_pd(first_lanes(n - 16), p + 16));
+  deinterleave3(a, b, c, x, y, z);
 }
 // ~0 where p[l] != 0, l < 8.
 PDSHELL_AVX512 M nonzero(const std::uint8_t* p) {

@@ -15,6 +15,9 @@ namespace PDSHELL_SIMD_NS {
 //   V load(const double* p)  I load(const Index* p)   W consecutive values
 //   void load3(const double* p, V& x, V& y, V& z)      W consecutive 3-vectors
 //   M nonzero(const std::uint8_t* p)                    ~0 where p[l] != 0
+//   V load_first(const double* p, int rem)  I load_first(const Index* p, int rem)
+//   void load3_first(const double* p, int rem, V& x, V& y, V& z)
+//                                   the same for the first rem < W lanes, 0 in the others
 
 #define PDSHELL_SIMD_FN PDSHELL_SIMD_TARGET [[gnu::always_inline]] inline
 
@@ -32,54 +35,96 @@ PDSHELL_SIMD_FN double hsum(V v) {
 
 PDSHELL_SIMD_FN V select(M m, V x) { return reinterpret_cast<V>(m & reinterpret_cast<M>(x)); }
 
-// Lanes of the chunk of bonds [c, c + W) of a family ending at b1: lanes past the end repeat
-// the last bond (lane offset `lo`) and are masked out like broken bonds.
+// Lanes of the chunk of bonds [c, c + W) of a family ending at b1: in a family's last chunk
+// the lanes past its end read nothing (masked loads give 0; ξ reads 1 there, so every lane stays
+// finite) and are masked out like broken bonds, so there is no scalar remainder loop.
 struct Lanes {
-  I lo;     // bond offset from c per lane
   M live;   // ~0 for lanes inside the family
+  int rem;  // lanes inside the family
   bool full;
 };
 
 struct LaneTable {
-  I lo[W + 1];
   M live[W + 1];
   LaneTable() {
     for (int rem = 1; rem <= W; ++rem)
-      for (int l = 0; l < W; ++l) {
-        lo[rem][l] = l < rem ? l : rem - 1;
-        live[rem][l] = l < rem ? -1 : 0;
-      }
+      for (int l = 0; l < W; ++l) live[rem][l] = l < rem ? -1 : 0;
   }
 };
 inline const LaneTable lane_table;
 
 PDSHELL_SIMD_FN Lanes lanes(BondIndex c, BondIndex b1) {
   const int rem = b1 - c < W ? static_cast<int>(b1 - c) : W;
-  return {lane_table.lo[rem], lane_table.live[rem], rem == W};
+  return {lane_table.live[rem], rem, rem == W};
 }
 
-// Per-bond data of a chunk: loads for a full chunk, gathers of the repeated last bond otherwise.
+// Per-bond data of a chunk (0 in the lanes past the family's end).
 PDSHELL_SIMD_FN V bond_values(const double* p, BondIndex c, const Lanes& ln) {
-  return ln.full ? load(p + c) : gather(p + c, ln.lo);
+  return ln.full ? load(p + c) : load_first(p + c, ln.rem);
+}
+// The bond lengths ξ of a chunk (1 in the lanes past the family's end).
+PDSHELL_SIMD_FN V bond_lengths(const double* p, BondIndex c, const Lanes& ln) {
+  if (ln.full) return load(p + c);
+  const V x = load_first(p + c, ln.rem);
+  return reinterpret_cast<V>((ln.live & reinterpret_cast<M>(x)) |
+                             (~ln.live & reinterpret_cast<M>(splat(1.0))));
 }
 // The bond vectors (t or n) of a chunk, x, y, z components.
 PDSHELL_SIMD_FN void bond_vectors(const double* p, BondIndex c, const Lanes& ln, V& x, V& y, V& z) {
-  const double* pc = p + 3 * c;
-  if (ln.full) return load3(pc, x, y, z);
-  const I i3 = ln.lo * 3;
-  x = gather(pc, i3), y = gather(pc + 1, i3), z = gather(pc + 2, i3);
+  if (ln.full) return load3(p + 3 * c, x, y, z);
+  load3_first(p + 3 * c, ln.rem, x, y, z);
 }
 PDSHELL_SIMD_FN I bond_indices(const Index* p, BondIndex c, const Lanes& ln) {
-  return ln.full ? load(p + c) : gather(p + c, ln.lo);
+  return ln.full ? load(p + c) : load_first(p + c, ln.rem);
 }
 PDSHELL_SIMD_FN M intact_mask(const std::uint8_t* intact, BondIndex c, const Lanes& ln) {
   if (ln.full) return nonzero(intact + c);
   M m;
-  for (int l = 0; l < W; ++l) m[l] = intact[c + ln.lo[l]] ? -1 : 0;
-  return m & ln.live;
+  for (int l = 0; l < W; ++l) m[l] = l < ln.rem && intact[c + l] ? -1 : 0;
+  return m;
 }
 
-template <bool Thermal, bool Identity>
+// A chunk's bond frames: t, n, p = n x t and ξ, 1/ξ. Stored (t, n, ξ, 1/ξ streamed), or for a
+// flat model (Args::flat) from the positions: d = x_j − x_k, t = d/ξ (times the stored 1/ξ),
+// ξ = |d|²/ξ, n the common normal — the same frames to round-off (checked when the model is
+// built), with 56 bytes per bond less to stream. No division or square root per bond.
+// Lanes past the family's end get ξ = 1/ξ = 1 (finite, and masked out anyway).
+struct Frame {
+  V t0, t1, t2, n0, n1, n2, p0, p1, p2, xi, inv;
+};
+struct OwnerPosition {
+  V x0, x1, x2;
+};
+template <bool Flat>
+PDSHELL_SIMD_FN OwnerPosition owner_position(const Args& a, Index P) {
+  if constexpr (!Flat) return {splat(0.0), splat(0.0), splat(0.0)};
+  const double* x = a.x + 3 * P;
+  return {splat(x[0]), splat(x[1]), splat(x[2])};
+}
+template <bool Flat>
+PDSHELL_SIMD_FN Frame frame(const Args& a, BondIndex c, const Lanes& ln, I jt,
+                            const OwnerPosition& xk) {
+  Frame f;
+  if constexpr (Flat) {
+    const I j3 = jt * 3;
+    const V d0 = gather(a.x, j3) - xk.x0, d1 = gather(a.x + 1, j3) - xk.x1,
+            d2 = gather(a.x + 2, j3) - xk.x2;
+    f.inv = bond_lengths(a.inv_xi, c, ln);
+    f.t0 = d0 * f.inv, f.t1 = d1 * f.inv, f.t2 = d2 * f.inv;
+    f.xi = (d0 * d0 + d1 * d1 + d2 * d2) * f.inv;  // |d|² / |d| (used by phase 2 only)
+    f.n0 = splat(a.normal[0]), f.n1 = splat(a.normal[1]), f.n2 = splat(a.normal[2]);
+  } else {
+    bond_vectors(a.t, c, ln, f.t0, f.t1, f.t2);
+    bond_vectors(a.n, c, ln, f.n0, f.n1, f.n2);
+    f.xi = bond_lengths(a.xi, c, ln);  // phase 2 only
+    f.inv = bond_lengths(a.inv_xi, c, ln);
+  }
+  f.p0 = f.n1 * f.t2 - f.n2 * f.t1, f.p1 = f.n2 * f.t0 - f.n0 * f.t2;
+  f.p2 = f.n0 * f.t1 - f.n1 * f.t0;
+  return f;
+}
+
+template <bool Thermal, bool Identity, bool Flat>
 PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, double* theta,
                                          double* theta_b) {
   const double* q = a.q;
@@ -90,6 +135,7 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
     const double* qk = q + kDofsPerPoint * P;
     const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
     const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
+    const OwnerPosition xk = owner_position<Flat>(a, P);
     const double TP = Thermal ? T[P] : 0.0;
     const double alpha = a.alpha[k];
     V s = splat(0.0), sb = splat(0.0);
@@ -100,11 +146,9 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
       const I jt = Identity ? jo : gather(op, jo);
       const I jq = jt * kDofsPerPoint;
       const M ok = intact_mask(a.intact, c, ln);
-      V t0, t1, t2, n0, n1, n2;
-      bond_vectors(a.t, c, ln, t0, t1, t2);
-      bond_vectors(a.n, c, ln, n0, n1, n2);
-      const V p0 = n1 * t2 - n2 * t1, p1 = n2 * t0 - n0 * t2, p2 = n0 * t1 - n1 * t0;
-      const V inv = 1.0 / bond_values(a.xi, c, ln);
+      const Frame g = frame<Flat>(a, c, ln, jt, xk);
+      const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &p0 = g.p0, &p1 = g.p1, &p2 = g.p2;
+      const V& inv = g.inv;
       V e = ((gather(q, jq) - u0) * t0 + (gather(q + 1, jq) - u1) * t1 +
              (gather(q + 2, jq) - u2) * t2) * inv;
       const V eb = ((gather(q + 3, jq) - r0) * p0 + (gather(q + 4, jq) - r1) * p1 +
@@ -120,7 +164,7 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
   }
 }
 
-template <bool Thermal, bool Identity>
+template <bool Thermal, bool Identity, bool UnitWeight, bool Flat>
 PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f) {
   const double* q = a.q;
   const double* T = a.T;
@@ -130,6 +174,7 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
     const double* qk = q + kDofsPerPoint * P;
     const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
     const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
+    const OwnerPosition xk = owner_position<Flat>(a, P);
     const double TP = Thermal ? T[P] : 0.0;
     double fk[kDofsPerPoint] = {};
     for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
@@ -144,12 +189,9 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
         const I jq = jt * kDofsPerPoint;
         const I jc = jo * 8;
         const M ok = intact_mask(a.intact, c, ln);
-        V t0, t1, t2, n0, n1, n2;
-        bond_vectors(a.t, c, ln, t0, t1, t2);
-        bond_vectors(a.n, c, ln, n0, n1, n2);
-        const V p0 = n1 * t2 - n2 * t1, p1 = n2 * t0 - n0 * t2, p2 = n0 * t1 - n1 * t0;
-        const V xi = bond_values(a.xi, c, ln);
-        const V inv = 1.0 / xi;
+        const Frame g = frame<Flat>(a, c, ln, jt, xk);
+        const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &n0 = g.n0, &n1 = g.n1, &n2 = g.n2;
+        const V &p0 = g.p0, &p1 = g.p1, &p2 = g.p2, &xi = g.xi, &inv = g.inv;
         const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
         const V w0 = gather(q + 3, jq), w1 = gather(q + 4, jq), w2 = gather(q + 5, jq);
         const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
@@ -161,7 +203,7 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
         const V gamma = (d0 * n0 + d1 * n1 + d2 * n2) * inv + 0.5 * (s0 * p0 + s1 * p1 + s2 * p2);
         const V drill = 0.5 * (s0 * n0 + s1 * n1 + s2 * n2) - lambda;
         const V Aj = gather(cf + 7, jc);
-        const V om = select(ok, bond_values(a.weight, c, ln));
+        const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
         const V iv = select(ok, inv);
         V ftm = (ck.b * Aj + gather(cf + 1, jc) * Ak) * e;
         if constexpr (Thermal)
@@ -185,23 +227,41 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
   }
 }
 
-PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
+template <bool Flat>
+PDSHELL_SIMD_TARGET void dilatations_framed(const Args& a, Index k0, Index k1, double* th,
+                                            double* thb) {
   // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
-    dilatation_body<true, false>(a, k0, k1, th, thb);
+    dilatation_body<true, false, Flat>(a, k0, k1, th, thb);
   else if (a.one_owner_per_point)
-    dilatation_body<false, true>(a, k0, k1, th, thb);
+    dilatation_body<false, true, Flat>(a, k0, k1, th, thb);
   else
-    dilatation_body<false, false>(a, k0, k1, th, thb);
+    dilatation_body<false, false, Flat>(a, k0, k1, th, thb);
+}
+
+PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
+  if (a.flat)
+    dilatations_framed<true>(a, k0, k1, th, thb);
+  else
+    dilatations_framed<false>(a, k0, k1, th, thb);
+}
+
+template <bool UnitWeight, bool Flat>
+PDSHELL_SIMD_TARGET void forces_of(const Args& a, Index p0, Index p1, double* f) {
+  if (a.thermal)
+    force_body<true, false, UnitWeight, Flat>(a, p0, p1, f);
+  else if (a.one_owner_per_point)
+    force_body<false, true, UnitWeight, Flat>(a, p0, p1, f);
+  else
+    force_body<false, false, UnitWeight, Flat>(a, p0, p1, f);
 }
 
 PDSHELL_SIMD_TARGET void forces(const Args& a, Index p0, Index p1, double* f) {
-  if (a.thermal)
-    force_body<true, false>(a, p0, p1, f);
-  else if (a.one_owner_per_point)
-    force_body<false, true>(a, p0, p1, f);
+  // Every ω = 1 (no lattice correction): the weight array is not streamed.
+  if (a.unit_weight)
+    a.flat ? forces_of<true, true>(a, p0, p1, f) : forces_of<true, false>(a, p0, p1, f);
   else
-    force_body<false, false>(a, p0, p1, f);
+    a.flat ? forces_of<false, true>(a, p0, p1, f) : forces_of<false, false>(a, p0, p1, f);
 }
 
 #undef PDSHELL_SIMD_FN

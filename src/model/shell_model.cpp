@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <string_view>
 
 #include "core/error.hpp"
 #include "model/damage.hpp"
@@ -65,9 +67,41 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c.c = 0.5 * c_.A_ct[k] * h;
     c.area = A;
   }
+  detect_flat();
+  unit_weight_ = std::all_of(bonds_.weight.begin(), bonds_.weight.end(),
+                             [](double w) { return w == 1.0; });
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
+}
+
+void ShellModel::detect_flat() {
+  const Index n_own = cloud_.n_owners();
+  const char* env = std::getenv("PDSHELL_KERNEL_FLAT");
+  flat_ = n_own > 0 && !(env && std::string_view(env) == "0");
+  if (!flat_) return;
+  const Vec3 N = cloud_.owner_normal[0];
+  for (Index k = 0; k < n_own && flat_; ++k) flat_ = cloud_.owner_normal[k] == N;
+  if (!flat_) return;
+  // Every bond frame must be the chord direction and N, to round-off, for the kernel to compute
+  // it from the positions (force_kernel.hpp Args::flat).
+  constexpr double tol = 1e-13;
+  bool flat = true;
+  const auto& op = cloud_.owner_point;
+#pragma omp parallel for schedule(static) reduction(&& : flat)
+  for (Index k = 0; k < n_own; ++k)
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      const Vec3 d = cloud_.x[op[bonds_.nbr[i]]] - cloud_.x[op[k]];
+      const double xi = d.norm();
+      const Vec3 t(bonds_.t[3 * i], bonds_.t[3 * i + 1], bonds_.t[3 * i + 2]);
+      const Vec3 n(bonds_.n[3 * i], bonds_.n[3 * i + 1], bonds_.n[3 * i + 2]);
+      if (!(std::abs(xi - bonds_.xi[i]) <= tol * xi) ||
+          !((t - d / xi).lpNorm<Eigen::Infinity>() <= tol) ||
+          !((n - N).lpNorm<Eigen::Infinity>() <= tol))
+        flat = false;
+    }
+  flat_ = flat;
+  flat_normal_ = N;
 }
 
 void ShellModel::apply_lattice_correction() {
@@ -193,8 +227,13 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.t = bonds_.t.data();
   a.n = bonds_.n.data();
   a.xi = bonds_.xi.data();
+  a.inv_xi = bonds_.inv_xi.data();
   a.intact = bonds_.intact.data();
   a.weight = bonds_.weight.data();
+  a.unit_weight = unit_weight_;
+  a.flat = flat_;
+  a.x = cloud_.x.data()->data();
+  for (int c = 0; c < 3; ++c) a.normal[c] = flat_normal_[c];
   a.coef = coef_.data();
   return a;
 }
@@ -374,7 +413,7 @@ std::size_t ShellModel::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   // Bonds and owner arrays as allocated; the point cloud's per-point arrays as an estimate
   // (x, T, q/f/v/mass of the solvers).
-  std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
+  std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) + bytes(bonds_.inv_xi) +
                       bytes(bonds_.t) + bytes(bonds_.n) + bytes(bonds_.intact) +
                       bytes(bonds_.weight);
   using Doubles = const std::vector<double>*;

@@ -101,6 +101,12 @@ class ShellModel {
   // Local damage φ per point: 1 − Σ μ V_j / Σ V_j over all its families (MODEL.md §8, Eq. 51).
   std::vector<double> damage() const;
 
+  // The force kernel's fast paths, chosen when the model is built (force_kernel.hpp): bond
+  // frames computed from the positions (a flat model; PDSHELL_KERNEL_FLAT=0 switches this off,
+  // for tests), and no weight array read (every ω = 1).
+  bool flat_frames() const { return flat_; }
+  bool unit_weights() const { return unit_weight_; }
+
   // Approximate memory of the model in bytes (points, owners, bonds).
   std::size_t memory_bytes() const;
 
@@ -110,6 +116,7 @@ class ShellModel {
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
+  void detect_flat();
   kernel::Args kernel_args(const double* q) const;
   kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
 
@@ -120,6 +127,9 @@ class ShellModel {
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
+  bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
+  bool flat_ = false;        // bond frames from positions and one normal (kernel fast path)
+  Vec3 flat_normal_ = Vec3::Zero();
   std::function<void(double*, double*)> dilatation_exchange_;
 };
 

@@ -248,14 +248,38 @@ struct Dynamics {
   void accelerations(const double* r, double* a) const {
     const Index n_pts = pb.n_owned_points();
 #pragma omp parallel for schedule(static)
+    for (Index P = 0; P < n_pts; ++P) point_acceleration(P, r, a);
+  }
+  void point_acceleration(Index P, const double* r, double* a) const {
+    const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+    const double m = M.mass[P];
+    for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
+    const auto& J = M.inertia_inv[P];
+    for (int k = 0; k < 3; ++k)
+      a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+  }
+
+  // The end of a step without contact planes, one pass over the owned points: the residual's
+  // loads and fixed DOFs (StaticProblem::residual after internal_residual), a = M⁻¹ r and the
+  // second half kick v = (v + dt/2 a) / (1 + c dt/2), the same arithmetic as those three loops.
+  // Returns false where q or v is not finite.
+  bool finish_step(double lam, double dt, double damp, const double* q, double* r, double* a,
+                   double* v) const {
+    const Index n_pts = pb.n_owned_points();
+    const double* f_ext = pb.f_ext.data();
+    bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite)
     for (Index P = 0; P < n_pts; ++P) {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-      const double m = M.mass[P];
-      for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
-      const auto& J = M.inertia_inv[P];
-      for (int k = 0; k < 3; ++k)
-        a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+      for (std::int64_t i = b; i < b + kDofsPerPoint; ++i)
+        r[i] = pb.fixed[i] ? 0.0 : r[i] + lam * f_ext[i];
+      point_acceleration(P, r, a);
+      for (std::int64_t i = b; i < b + kDofsPerPoint; ++i) {
+        if (!pb.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
+        finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
+      }
     }
+    return finite;
   }
 
   double kinetic(const std::vector<double>& v) const {
@@ -362,10 +386,35 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   const std::int64_t n_own = problem.n_owned_dofs();
 
   auto lam_at = [&](double t) { return history_factor(settings.history, t); };
+  std::vector<std::int64_t> fixed_dofs;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (problem.fixed[i]) fixed_dofs.push_back(i);
   auto apply_prescribed = [&](double lam) {
-    for (std::int64_t i = 0; i < n; ++i)
-      if (problem.fixed[i]) q[i] = lam * problem.prescribed[i];
+    for (std::int64_t i : fixed_dofs) q[i] = lam * problem.prescribed[i];
     problem.expand(q.data());
+  };
+  // The first half kick and drift, v += dt/2 (a − c v), q += dt v, on free DOFs, and the
+  // external work of the step, summed per block of DOFs and then over the blocks in order, so
+  // the sum does not depend on the number of threads (nor on a restart).
+  constexpr std::int64_t kWorkBlock = 8192;
+  std::vector<double> work_blocks((n_own + kWorkBlock - 1) / kWorkBlock);
+  auto drift = [&](double dt, double lam, double lam_new) {
+    const std::int64_t nb = static_cast<std::int64_t>(work_blocks.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t blk = 0; blk < nb; ++blk) {
+      double w = 0.0;
+      for (std::int64_t i = blk * kWorkBlock; i < std::min(n_own, (blk + 1) * kWorkBlock); ++i) {
+        if (problem.fixed[i]) continue;
+        v[i] += 0.5 * dt * (a[i] - c * v[i]);
+        const double dq = dt * v[i];
+        q[i] += dq;
+        w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+      }
+      work_blocks[blk] = w;
+    }
+    double dW = 0.0;
+    for (double w : work_blocks) dW += w;
+    return dW;
   };
   auto energy_row = [&]() {
     EnergyRow e;
@@ -432,14 +481,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     const long step = st.step + 1;
     const double t_new = step * dt;
     const double lam_new = lam_at(t_new);
-    double dW = 0.0;  // serial: the same sum in the same order on every run (restarts)
-    for (std::int64_t i = 0; i < n_own; ++i) {
-      if (problem.fixed[i]) continue;
-      v[i] += 0.5 * dt * (a[i] - c * v[i]);
-      const double dq = dt * v[i];
-      q[i] += dq;
-      dW += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
-    }
+    double dW = drift(dt, lam, lam_new);
     apply_prescribed(lam_new);
     set_temperature(t_new);
     double new_broken = 0.0;
@@ -447,15 +489,20 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       problem.exchange(q.data());
       new_broken = double(model.break_overstressed_bonds(q.data()));
     }
-    problem.residual(q.data(), r.data(), lam_new);
-    dyn.contact(q.data(), r.data());
-    dyn.accelerations(r.data(), a.data());
-    bool finite = true;
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
+    bool finite = true;
+    if (settings.contact.empty()) {  // one pass over the points after the forces
+      problem.internal_residual(q.data(), r.data());
+      finite = dyn.finish_step(lam_new, dt, damp, q.data(), r.data(), a.data(), v.data());
+    } else {
+      problem.residual(q.data(), r.data(), lam_new);
+      dyn.contact(q.data(), r.data());
+      dyn.accelerations(r.data(), a.data());
 #pragma omp parallel for schedule(static) reduction(&& : finite)
-    for (std::int64_t i = 0; i < n_own; ++i) {
-      if (!problem.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
-      finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
+      for (std::int64_t i = 0; i < n_own; ++i) {
+        if (!problem.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
+        finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
+      }
     }
     double step_sums[3] = {dW, finite ? 0.0 : 1.0, new_broken};  // one reduction per step
     problem.sum(step_sums, 3);

@@ -21,13 +21,17 @@ void StaticProblem::expand(double* q) const {
       q[kDofsPerPoint * g.point + a] = g.sign[a] * q[kDofsPerPoint * g.partner + a];
 }
 
-void StaticProblem::residual(double* q, double* r, double load_factor) const {
+void StaticProblem::internal_residual(double* q, double* r) const {
   expand(q);
   exchange(q);
   model->internal_forces(q, r);
   for (const auto& g : ghosts())
     for (int a = 0; a < kDofsPerPoint; ++a)
       r[kDofsPerPoint * g.partner + a] += g.sign[a] * r[kDofsPerPoint * g.point + a];
+}
+
+void StaticProblem::residual(double* q, double* r, double load_factor) const {
+  internal_residual(q, r);
   const std::int64_t n = n_dofs();
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) r[i] = fixed[i] ? 0.0 : r[i] + load_factor * f_ext[i];

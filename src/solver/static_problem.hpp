@@ -73,6 +73,10 @@ struct StaticProblem {
   // r = f_int(q) + load_factor · f_ext on free DOFs, 0 on fixed ones; expands q first (and
   // refreshes its halo).
   void residual(double* q, double* r, double load_factor = 1.0) const;
+  // The first part of residual(): internal forces with the ghost forces folded onto their
+  // partners, before the loads are added and fixed DOFs zeroed (for callers that fuse that pass
+  // with their own; see the explicit solver).
+  void internal_residual(double* q, double* r) const;
   // L2 norm over free DOFs (owned ones, all processes).
   double norm_free(const double* r) const;
 };
