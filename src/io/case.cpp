@@ -634,34 +634,75 @@ struct Reader {
     if (!(a.norm() > 0.0)) m.fail("acceleration", "must not be zero (m/s^2)");
     const Vec3 up = a.normalized();
     const std::vector<Index> pts = select(m, "all");
-    auto normal_of = [&](Index p) {
+    std::vector<Vec3> normal(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
       Vec3 nsum = Vec3::Zero();
-      for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
+      for (Index o = c.cloud.owner_offset[pts[i]]; o < c.cloud.owner_offset[pts[i] + 1]; ++o)
         nsum += c.cloud.owner_area[o] * c.cloud.owner_normal[o];
-      return Vec3(nsum.normalized());
-    };
-    std::vector<Index> far;
+      normal[i] = nsum.normalized();
+    }
+    std::vector<Index> far;  // far-side points, in selection order
     std::vector<Vec3> far_n;
-    for (Index p : pts)
-      if (normal_of(p).dot(up) > 0.0) far.push_back(p), far_n.push_back(normal_of(p));
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (normal[i].dot(up) > 0.0) far.push_back(pts[i]), far_n.push_back(normal[i]);
+    // The far points on a grid in the plane normal to up: a loaded point's nearest line
+    // neighbour is searched ring by ring around its cell (not over all far points).
+    const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+    auto plane = [&](const Vec3& x) { return std::array<double, 2>{x.dot(e1), x.dot(e2)}; };
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (Index p : far) {
+      const auto u = plane(c.cloud.x[p]);
+      for (int d = 0; d < 2; ++d) lo[d] = std::min(lo[d], u[d]), hi[d] = std::max(hi[d], u[d]);
+    }
+    const double extent = far.empty() ? 0.0 : std::max(hi[0] - lo[0], hi[1] - lo[1]);
+    const double cell = extent > 0.0 ? extent / std::max(1.0, std::sqrt(double(far.size()))) : 1.0;
+    auto cell_of = [&](const std::array<double, 2>& u) {
+      return std::array<std::int64_t, 2>{std::int64_t(std::floor((u[0] - lo[0]) / cell)),
+                                         std::int64_t(std::floor((u[1] - lo[1]) / cell))};
+    };
+    const std::int64_t n_cells = far.empty() ? 0 : cell_of({hi[0], hi[1]})[0] + 1;
+    const std::int64_t n_cells_y = far.empty() ? 0 : cell_of({hi[0], hi[1]})[1] + 1;
+    std::vector<std::vector<std::uint32_t>> grid(n_cells * n_cells_y);
+    for (std::size_t i = 0; i < far.size(); ++i) {
+      const auto g = cell_of(plane(c.cloud.x[far[i]]));
+      grid[g[0] * n_cells_y + g[1]].push_back(static_cast<std::uint32_t>(i));
+    }
     std::size_t n_loaded = 0;
-    for (Index k : pts) {
-      const Vec3 nk = normal_of(k);
+    for (std::size_t ik = 0; ik < pts.size(); ++ik) {
+      const Index k = pts[ik];
+      const Vec3& nk = normal[ik];
       const double ck = nk.dot(up);
       if (!(ck < 0.0)) continue;
       const Vec3& xk = c.cloud.x[k];
-      double best = std::numeric_limits<double>::max(), H = -1.0;
-      for (std::size_t i = 0; i < far.size(); ++i) {
-        const Vec3 d = c.cloud.x[far[i]] - xk;
+      // Nearest to the line x_k + s·up (s > 0); ties to the first in selection order.
+      double best = std::numeric_limits<double>::max();
+      std::size_t best_i = far.size();
+      const auto gk = cell_of(plane(xk));
+      const std::int64_t r_max = std::max(n_cells, n_cells_y) + std::abs(gk[0]) + std::abs(gk[1]);
+      for (std::int64_t r = 0; r <= r_max; ++r) {
+        for (std::int64_t gx = gk[0] - r; gx <= gk[0] + r; ++gx)
+          for (std::int64_t gy = gk[1] - r; gy <= gk[1] + r; ++gy) {
+            if (std::max(std::abs(gx - gk[0]), std::abs(gy - gk[1])) != r) continue;  // ring
+            if (gx < 0 || gy < 0 || gx >= n_cells || gy >= n_cells_y) continue;
+            for (std::uint32_t i : grid[gx * n_cells_y + gy]) {
+              const Vec3 d = c.cloud.x[far[i]] - xk;
+              const double s_along = d.dot(up);
+              if (!(s_along > 0.0)) continue;
+              const double perp = (d - s_along * up).squaredNorm();
+              if (perp < best || (perp == best && i < best_i)) best = perp, best_i = i;
+            }
+          }
+        // Points of later rings lie at least r cells away in the plane.
+        const double reach = r * cell;
+        if (best_i < far.size() && best < reach * reach * (1.0 - 1e-12)) break;
+      }
+      double H = -1.0;
+      if (best_i < far.size()) {
+        const Vec3 d = c.cloud.x[far[best_i]] - xk;
         const double s_along = d.dot(up);
-        if (!(s_along > 0.0)) continue;
-        const double perp = (d - s_along * up).squaredNorm();
-        if (perp < best) {
-          best = perp;
-          const double cn = far_n[i].dot(up);
-          H = cn > 0.2 ? far_n[i].dot(d) / cn : s_along;  // tangent-plane intersection
-          if (!(H > 0.0)) H = s_along;
-        }
+        const double cn = far_n[best_i].dot(up);
+        H = cn > 0.2 ? far_n[best_i].dot(d) / cn : s_along;  // tangent-plane intersection
+        if (!(H > 0.0)) H = s_along;
       }
       if (H < 0.0)
         m.fail("acceleration", "no selected point lies beyond a loaded point along the "
