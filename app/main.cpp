@@ -422,11 +422,12 @@ int main(int argc, char** argv) {
   check->add_option("case", file, "case file (YAML)")->required();
   check->add_option("--set", sets, "override a case key")->expected(1, 1000);
   CLI11_PARSE(app, argc, argv);
-  // Distributed: errors while reading and checking the case are the same on every process
-  // (rank 0 reports them); a later one may concern one process only: it is reported with its
-  // rank and ends the whole run.
-  auto report = [&](const std::string& what, const char* msg, int code) {
-    if (!world.distributed() || g_setup) {
+  // Distributed: errors while reading and checking the case, and collective ones (after a
+  // global reduction, Error::collective), are the same on every process (rank 0 reports them);
+  // any other later one may concern one process only: it is reported with its rank and ends the
+  // whole run.
+  auto report = [&](const std::string& what, const char* msg, int code, bool collective) {
+    if (!world.distributed() || g_setup || collective) {
       if (g_rank == 0) std::cerr << "pdshell: " << what << ": " << msg << std::endl;
       return code;
     }
@@ -438,9 +439,9 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(file, outdir, sets, restart);
     if (check->parsed()) return g_rank == 0 ? cmd_check(file, sets) : 0;
   } catch (const pdshell::Error& e) {
-    return report("error", e.what(), 2);
+    return report("error", e.what(), 2, e.is_collective());
   } catch (const std::exception& e) {
-    return report("internal error", e.what(), 1);
+    return report("internal error", e.what(), 1, false);
   }
   return 0;
 }

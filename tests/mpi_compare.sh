@@ -6,7 +6,8 @@
 # end. ADR: both runs reach the relative residual 1e-6, in a different number of iterations (its
 # damping is a global sum, summed in another order); their q differ by ≤ 1e-4 of max |q|
 # (measured 1e-7 for u, 4e-6 for r; at that residual either is 2.4e-4 (u) and 1.8e-2 (r) from
-# the converged solution). A solver that is not distributed is refused.
+# the converged solution). A solver that is not distributed is refused; a collective error is
+# reported once.
 # Usage: mpi_compare.sh PDSHELL_MPI MPIEXEC [petsc]   (petsc: pdshell_mpi was built with PETSc)
 set -u
 exe="$1"
@@ -82,5 +83,11 @@ for s in $refused; do
   case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   $s on 2 processes refused" ;;
     *) echo "FAIL: $s message: $out"; fail=1 ;; esac
 done
+# An error that follows a global reduction (here the unstable time step, after the stable-step
+# estimate) is the same on every process: reported once, without a rank, and the run fails.
+out=$(run 2 "$tmp/explicit.yaml" -o "$tmp/bad" --set solver.dt=1e-3 2>&1) && { echo "FAIL: unstable dt accepted"; fail=1; }
+n=$(grep -c "exceeds the stable estimate" <<<"$out")
+if [ "$n" = 1 ] && ! grep -q "error (rank" <<<"$out"; then echo "ok   unstable dt on 2 processes reported once"
+else echo "FAIL: unstable dt reported $n times: $out"; fail=1; fi
 [ $fail -eq 0 ] && echo "mpi compare: all passed"
 exit $fail

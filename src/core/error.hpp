@@ -15,9 +15,19 @@ class Error : public std::runtime_error {
   const std::string& where() const { return where_; }
   const std::string& reason() const { return reason_; }
 
+  // An error that every process of a distributed run raises alike, because it follows a global
+  // reduction (a NaN in the state, an unstable time step): reported once, by rank 0.
+  static Error collective(const std::string& where, const std::string& reason) {
+    Error e(where, reason);
+    e.collective_ = true;
+    return e;
+  }
+  bool is_collective() const { return collective_; }
+
  private:
   std::string where_;
   std::string reason_;
+  bool collective_ = false;
 };
 
 }  // namespace pdshell

@@ -55,7 +55,7 @@ struct Args {
   const double* t = nullptr;           // 3 per bond
   const double* n = nullptr;           // 3 per bond
   const double* xi = nullptr;
-  const double* inv_xi = nullptr;      // 1/ξ
+  const double* inv_xi = nullptr;  // 1/ξ
   // Flat model: every bond's frame is t = (x_j − x_k)/|x_j − x_k|, n = `normal` (to round-off),
   // so the SIMD kernels compute it from the positions x (3 per point) instead of streaming t,
   // n and ξ. The scalar kernel streams them always.

@@ -68,8 +68,8 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c.area = A;
   }
   detect_flat();
-  unit_weight_ = std::all_of(bonds_.weight.begin(), bonds_.weight.end(),
-                             [](double w) { return w == 1.0; });
+  unit_weight_ =
+      std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; });
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
@@ -413,9 +413,9 @@ std::size_t ShellModel::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   // Bonds and owner arrays as allocated; the point cloud's per-point arrays as an estimate
   // (x, T, q/f/v/mass of the solvers).
-  std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) + bytes(bonds_.inv_xi) +
-                      bytes(bonds_.t) + bytes(bonds_.n) + bytes(bonds_.intact) +
-                      bytes(bonds_.weight);
+  std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
+                      bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
+                      bytes(bonds_.intact) + bytes(bonds_.weight);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

@@ -128,7 +128,7 @@ class ShellModel {
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
-  bool flat_ = false;        // bond frames from positions and one normal (kernel fast path)
+  bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
   Vec3 flat_normal_ = Vec3::Zero();
   std::function<void(double*, double*)> dilatation_exchange_;
 };

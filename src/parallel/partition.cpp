@@ -196,11 +196,13 @@ void distribute_model(ShellModel& model, Partition& part) {
     std::sort(idx.begin(), idx.end(), [&](BondIndex x, BondIndex y) {
       return part.global_owner[b.nbr[x]] < part.global_owner[b.nbr[y]];
     });
-    fam.nbr.resize(nk), fam.xi.resize(nk), fam.inv_xi.resize(nk), fam.intact.resize(nk), fam.weight.resize(nk);
+    fam.nbr.resize(nk), fam.xi.resize(nk), fam.inv_xi.resize(nk), fam.intact.resize(nk),
+        fam.weight.resize(nk);
     fam.t.resize(3 * nk), fam.n.resize(3 * nk);
     for (BondIndex a = 0; a < nk; ++a) {
       const BondIndex i = idx[a];
-      fam.nbr[a] = b.nbr[i], fam.xi[a] = b.xi[i], fam.inv_xi[a] = b.inv_xi[i], fam.intact[a] = b.intact[i];
+      fam.nbr[a] = b.nbr[i], fam.xi[a] = b.xi[i], fam.inv_xi[a] = b.inv_xi[i],
+      fam.intact[a] = b.intact[i];
       fam.weight[a] = b.weight[i];
       for (int c = 0; c < 3; ++c)
         fam.t[3 * a + c] = b.t[3 * i + c], fam.n[3 * a + c] = b.n[3 * i + c];

@@ -95,7 +95,8 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
     adr_move(problem, q, v, f, f_old);
     rel = problem.norm_free(f.data()) / r0;
     if (!std::isfinite(rel))
-      throw Error("solver", fmt::format("ADR diverged (NaN or Inf in the state) at iteration {}", it));
+      throw Error::collective(
+          "solver", fmt::format("ADR diverged (NaN or Inf in the state) at iteration {}", it));
     if (rel <= settings.tolerance) break;
     adr_damp(problem, lam, q, v, f, f_old);
     if (progress && settings.progress_interval_s > 0.0) {
@@ -137,7 +138,7 @@ void AdrStepper::advance(const StaticProblem& pb, int iterations) {
     adr_move(pb, q, v, f_, f_old_);
     residual = pb.norm_free(f_.data());
     if (!std::isfinite(residual))
-      throw Error("solver", "ADR load stepping diverged (NaN or Inf in the state)");
+      throw Error::collective("solver", "ADR load stepping diverged (NaN or Inf in the state)");
     adr_damp(pb, lam_, q, v, f_, f_old_);
   }
 }

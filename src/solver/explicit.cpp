@@ -80,7 +80,8 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
     }
   }
   w2 = problem.max(w2);
-  if (!(w2 > 0.0)) throw Error("solver", "explicit: the model has no stiffness on free DOFs");
+  if (!(w2 > 0.0))
+    throw Error::collective("solver", "explicit: the model has no stiffness on free DOFs");
   return 2.0 / std::sqrt(w2);
 }
 
@@ -347,12 +348,12 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   // A restart keeps the step it was started with (the estimate depends on the bond states).
   double dt = settings.dt > 0.0 ? settings.dt : st.step > 0 ? st.dt : dt_auto;
   if (settings.dt > 0.0 && settings.dt > dt_crit && !settings.allow_unstable_dt)
-    throw Error("solver.dt", fmt::format("time step {:.6g} s exceeds the stable estimate {:.6g} s "
-                                         "(2/ω_max, {}); use at most that, leave dt "
-                                         "out for {:.6g} s (safety {}), or set "
-                                         "solver.allow_unstable_dt: true",
-                                         settings.dt, dt_crit, est.method, dt_auto,
-                                         settings.safety));
+    throw Error::collective(
+        "solver.dt", fmt::format("time step {:.6g} s exceeds the stable estimate {:.6g} s "
+                                 "(2/ω_max, {}); use at most that, leave dt "
+                                 "out for {:.6g} s (safety {}), or set "
+                                 "solver.allow_unstable_dt: true",
+                                 settings.dt, dt_crit, est.method, dt_auto, settings.safety));
   if (st.step > 0 && st.dt != dt)
     throw Error("solver.dt", fmt::format("the restart was written with dt = {:.17g} s, this run "
                                          "would use {:.17g} s; a restart continues with the same "
@@ -509,10 +510,11 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     dW = step_sums[0];
     broken_total += step_sums[2];
     if (step_sums[1] > 0.0)
-      throw Error("solver", fmt::format("explicit: NaN or Inf in the state at step {} (t = {:.6g} "
-                                        "s, dt = {:.6g} s); the time step may be unstable or the "
-                                        "loads unbounded",
-                                        step, t_new, dt));
+      throw Error::collective(
+          "solver", fmt::format("explicit: NaN or Inf in the state at step {} (t = {:.6g} "
+                                "s, dt = {:.6g} s); the time step may be unstable or the "
+                                "loads unbounded",
+                                step, t_new, dt));
     st.step = step;
     st.time = t_new;
     st.external_work += dW;

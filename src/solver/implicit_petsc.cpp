@@ -288,7 +288,8 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   res.residual = rel;
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!std::isfinite(rel))
-    throw Error("solver", "implicit solve produced NaN/Inf (check the input for degenerate data)");
+    throw Error::collective(
+        "solver", "implicit solve produced NaN/Inf (check the input for degenerate data)");
   if (rel > tol)
     throw Error("solver.max_iterations",
                 fmt::format("implicit solve (PETSc) did not converge: relative residual {:.3e} "
