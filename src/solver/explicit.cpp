@@ -493,7 +493,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
     bool finite = true;
     if (settings.contact.empty()) {  // one pass over the points after the forces
-      problem.internal_residual(q.data(), r.data());
+      problem.internal_residual(q.data(), r.data(), breaking);  // breaking exchanged the halo
       finite = dyn.finish_step(lam_new, dt, damp, q.data(), r.data(), a.data(), v.data());
     } else {
       problem.residual(q.data(), r.data(), lam_new);

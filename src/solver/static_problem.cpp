@@ -21,9 +21,11 @@ void StaticProblem::expand(double* q) const {
       q[kDofsPerPoint * g.point + a] = g.sign[a] * q[kDofsPerPoint * g.partner + a];
 }
 
-void StaticProblem::internal_residual(double* q, double* r) const {
-  expand(q);
-  exchange(q);
+void StaticProblem::internal_residual(double* q, double* r, bool halo_fresh) const {
+  if (!halo_fresh) {
+    expand(q);
+    exchange(q);
+  }
   model->internal_forces(q, r);
   for (const auto& g : ghosts())
     for (int a = 0; a < kDofsPerPoint; ++a)

@@ -75,8 +75,9 @@ struct StaticProblem {
   void residual(double* q, double* r, double load_factor = 1.0) const;
   // The first part of residual(): internal forces with the ghost forces folded onto their
   // partners, before the loads are added and fixed DOFs zeroed (for callers that fuse that pass
-  // with their own; see the explicit solver).
-  void internal_residual(double* q, double* r) const;
+  // with their own; see the explicit solver). `halo_fresh`: q is expanded and its halo already
+  // exchanged since it last changed (the halo exchange is skipped).
+  void internal_residual(double* q, double* r, bool halo_fresh = false) const;
   // L2 norm over free DOFs (owned ones, all processes).
   double norm_free(const double* r) const;
 };
