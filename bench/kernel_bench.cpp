@@ -55,8 +55,8 @@ double streamed_bytes_per_bond(const ShellModel& m) {
   const bool flat = m.flat_frames();
   const double frames = flat ? 0.0 : 3 * bytes_of(b.t) + 3 * bytes_of(b.n);
   const double per_pass = bytes_of(b.nbr) + bytes_of(b.intact) + bytes_of(b.inv_xi) + frames;
-  const double bond = 2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) +
-                      (m.unit_weights() ? 0.0 : bytes_of(b.weight));
+  const double bond =
+      2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) + (m.unit_weights() ? 0.0 : bytes_of(b.weight));
   const double d = sizeof(double), q = kDofsPerPoint * d, x = flat ? 3 * d : 0.0;
   // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k (x_k when flat), θ and θb written.
   const double owner1 = bytes_of(b.offset) + bytes_of(c.owner_point) + bytes_of(k.alpha) +

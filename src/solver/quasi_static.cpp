@@ -161,49 +161,50 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       total_iterations += iterations;
       new_broken = model.break_overstressed_bonds(res.q.data());
       rounds = 1;
-    }
-    for (int round = 0; round < qs.max_rounds && !stepper; ++round) {
-      hold_free_pieces(model, problem, res.q, pb);
-      SolveResult trial;
-      try {
-        if (in.type == "implicit") {
-          // Warm start: this step's last state, or the previous step's scaled to this load.
-          std::vector<double> guess;
-          if (!res.q.empty()) {
-            guess = res.q;
-            const double scale =
-                round == 0 && lam_prev != 0.0 && problem.channels.empty() ? lam / lam_prev : 1.0;
-            for (auto& v : guess) v *= scale;
+    } else {  // equilibrium, then breaking, repeated until no bond breaks (or max_rounds)
+      for (int round = 0; round < qs.max_rounds; ++round) {
+        hold_free_pieces(model, problem, res.q, pb);
+        SolveResult trial;
+        try {
+          if (in.type == "implicit") {
+            // Warm start: this step's last state, or the previous step's scaled to this load.
+            std::vector<double> guess;
+            if (!res.q.empty()) {
+              guess = res.q;
+              const double scale =
+                  round == 0 && lam_prev != 0.0 && problem.channels.empty() ? lam / lam_prev : 1.0;
+              for (auto& v : guess) v *= scale;
+            }
+            trial = solve_implicit(pb, in, nullptr, &workspace, guess.empty() ? nullptr : &guess);
+          } else {
+            trial = solve_static(pb, in, nullptr);
           }
-          trial = solve_implicit(pb, in, nullptr, &workspace, guess.empty() ? nullptr : &guess);
-        } else {
-          trial = solve_static(pb, in, nullptr);
+        } catch (const Error& e) {
+          // Bonds broken in this run: the specimen has failed (come apart into pieces the
+          // constraints no longer hold). That ends the load history, not the run.
+          if (broken + new_broken > broken0 && !res.q.empty()) {
+            res.stop_reason = fmt::format(
+                "stopped at step {} (factor {:.4g}): no equilibrium after {} broken bonds — the "
+                "cracked structure has come apart ({})",
+                step, lam, broken + new_broken - broken0, e.reason());
+            break;
+          }
+          throw Error(e.where(), fmt::format("{} — at quasi-static step {} (factor {:.4g}) with {} "
+                                             "broken bonds",
+                                             e.reason(), step, lam, broken + new_broken));
         }
-      } catch (const Error& e) {
-        // Bonds broken in this run: the specimen has failed (come apart into pieces the
-        // constraints no longer hold). That ends the load history, not the run.
-        if (broken + new_broken > broken0 && !res.q.empty()) {
-          res.stop_reason = fmt::format(
-              "stopped at step {} (factor {:.4g}): no equilibrium after {} broken bonds — the "
-              "cracked structure has come apart ({})",
-              step, lam, broken + new_broken - broken0, e.reason());
-          break;
-        }
-        throw Error(e.where(), fmt::format("{} — at quasi-static step {} (factor {:.4g}) with {} "
-                                           "broken bonds",
-                                           e.reason(), step, lam, broken + new_broken));
+        trial.stop_reason = res.stop_reason;
+        res = std::move(trial);
+        iterations += res.iterations;
+        total_iterations += res.iterations;
+        const std::int64_t nb = model.break_overstressed_bonds(res.q.data());
+        new_broken += nb;
+        rounds = round + 1;
+        if (nb == 0) break;
+        if (round + 1 == qs.max_rounds && progress)
+          progress(fmt::format("quasi-static: step {} still breaking after {} rounds", step,
+                               qs.max_rounds));
       }
-      trial.stop_reason = res.stop_reason;
-      res = std::move(trial);
-      iterations += res.iterations;
-      total_iterations += res.iterations;
-      const std::int64_t nb = model.break_overstressed_bonds(res.q.data());
-      new_broken += nb;
-      rounds = round + 1;
-      if (nb == 0) break;
-      if (round + 1 == qs.max_rounds && progress)
-        progress(fmt::format("quasi-static: step {} still breaking after {} rounds", step,
-                             qs.max_rounds));
     }
     broken += new_broken;
     lam_prev = lam;
