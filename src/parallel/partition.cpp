@@ -244,58 +244,65 @@ void distribute_model(ShellModel& model, Partition& part) {
         [&part](double* theta, double* theta_b) { part.exchange_owners(theta, theta_b); });
 }
 
-void Partition::exchange_points(double* data, int stride) const {
+namespace {
+// One halo exchange with every peer: `pack(peer, buffer)` appends what goes to that peer,
+// `count(peer)` is the number of values that come from it, `unpack(peer, values)` uses them.
+template <class Pack, class Count, class Unpack>
+void exchange_with_peers(const Partition& part, Pack pack, Count count, Unpack unpack) {
+  const auto& peers = part.peers;
   if (peers.empty()) return;
   std::vector<int> ranks;
   std::vector<std::vector<double>> send(peers.size()), recv(peers.size());
   for (std::size_t i = 0; i < peers.size(); ++i) {
     ranks.push_back(peers[i].rank);
-    auto& s = send[i];
-    s.reserve(peers[i].send_points.size() * stride);
-    for (Index P : peers[i].send_points)
-      for (int c = 0; c < stride; ++c) s.push_back(data[std::int64_t(stride) * P + c]);
-    recv[i].resize(peers[i].recv_points.size() * stride);
+    pack(peers[i], send[i]);
+    recv[i].resize(count(peers[i]));
   }
-  comm.exchange(ranks, send, recv);
-  for (std::size_t i = 0; i < peers.size(); ++i) {
-    const double* r = recv[i].data();
-    for (Index P : peers[i].recv_points)
-      for (int c = 0; c < stride; ++c) data[std::int64_t(stride) * P + c] = *r++;
-  }
+  part.comm.exchange(ranks, send, recv);
+  for (std::size_t i = 0; i < peers.size(); ++i) unpack(peers[i], recv[i].data());
+}
+}  // namespace
+
+void Partition::exchange_points(double* data, int stride) const {
+  exchange_with_peers(
+      *this,
+      [&](const Peer& p, std::vector<double>& s) {
+        s.reserve(p.send_points.size() * stride);
+        for (Index P : p.send_points)
+          for (int c = 0; c < stride; ++c) s.push_back(data[std::int64_t(stride) * P + c]);
+      },
+      [&](const Peer& p) { return p.recv_points.size() * stride; },
+      [&](const Peer& p, const double* r) {
+        for (Index P : p.recv_points)
+          for (int c = 0; c < stride; ++c) data[std::int64_t(stride) * P + c] = *r++;
+      });
 }
 
 void Partition::exchange_owners(double* a, double* b) const {
-  if (peers.empty()) return;
-  std::vector<int> ranks;
-  std::vector<std::vector<double>> send(peers.size()), recv(peers.size());
-  for (std::size_t i = 0; i < peers.size(); ++i) {
-    ranks.push_back(peers[i].rank);
-    for (Index o : peers[i].send_owners) send[i].push_back(a[o]), send[i].push_back(b[o]);
-    recv[i].resize(2 * peers[i].recv_owners.size());
-  }
-  comm.exchange(ranks, send, recv);
-  for (std::size_t i = 0; i < peers.size(); ++i) {
-    const double* r = recv[i].data();
-    for (Index o : peers[i].recv_owners) a[o] = r[0], b[o] = r[1], r += 2;
-  }
+  exchange_with_peers(
+      *this,
+      [&](const Peer& p, std::vector<double>& s) {
+        for (Index o : p.send_owners) s.push_back(a[o]), s.push_back(b[o]);
+      },
+      [&](const Peer& p) { return 2 * p.recv_owners.size(); },
+      [&](const Peer& p, const double* r) {
+        for (Index o : p.recv_owners) a[o] = r[0], b[o] = r[1], r += 2;
+      });
 }
 
+// The reverse of exchange_points: the halo's values are added to their owners'.
 void Partition::fold_points(double* data, int stride) const {
-  if (peers.empty()) return;
-  std::vector<int> ranks;
-  std::vector<std::vector<double>> send(peers.size()), recv(peers.size());
-  for (std::size_t i = 0; i < peers.size(); ++i) {
-    ranks.push_back(peers[i].rank);
-    for (Index P : peers[i].recv_points)
-      for (int c = 0; c < stride; ++c) send[i].push_back(data[std::int64_t(stride) * P + c]);
-    recv[i].resize(peers[i].send_points.size() * stride);
-  }
-  comm.exchange(ranks, send, recv);
-  for (std::size_t i = 0; i < peers.size(); ++i) {
-    const double* r = recv[i].data();
-    for (Index P : peers[i].send_points)
-      for (int c = 0; c < stride; ++c) data[std::int64_t(stride) * P + c] += *r++;
-  }
+  exchange_with_peers(
+      *this,
+      [&](const Peer& p, std::vector<double>& s) {
+        for (Index P : p.recv_points)
+          for (int c = 0; c < stride; ++c) s.push_back(data[std::int64_t(stride) * P + c]);
+      },
+      [&](const Peer& p) { return p.send_points.size() * stride; },
+      [&](const Peer& p, const double* r) {
+        for (Index P : p.send_points)
+          for (int c = 0; c < stride; ++c) data[std::int64_t(stride) * P + c] += *r++;
+      });
 }
 
 std::vector<double> Partition::gather_points(const double* local, int stride) const {
