@@ -305,6 +305,43 @@ TEST(Explicit, IndependentOfThreadCount) {
   }
 }
 
+// The stable step of a joined structure (the T bracket of example 03b, coarse; joint points
+// with an owner in each part): the Lanczos estimate is the limit itself — 2% below it the run
+// keeps its energy, 10% above it the state blows up — and lies far above the Gershgorin bound.
+// (The power iteration used before took 140 iterations here for the same value; on example 03's
+// stiffened panel it did not converge in 1000 and fell back to the bound, 20× below the limit.)
+TEST(Explicit, LanczosStepOfJoinedParts) {
+  auto b = test::build_file("examples/03b_t_joint/case.yaml",
+                            {"parts.0.geometry.nx=20", "parts.0.geometry.ny=9",
+                             "parts.1.geometry.nx=20", "parts.1.geometry.ny=5",
+                             "material.rho=7850", "solver.type=explicit", "solver.end_time=1e-6"});
+  auto pb = b.problem();
+  const StableStep est = stable_time_steps(pb, explicit_masses(pb));
+  ASSERT_EQ(est.method, "Lanczos");
+  std::printf("[ explicit ] T bracket: Lanczos %.4e s (%d iterations), Gershgorin %.4e s\n",
+              est.power, est.iterations, est.gershgorin);
+  EXPECT_GT(est.dt, 2.0 * est.gershgorin);
+  EXPECT_LT(est.iterations, 300);
+  ExplicitSettings s = b.c.explicit_dynamics;
+  s.progress_interval_s = 0;
+  s.damping = 0;
+  s.allow_unstable_dt = true;
+  for (double factor : {0.98, 1.1}) {
+    s.dt = factor * est.dt;
+    s.end_time = 3000 * s.dt;
+    s.energy_every = 3000;
+    ExplicitState st = initial_explicit_state(pb, {}, {});
+    if (factor < 1.0) {
+      ASSERT_NO_THROW(solve_explicit(pb, b.model, s, st));
+      const EnergyRow& e = st.energy.back();
+      const double balance = e.kinetic + e.strain - e.external_work;
+      EXPECT_LT(std::abs(balance), 1e-2 * std::abs(e.external_work)) << "energy at 0.98 dt";
+    } else {
+      EXPECT_THROW(solve_explicit(pb, b.model, s, st), Error) << "1.1 dt did not blow up";
+    }
+  }
+}
+
 // (e) A user time step above the stable estimate is refused, naming solver.dt and both numbers;
 // allow_unstable_dt lets it run, and it then blows up with an error naming the step.
 TEST(Explicit, UnstableTimeStepRefused) {
@@ -312,7 +349,7 @@ TEST(Explicit, UnstableTimeStepRefused) {
   auto pb = b.problem();
   const StableStep est = stable_time_steps(pb, explicit_masses(pb));
   const double dt_crit = est.dt;
-  ASSERT_EQ(est.method, "power iteration");
+  ASSERT_EQ(est.method, "Lanczos");
   ExplicitSettings s = b.c.explicit_dynamics;
   s.progress_interval_s = 0;
   s.damping = 0;
@@ -330,7 +367,7 @@ TEST(Explicit, UnstableTimeStepRefused) {
     std::snprintf(buf, sizeof buf, "%.6g", dt_crit);
     EXPECT_NE(m.find(buf), std::string::npos) << m;
   }
-  // A user step at or below the Gershgorin bound skips the power iteration (reported).
+  // A user step at or below the Gershgorin bound skips the eigenvalue iteration (reported).
   s.dt = 0.5 * est.gershgorin;
   s.end_time = 10 * s.dt;
   std::string report;
@@ -339,7 +376,7 @@ TEST(Explicit, UnstableTimeStepRefused) {
   s.progress_interval_s = 1e9;
   st = initial_explicit_state(pb, {}, b.c.initial_velocity);
   EXPECT_NO_THROW(solve_explicit(pb, b.model, s, st, cb));
-  EXPECT_NE(report.find("power iteration skipped"), std::string::npos) << report;
+  EXPECT_NE(report.find("Lanczos skipped"), std::string::npos) << report;
   s.end_time = b.c.explicit_dynamics.end_time;
   s.progress_interval_s = 0;
   // The automatic step (safety 0.8 × the estimate) runs stably.
@@ -348,8 +385,8 @@ TEST(Explicit, UnstableTimeStepRefused) {
   EXPECT_NO_THROW(solve_explicit(pb, b.model, s, st));
   EXPECT_DOUBLE_EQ(st.dt, 0.8 * dt_crit);
   // Reference: 2000 plain power iterations on M⁻¹K (the plate's masses are diagonal in global
-  // axes). The solver's estimate (Rayleigh quotient, stopped at a 1e-5 change) agrees within 1%,
-  // and the Gershgorin bound lies below both.
+  // axes). The solver's estimate (Lanczos, stopped at a 1e-5 change) agrees within 1%, and the
+  // Gershgorin bound lies below both.
   const ExplicitMasses M = explicit_masses(pb);
   const std::int64_t n = pb.n_dofs();
   std::vector<double> x(n), r(n);
@@ -369,7 +406,7 @@ TEST(Explicit, UnstableTimeStepRefused) {
     for (std::int64_t i = 0; i < n; ++i) x[i] /= std::sqrt(ny);
   }
   const double dt_true = 2.0 / std::sqrt(lam);
-  std::printf("[ explicit ] stable step: Gershgorin %.4e s, power iteration %.4e s (%d "
+  std::printf("[ explicit ] stable step: Gershgorin %.4e s, Lanczos %.4e s (%d "
               "iterations), reference (2000 iterations) %.4e s; Gershgorin/reference %.3f\n",
               est.gershgorin, est.power, est.iterations, dt_true, est.gershgorin / dt_true);
   EXPECT_NEAR(est.power / dt_true, 1.0, 0.01);

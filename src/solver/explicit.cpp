@@ -111,65 +111,86 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
                            : I[3 * k] * x[b + 3] + I[3 * k + 1] * x[b + 4] + I[3 * k + 2] * x[b + 5];
     }
   };
-  std::vector<double> x(n), r(n), r0(n), zero(n, 0.0), Mx(n), a(n), terms(2 * n_own);
+  // y = M⁻¹ x on free DOFs.
+  auto mass_solve = [&](const std::vector<double>& x, std::vector<double>& y) {
+    for (Index P = 0; P < n_pts; ++P) {
+      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+      for (int k = 0; k < 3; ++k)
+        y[b + k] = M.mass[P] > 0.0 && !problem.fixed[b + k] ? x[b + k] / M.mass[P] : 0.0;
+      const auto& J = M.inertia_inv[P];
+      for (int k = 0; k < 3; ++k)
+        y[b + 3 + k] = J[3 * k] * x[b + 3] + J[3 * k + 1] * x[b + 4] + J[3 * k + 2] * x[b + 5];
+    }
+  };
+  std::vector<double> v(n), v_prev(n, 0.0), w(n), r(n), r0(n), zero(n, 0.0), Mw(n),
+      terms(2 * n_own);
+  double sums[2];
+  // The M-norm of w (free DOFs), summed in the global DOF order.
+  auto m_norm = [&](const std::vector<double>& x) {
+    mass_times(x, Mw);
+    for (std::int64_t i = 0; i < n_own; ++i) terms[2 * i] = x[i] * Mw[i], terms[2 * i + 1] = 0.0;
+    problem.ordered_sums(terms, 2, sums);
+    return sums[0] > 0.0 && std::isfinite(sums[0]) ? std::sqrt(sums[0]) : 0.0;
+  };
   // f(0) carries the thermal forces; K x = −(f(x) − f(0)) removes them.
   problem.residual(zero.data(), r0.data(), 0.0);
   for (std::int64_t i = 0; i < n_own; ++i)
-    x[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(problem.global_dof(i)));
-  double lam = 0.0, lam_prev10 = 0.0;
+    w[i] = problem.fixed[i] ? 0.0 : std::sin(1.0 + 0.7 * double(problem.global_dof(i)));
+  // Lanczos on M⁻¹K in the M inner product (symmetric there), without reorthogonalisation: its
+  // largest Ritz value approaches ω_max² from below, far faster than the power iteration's
+  // Rayleigh quotient from the same start (whose Krylov space it contains).
+  std::vector<double> alpha, beta;  // the tridiagonal T
+  double lam = 0.0, beta_prev = 0.0;
+  std::vector<double> lam_history;
   bool converged = false;
   int it = 0;
-  for (; it < max_iterations; ++it) {
-    problem.residual(x.data(), r.data(), 0.0);
-    mass_times(x, Mx);
-    for (std::int64_t i = 0; i < n_own; ++i) {  // serial sums: deterministic
-      if (problem.fixed[i]) {
-        terms[2 * i] = terms[2 * i + 1] = 0.0;
-        continue;
+  double wn = m_norm(w);
+  if (wn > 0.0)
+    for (; it < max_iterations; ++it) {
+      for (std::int64_t i = 0; i < n_own; ++i) v[i] = w[i] / wn;
+      problem.residual(v.data(), r.data(), 0.0);
+      for (std::int64_t i = 0; i < n_own; ++i) {  // r = K v on free DOFs
+        r[i] = problem.fixed[i] ? 0.0 : -(r[i] - r0[i]);
+        terms[2 * i] = v[i] * r[i], terms[2 * i + 1] = 0.0;
       }
-      r[i] -= r0[i];
-      terms[2 * i] = x[i] * r[i];
-      terms[2 * i + 1] = x[i] * Mx[i];
-    }
-    double sums[2];
-    problem.ordered_sums(terms, 2, sums);
-    const double xKx = -sums[0], xMx = sums[1];
-    if (!(xMx > 0.0)) break;
-    lam = xKx / xMx;
-    if (!std::isfinite(lam)) break;
-    if (it % 10 == 9) {
-      if (it >= 19 && std::abs(lam - lam_prev10) <= tolerance * std::abs(lam)) {
+      problem.ordered_sums(terms, 2, sums);
+      const double a = sums[0];  // vᵀ K v = <M⁻¹K v, v>_M
+      if (!std::isfinite(a)) break;
+      mass_solve(r, w);
+      for (std::int64_t i = 0; i < n_own; ++i)
+        w[i] = problem.fixed[i] ? 0.0 : w[i] - (a * v[i] + beta_prev * v_prev[i]);
+      alpha.push_back(a);
+      wn = m_norm(w);
+      // The largest eigenvalue of T (alpha, beta), beta the off-diagonal so far.
+      const Index m = static_cast<Index>(alpha.size());
+      Eigen::VectorXd diag = Eigen::Map<const Eigen::VectorXd>(alpha.data(), m);
+      Eigen::VectorXd sub = m > 1 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(beta.data(), m - 1))
+                                  : Eigen::VectorXd();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+      eig.computeFromTridiagonal(diag, sub, Eigen::EigenvaluesOnly);
+      lam = eig.eigenvalues().maxCoeff();
+      lam_history.push_back(lam);
+      if (!std::isfinite(lam)) break;
+      if (wn <= 1e-14 * std::abs(lam)) {  // an invariant subspace: T's values are exact
         converged = true;
         ++it;
         break;
       }
-      lam_prev10 = lam;
+      if (it >= 19 && std::abs(lam - lam_history[it - 10]) <= tolerance * std::abs(lam)) {
+        converged = true;
+        ++it;
+        break;
+      }
+      beta.push_back(wn);
+      beta_prev = wn;
+      std::swap(v_prev, v);
     }
-    // x ← M⁻¹ K x, normalised in the M norm.
-    std::vector<double>& y = r;
-    for (std::int64_t i = 0; i < n_own; ++i) y[i] = -y[i];
-    for (Index P = 0; P < n_pts; ++P) {
-      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-      for (int k = 0; k < 3; ++k)
-        a[b + k] = M.mass[P] > 0.0 && !problem.fixed[b + k] ? y[b + k] / M.mass[P] : 0.0;
-      const auto& J = M.inertia_inv[P];
-      for (int k = 0; k < 3; ++k)
-        a[b + 3 + k] = J[3 * k] * y[b + 3] + J[3 * k + 1] * y[b + 4] + J[3 * k + 2] * y[b + 5];
-    }
-    mass_times(a, Mx);
-    for (std::int64_t i = 0; i < n_own; ++i) terms[2 * i] = a[i] * Mx[i], terms[2 * i + 1] = 0.0;
-    problem.ordered_sums(terms, 2, sums);
-    const double aMa = sums[0];
-    if (!(aMa > 0.0) || !std::isfinite(aMa)) break;
-    const double s = 1.0 / std::sqrt(aMa);
-    for (std::int64_t i = 0; i < n_own; ++i) x[i] = a[i] * s;
-  }
   out.iterations = it;
   if (converged && lam > 0.0) out.power = 2.0 / std::sqrt(lam);
-  // The power estimate approaches ω_max² from below; the bound is above it. A power result above
+  // The Lanczos estimate approaches ω_max² from below; the bound is above it. A result above
   // the bound (cannot happen for a symmetric K) falls back to the bound.
   if (out.power > 0.0 && lam <= w2_bound * (1 + 1e-9)) {
-    out.dt = out.power, out.omega2 = lam, out.method = "power iteration";
+    out.dt = out.power, out.omega2 = lam, out.method = "Lanczos";
   } else {
     out.dt = out.gershgorin, out.omega2 = w2_bound, out.method = "Gershgorin";
   }
@@ -322,7 +343,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       if (std::int64_t(l.dT.size()) != model.n_points())
         throw Error("temperature", "internal: a temperature field of the wrong size");
   // A user step at or below the Gershgorin bound (a guaranteed lower bound of the stable limit)
-  // needs no power iteration, unless a contact spring takes its stiffness from ω_max.
+  // needs no eigenvalue iteration, unless a contact spring takes its stiffness from ω_max.
   bool auto_contact = false;
   for (const auto& pl : settings.contact) auto_contact |= !(pl.stiffness > 0.0);
   const StableStep est =
@@ -362,7 +383,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   st.dt = dt;
   const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
   if (cb.progress)
-    cb.progress(fmt::format("explicit: stable step 2/ω_max: power iteration {} ({} iterations), "
+    cb.progress(fmt::format("explicit: stable step 2/ω_max: Lanczos {} ({} iterations), "
                             "Gershgorin bound {:.4g} s{}; using dt = {:.4g} s ({}), {} steps to "
                             "t = {:.4g} s{}",
                             est.power > 0.0      ? fmt::format("{:.4g} s", est.power)

@@ -84,16 +84,18 @@ ExplicitMasses explicit_masses(const StaticProblem& problem);
 // The stable-step estimates of the structure (contact excluded); no safety factor. [s]
 struct StableStep {
   double gershgorin = 0.0;  // 2/ω from the Gershgorin bound (a lower bound of the true limit)
-  double power = 0.0;       // 2/ω from power iteration (0: did not converge)
-  int iterations = 0;       // power iterations used
+  double power = 0.0;       // 2/ω from the Lanczos iteration (0: did not converge)
+  int iterations = 0;       // Lanczos iterations used (one force evaluation each)
   double omega2 = 0.0;      // the ω_max² behind `dt`
   double dt = 0.0;          // power when it converged and is not below the bound, else gershgorin
-  std::string method;       // "power iteration" or "Gershgorin"
+  std::string method;       // "Lanczos" or "Gershgorin"
 };
-// Power iteration: at most `max_iterations`, stopping when the Rayleigh quotient changes by less
-// than `tolerance` (relative) over 10 iterations. Deterministic (serial sums, fixed start).
-// `accept_dt` > 0 at or below the Gershgorin bound: that step is safe already, so the power
-// iteration is skipped (iterations 0, method "Gershgorin").
+// ω_max² of M⁻¹K by the Lanczos iteration in the M inner product (the largest Ritz value, a
+// lower bound that converges far faster than a power iteration's Rayleigh quotient): at most
+// `max_iterations`, stopping when the estimate changes by less than `tolerance` (relative) over
+// 10 iterations. Deterministic (sums in the global DOF order, fixed start). `accept_dt` > 0 at or
+// below the Gershgorin bound: that step is safe already, so the iteration is skipped
+// (iterations 0, method "Gershgorin").
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& masses,
                              int max_iterations = 1000, double tolerance = 1e-5,
                              double accept_dt = 0.0);
