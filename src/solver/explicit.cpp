@@ -283,9 +283,9 @@ struct Dynamics {
 
   // The end of a step without contact planes, one pass over the owned points: the residual's
   // loads and fixed DOFs (StaticProblem::residual after internal_residual), a = M⁻¹ r and the
-  // second half kick v = (v + dt/2 a) / (1 + c dt/2), the same arithmetic as those three loops.
-  // Returns false where q or v is not finite.
-  bool finish_step(double lam, double dt, double damp, const double* q, double* r, double* a,
+  // second half kick v = (v + dt/2 a) / (1 + c dt/2), the same arithmetic as those three loops
+  // (`loaded` false: f_ext is zero everywhere and not read). Returns false where v is not finite.
+  bool finish_step(double lam, bool loaded, double dt, double damp, double* r, double* a,
                    double* v) const {
     const Index n_pts = pb.n_owned_points();
     const double* f_ext = pb.f_ext.data();
@@ -294,11 +294,11 @@ struct Dynamics {
     for (Index P = 0; P < n_pts; ++P) {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i)
-        r[i] = pb.fixed[i] ? 0.0 : r[i] + lam * f_ext[i];
+        r[i] = pb.fixed[i] ? 0.0 : loaded ? r[i] + lam * f_ext[i] : r[i];
       point_acceleration(P, r, a);
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i) {
         if (!pb.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
-        finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
+        finite = finite && std::isfinite(v[i]);
       }
     }
     return finite;
@@ -417,12 +417,17 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   };
   // The first half kick and drift, v += dt/2 (a − c v), q += dt v, on free DOFs, and the
   // external work of the step, summed per block of DOFs and then over the blocks in order, so
-  // the sum does not depend on the number of threads (nor on a restart).
+  // the sum does not depend on the number of threads (nor on a restart). Without external
+  // forces (f_ext zero everywhere) f_ext is not read. `q_finite` is set false where a new q is
+  // not finite.
   constexpr std::int64_t kWorkBlock = 8192;
   std::vector<double> work_blocks((n_own + kWorkBlock - 1) / kWorkBlock);
-  auto drift = [&](double dt, double lam, double lam_new) {
+  const bool loaded =
+      std::any_of(problem.f_ext.begin(), problem.f_ext.end(), [](double f) { return f != 0.0; });
+  auto drift = [&](double dt, double lam, double lam_new, bool& q_finite) {
     const std::int64_t nb = static_cast<std::int64_t>(work_blocks.size());
-#pragma omp parallel for schedule(static)
+    bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite)
     for (std::int64_t blk = 0; blk < nb; ++blk) {
       double w = 0.0;
       for (std::int64_t i = blk * kWorkBlock; i < std::min(n_own, (blk + 1) * kWorkBlock); ++i) {
@@ -430,10 +435,12 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
         v[i] += 0.5 * dt * (a[i] - c * v[i]);
         const double dq = dt * v[i];
         q[i] += dq;
-        w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+        if (loaded) w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+        finite = finite && std::isfinite(q[i]);
       }
       work_blocks[blk] = w;
     }
+    q_finite = finite;
     double dW = 0.0;
     for (double w : work_blocks) dW += w;
     return dW;
@@ -503,7 +510,8 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     const long step = st.step + 1;
     const double t_new = step * dt;
     const double lam_new = lam_at(t_new);
-    double dW = drift(dt, lam, lam_new);
+    bool q_finite = true;
+    double dW = drift(dt, lam, lam_new, q_finite);
     apply_prescribed(lam_new);
     set_temperature(t_new);
     double new_broken = 0.0;
@@ -515,7 +523,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     bool finite = true;
     if (settings.contact.empty()) {  // one pass over the points after the forces
       problem.internal_residual(q.data(), r.data(), breaking);  // breaking exchanged the halo
-      finite = dyn.finish_step(lam_new, dt, damp, q.data(), r.data(), a.data(), v.data());
+      finite = dyn.finish_step(lam_new, loaded, dt, damp, r.data(), a.data(), v.data()) && q_finite;
     } else {
       problem.residual(q.data(), r.data(), lam_new);
       dyn.contact(q.data(), r.data());
