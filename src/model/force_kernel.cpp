@@ -14,8 +14,11 @@ namespace {
 // The scalar kernel (baseline x86-64 and any other target): the reference arithmetic, bond by
 // bond, that the SIMD variants (force_kernel_simd.inc) repeat lane by lane. A broken bond is
 // skipped as in the SIMD lanes, by a zero weight (μ selects; the result is the same).
-template <bool Thermal>
-void dilatation_scalar(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
+// Phase 1 (dilatations), and with Forces also phase 2's θ-independent terms
+// (force_kernel.hpp dilatations_and_forces).
+template <bool Thermal, bool Forces>
+void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, double* theta_b,
+                             double* f_owner) {
   const double* q = a.q;
   const double* T = a.T;
   const Index* op = a.owner_point;
@@ -24,76 +27,78 @@ void dilatation_scalar(const Args& a, Index k0, Index k1, double* theta, double*
     const double* qk = q + kDofsPerPoint * P;
     const double TP = Thermal ? T[P] : 0.0;
     const double alpha = a.alpha[k];
-    double s = 0.0, sb = 0.0;
+    const Coefficients& ck = a.coef[k];
+    const double Ak = ck.area;
+    double s = 0.0, sb = 0.0, fk[kDofsPerPoint] = {};
     for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
       const Index j = a.nbr[i];
       const Index Q = op[j];
       const double* qj = q + kDofsPerPoint * Q;
       const double* t = a.t + 3 * i;
       const double* n = a.n + 3 * i;
-      const double p0 = n[1] * t[2] - n[2] * t[1], p1 = n[2] * t[0] - n[0] * t[2],
-                   p2 = n[0] * t[1] - n[1] * t[0];
+      const double p[3] = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2],
+                           n[0] * t[1] - n[1] * t[0]};
+      const double xi = a.xi[i];
       const double inv = a.inv_xi[i];
-      double e = ((qj[0] - qk[0]) * t[0] + (qj[1] - qk[1]) * t[1] + (qj[2] - qk[2]) * t[2]) * inv;
-      const double eb =
-          ((qj[3] - qk[3]) * p0 + (qj[4] - qk[4]) * p1 + (qj[5] - qk[5]) * p2) * inv;
-      if constexpr (Thermal) e -= alpha * 0.5 * (TP + T[Q]);
-      const double Aj = a.intact[i] ? a.owner_area[j] : 0.0;
-      s += e * Aj;
-      sb += eb * Aj;
+      const double d[3] = {qj[0] - qk[0], qj[1] - qk[1], qj[2] - qk[2]};
+      const double sr[3] = {qj[3] + qk[3], qj[4] + qk[4], qj[5] + qk[5]};
+      const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
+      const double e = (d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) * inv;
+      const double lambda = (d[0] * p[0] + d[1] * p[1] + d[2] * p[2]) * inv;
+      const double eb = (dr[0] * p[0] + dr[1] * p[1] + dr[2] * p[2]) * inv;
+      const double gamma = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) * inv +
+                           0.5 * (sr[0] * p[0] + sr[1] * p[1] + sr[2] * p[2]);
+      const double drill = 0.5 * (sr[0] * n[0] + sr[1] * n[1] + sr[2] * n[2]) - lambda;
+      const Coefficients& cj = a.coef[j];
+      const double Aj = cj.area;
+      const bool ok = a.intact[i];
+      const double TT = Thermal ? 0.5 * (TP + T[Q]) : 0.0;
+      s += ok ? (e - alpha * TT) * Aj : 0.0;
+      sb += ok ? eb * Aj : 0.0;
+      if constexpr (!Forces) continue;
+      const double om = ok ? a.weight[i] : 0.0;
+      double ftm = (ck.b * Aj + cj.b * Ak) * e;
+      if constexpr (Thermal) ftm -= (ck.ba * Aj + cj.ba * Ak) * TT;
+      const double ft = om * ftm;
+      const double ws = om * (ck.s * Aj + cj.s * Ak) * gamma;
+      const double fp = om * (ck.bb * Aj + cj.bb * Ak) * eb - 0.5 * xi * ws;
+      const double fn = -xi * om * (ck.c * Aj + cj.c * Ak) * drill;
+      for (int c = 0; c < 3; ++c) {
+        fk[c] += ft * t[c] + ws * n[c];
+        fk[3 + c] += fp * p[c] + fn * n[c];
+      }
     }
     const double dh = a.d[k] * a.owner_thickness[k];
     theta[k] = Thermal ? dh * s + 2.0 * alpha * TP : dh * s;
     theta_b[k] = dh * sb;
+    if constexpr (Forces)
+      for (int c = 0; c < kDofsPerPoint; ++c) f_owner[kDofsPerPoint * std::int64_t{k} + c] = fk[c];
   }
 }
 
-template <bool Thermal>
-void force_scalar(const Args& a, Index p0, Index p1, double* f) {
-  const double* q = a.q;
-  const double* T = a.T;
-  const Index* op = a.owner_point;
+// Phase 2's Π terms, added to the owners' f_owner (force_kernel.hpp theta_forces).
+void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
   for (Index P = p0; P < p1; ++P) {
-    const double* qk = q + kDofsPerPoint * P;
-    const double TP = Thermal ? T[P] : 0.0;
     double fk[kDofsPerPoint] = {};
     for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
+      for (int c = 0; c < kDofsPerPoint; ++c)
+        fk[c] += a.f_owner[kDofsPerPoint * std::int64_t{k} + c];
       const Coefficients& ck = a.coef[k];
       const double Ak = ck.area;
       for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
         const Index j = a.nbr[i];
-        const Index Q = op[j];
-        const double* qj = q + kDofsPerPoint * Q;
         const double* t = a.t + 3 * i;
         const double* n = a.n + 3 * i;
         const double p[3] = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2],
                              n[0] * t[1] - n[1] * t[0]};
-        const double xi = a.xi[i];
-        const double inv = 1.0 / xi;
-        const double d[3] = {qj[0] - qk[0], qj[1] - qk[1], qj[2] - qk[2]};
-        const double sr[3] = {qj[3] + qk[3], qj[4] + qk[4], qj[5] + qk[5]};
-        const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
-        const double e = (d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) * inv;
-        const double lambda = (d[0] * p[0] + d[1] * p[1] + d[2] * p[2]) * inv;
-        const double eb = (dr[0] * p[0] + dr[1] * p[1] + dr[2] * p[2]) * inv;
-        const double gamma = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) * inv +
-                             0.5 * (sr[0] * p[0] + sr[1] * p[1] + sr[2] * p[2]);
-        const double drill = 0.5 * (sr[0] * n[0] + sr[1] * n[1] + sr[2] * n[2]) - lambda;
         const Coefficients& cj = a.coef[j];
         const double Aj = cj.area;
-        const bool ok = a.intact[i];
-        const double om = ok ? a.weight[i] : 0.0;
-        const double iv = ok ? inv : 0.0;
-        double ftm = (ck.b * Aj + cj.b * Ak) * e;
-        if constexpr (Thermal) ftm -= (ck.ba * Aj + cj.ba * Ak) * (0.5 * (TP + T[Q]));
-        const double ft = (ck.pi * Aj + cj.pi * Ak) * iv + om * ftm;
-        const double ws = om * (ck.s * Aj + cj.s * Ak) * gamma;
-        const double fp = (ck.pib * Aj + cj.pib * Ak) * iv + om * (ck.bb * Aj + cj.bb * Ak) * eb -
-                          0.5 * xi * ws;
-        const double fn = -xi * om * (ck.c * Aj + cj.c * Ak) * drill;
+        const double iv = a.intact[i] ? a.inv_xi[i] : 0.0;
+        const double ft = (ck.pi * Aj + cj.pi * Ak) * iv;
+        const double fp = (ck.pib * Aj + cj.pib * Ak) * iv;
         for (int c = 0; c < 3; ++c) {
-          fk[c] += ft * t[c] + ws * n[c];
-          fk[3 + c] += fp * p[c] + fn * n[c];
+          fk[c] += ft * t[c];
+          fk[3 + c] += fp * p[c];
         }
       }
     }
@@ -103,22 +108,25 @@ void force_scalar(const Args& a, Index p0, Index p1, double* f) {
 
 void dilatations_baseline(const Args& a, Index k0, Index k1, double* th, double* thb) {
   if (a.thermal)
-    dilatation_scalar<true>(a, k0, k1, th, thb);
+    dilatation_force_scalar<true, false>(a, k0, k1, th, thb, nullptr);
   else
-    dilatation_scalar<false>(a, k0, k1, th, thb);
+    dilatation_force_scalar<false, false>(a, k0, k1, th, thb, nullptr);
 }
-void forces_baseline(const Args& a, Index p0, Index p1, double* f) {
+void dilatations_and_forces_baseline(const Args& a, Index k0, Index k1, double* th, double* thb,
+                                     double* fo) {
   if (a.thermal)
-    force_scalar<true>(a, p0, p1, f);
+    dilatation_force_scalar<true, true>(a, k0, k1, th, thb, fo);
   else
-    force_scalar<false>(a, p0, p1, f);
+    dilatation_force_scalar<false, true>(a, k0, k1, th, thb, fo);
 }
 
 using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);
+using DilatationForceFn = void (*)(const Args&, Index, Index, double*, double*, double*);
 using ForceFn = void (*)(const Args&, Index, Index, double*);
 struct Impl {
   DilatationFn dilatations;
-  ForceFn forces;
+  DilatationForceFn dilatations_and_forces;
+  ForceFn theta_forces;
   const char* name;
 };
 
@@ -259,10 +267,12 @@ PDSHELL_AVX512 M nonzero(const std::uint8_t* p) {
 namespace {
 
 Impl select_impl() {
-  const Impl baseline{dilatations_baseline, forces_baseline, "baseline"};
+  const Impl baseline{dilatations_baseline, dilatations_and_forces_baseline, pi_force_scalar,
+                      "baseline"};
 #ifdef PDSHELL_KERNEL_X86
-  const Impl avx2{avx2::dilatations, avx2::forces, "avx2"};
-  const Impl avx512{avx512::dilatations, avx512::forces, "avx512"};
+  const Impl avx2{avx2::dilatations, avx2::dilatations_and_forces, avx2::theta_forces, "avx2"};
+  const Impl avx512{avx512::dilatations, avx512::dilatations_and_forces, avx512::theta_forces,
+                    "avx512"};
   __builtin_cpu_init();
   const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
@@ -286,7 +296,13 @@ const Impl& impl() {
 void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
   impl().dilatations(a, k0, k1, theta, theta_b);
 }
-void forces(const Args& a, Index p0, Index p1, double* f) { impl().forces(a, p0, p1, f); }
+void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b,
+                            double* f_owner) {
+  impl().dilatations_and_forces(a, k0, k1, theta, theta_b, f_owner);
+}
+void theta_forces(const Args& a, Index p0, Index p1, double* f) {
+  impl().theta_forces(a, p0, p1, f);
+}
 const char* isa() { return impl().name; }
 
 }  // namespace pdshell::kernel

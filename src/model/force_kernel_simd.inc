@@ -164,20 +164,91 @@ PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, doub
   }
 }
 
+// Phase 1 with the θ-independent part of phase 2 (force_kernel.hpp `dilatations_and_forces`):
+// one pass over owner k's bonds gives θ_k, θb_k and the forces and moments of the B, Bα, S, Bb
+// and C terms (f_owner[6k..6k+5]); only the Π terms are left for the pass after θ is known.
 template <bool Thermal, bool Identity, bool UnitWeight, bool Flat>
-PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f) {
+PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1, double* theta,
+                                               double* theta_b, double* f_owner) {
   const double* q = a.q;
   const double* T = a.T;
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;  // field f of owner j at cf[8 j + f]
-  for (Index P = p0; P < p1; ++P) {
+  for (Index k = k0; k < k1; ++k) {
+    const Index P = op[k];
     const double* qk = q + kDofsPerPoint * P;
     const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
     const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
     const OwnerPosition xk = owner_position<Flat>(a, P);
     const double TP = Thermal ? T[P] : 0.0;
+    const double alpha = a.alpha[k];
+    const Coefficients ck = a.coef[k];
+    const double Ak = ck.area;
+    V s = splat(0.0), sb = splat(0.0);
+    V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
+    const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
+    for (BondIndex c = b0; c < b1; c += W) {
+      const Lanes ln = lanes(c, b1);
+      const I jo = bond_indices(a.nbr, c, ln);
+      const I jt = Identity ? jo : gather(op, jo);
+      const I jq = jt * kDofsPerPoint;
+      const I jc = jo * 8;
+      const M ok = intact_mask(a.intact, c, ln);
+      const Frame g = frame<Flat>(a, c, ln, jt, xk);
+      const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &n0 = g.n0, &n1 = g.n1, &n2 = g.n2;
+      const V &p0 = g.p0, &p1 = g.p1, &p2 = g.p2, &xi = g.xi, &inv = g.inv;
+      const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
+      const V w0 = gather(q + 3, jq), w1 = gather(q + 4, jq), w2 = gather(q + 5, jq);
+      const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
+      const V s0 = w0 + r0, s1 = w1 + r1, s2 = w2 + r2;
+      const V h0 = w0 - r0, h1 = w1 - r1, h2 = w2 - r2;
+      const V e = (d0 * t0 + d1 * t1 + d2 * t2) * inv;
+      const V lambda = (d0 * p0 + d1 * p1 + d2 * p2) * inv;
+      const V eb = (h0 * p0 + h1 * p1 + h2 * p2) * inv;
+      const V gamma = (d0 * n0 + d1 * n1 + d2 * n2) * inv + 0.5 * (s0 * p0 + s1 * p1 + s2 * p2);
+      const V drill = 0.5 * (s0 * n0 + s1 * n1 + s2 * n2) - lambda;
+      const V Aj_all = gather(cf + 7, jc);
+      const V Aj = select(ok, Aj_all);
+      V TT = splat(0.0);
+      if constexpr (Thermal) TT = 0.5 * (TP + gather(T, jt));
+      // Phase 1: the mechanical strain e − α_k T_kj.
+      s += (Thermal ? e - alpha * TT : e) * Aj;
+      sb += eb * Aj;
+      // Phase 2 without the Π terms.
+      const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
+      V ftm = (ck.b * Aj_all + gather(cf + 1, jc) * Ak) * e;
+      if constexpr (Thermal) ftm -= (ck.ba * Aj_all + gather(cf + 2, jc) * Ak) * TT;
+      const V ft = om * ftm;
+      const V ws = om * (ck.s * Aj_all + gather(cf + 3, jc) * Ak) * gamma;
+      const V fp = om * (ck.bb * Aj_all + gather(cf + 5, jc) * Ak) * eb - 0.5 * xi * ws;
+      const V fn = -xi * om * (ck.c * Aj_all + gather(cf + 6, jc) * Ak) * drill;
+      fu0 += ft * t0 + ws * n0;
+      fu1 += ft * t1 + ws * n1;
+      fu2 += ft * t2 + ws * n2;
+      fr0 += fp * p0 + fn * n0;
+      fr1 += fp * p1 + fn * n1;
+      fr2 += fp * p2 + fn * n2;
+    }
+    const double dh = a.d[k] * a.owner_thickness[k];
+    theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
+    theta_b[k] = dh * hsum(sb);
+    double* fo = f_owner + kDofsPerPoint * std::int64_t{k};
+    fo[0] = hsum(fu0), fo[1] = hsum(fu1), fo[2] = hsum(fu2);
+    fo[3] = hsum(fr0), fo[4] = hsum(fr1), fo[5] = hsum(fr2);
+  }
+}
+
+// Phase 2 after dilatation_force_body: the Π terms, added to the owners' f_owner.
+template <bool Identity, bool Flat>
+PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double* f) {
+  const Index* op = a.owner_point;
+  const double* cf = &a.coef[0].pi;
+  for (Index P = p0; P < p1; ++P) {
+    const OwnerPosition xk = owner_position<Flat>(a, P);
     double fk[kDofsPerPoint] = {};
     for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
+      const double* fo = a.f_owner + kDofsPerPoint * std::int64_t{k};
+      for (int c = 0; c < kDofsPerPoint; ++c) fk[c] += fo[c];
       const Coefficients ck = a.coef[k];
       const double Ak = ck.area;
       V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
@@ -186,39 +257,15 @@ PDSHELL_SIMD_TARGET void force_body(const Args& a, Index p0, Index p1, double* f
         const Lanes ln = lanes(c, b1);
         const I jo = bond_indices(a.nbr, c, ln);
         const I jt = Identity ? jo : gather(op, jo);
-        const I jq = jt * kDofsPerPoint;
         const I jc = jo * 8;
         const M ok = intact_mask(a.intact, c, ln);
         const Frame g = frame<Flat>(a, c, ln, jt, xk);
-        const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &n0 = g.n0, &n1 = g.n1, &n2 = g.n2;
-        const V &p0 = g.p0, &p1 = g.p1, &p2 = g.p2, &xi = g.xi, &inv = g.inv;
-        const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
-        const V w0 = gather(q + 3, jq), w1 = gather(q + 4, jq), w2 = gather(q + 5, jq);
-        const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
-        const V s0 = w0 + r0, s1 = w1 + r1, s2 = w2 + r2;
-        const V g0 = w0 - r0, g1 = w1 - r1, g2 = w2 - r2;
-        const V e = (d0 * t0 + d1 * t1 + d2 * t2) * inv;
-        const V lambda = (d0 * p0 + d1 * p1 + d2 * p2) * inv;
-        const V eb = (g0 * p0 + g1 * p1 + g2 * p2) * inv;
-        const V gamma = (d0 * n0 + d1 * n1 + d2 * n2) * inv + 0.5 * (s0 * p0 + s1 * p1 + s2 * p2);
-        const V drill = 0.5 * (s0 * n0 + s1 * n1 + s2 * n2) - lambda;
         const V Aj = gather(cf + 7, jc);
-        const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
-        const V iv = select(ok, inv);
-        V ftm = (ck.b * Aj + gather(cf + 1, jc) * Ak) * e;
-        if constexpr (Thermal)
-          ftm -= (ck.ba * Aj + gather(cf + 2, jc) * Ak) * (0.5 * (TP + gather(T, jt)));
-        const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv + om * ftm;
-        const V ws = om * (ck.s * Aj + gather(cf + 3, jc) * Ak) * gamma;
-        const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv +
-                     om * (ck.bb * Aj + gather(cf + 5, jc) * Ak) * eb - 0.5 * xi * ws;
-        const V fn = -xi * om * (ck.c * Aj + gather(cf + 6, jc) * Ak) * drill;
-        fu0 += ft * t0 + ws * n0;
-        fu1 += ft * t1 + ws * n1;
-        fu2 += ft * t2 + ws * n2;
-        fr0 += fp * p0 + fn * n0;
-        fr1 += fp * p1 + fn * n1;
-        fr2 += fp * p2 + fn * n2;
+        const V iv = select(ok, g.inv);
+        const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
+        const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
+        fu0 += ft * g.t0, fu1 += ft * g.t1, fu2 += ft * g.t2;
+        fr0 += fp * g.p0, fr1 += fp * g.p1, fr2 += fp * g.p2;
       }
       fk[0] += hsum(fu0), fk[1] += hsum(fu1), fk[2] += hsum(fu2);
       fk[3] += hsum(fr0), fk[4] += hsum(fr1), fk[5] += hsum(fr2);
@@ -247,21 +294,32 @@ PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* 
 }
 
 template <bool UnitWeight, bool Flat>
-PDSHELL_SIMD_TARGET void forces_of(const Args& a, Index p0, Index p1, double* f) {
+PDSHELL_SIMD_TARGET void dilatations_forces_of(const Args& a, Index k0, Index k1, double* th,
+                                               double* thb, double* fo) {
   if (a.thermal)
-    force_body<true, false, UnitWeight, Flat>(a, p0, p1, f);
+    dilatation_force_body<true, false, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
   else if (a.one_owner_per_point)
-    force_body<false, true, UnitWeight, Flat>(a, p0, p1, f);
+    dilatation_force_body<false, true, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
   else
-    force_body<false, false, UnitWeight, Flat>(a, p0, p1, f);
+    dilatation_force_body<false, false, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
 }
 
-PDSHELL_SIMD_TARGET void forces(const Args& a, Index p0, Index p1, double* f) {
-  // Every ω = 1 (no lattice correction): the weight array is not streamed.
+PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k1, double* th,
+                                                double* thb, double* fo) {
   if (a.unit_weight)
-    a.flat ? forces_of<true, true>(a, p0, p1, f) : forces_of<true, false>(a, p0, p1, f);
+    a.flat ? dilatations_forces_of<true, true>(a, k0, k1, th, thb, fo)
+           : dilatations_forces_of<true, false>(a, k0, k1, th, thb, fo);
   else
-    a.flat ? forces_of<false, true>(a, p0, p1, f) : forces_of<false, false>(a, p0, p1, f);
+    a.flat ? dilatations_forces_of<false, true>(a, k0, k1, th, thb, fo)
+           : dilatations_forces_of<false, false>(a, k0, k1, th, thb, fo);
+}
+
+PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {
+  const bool id = a.one_owner_per_point;
+  if (a.flat)
+    id ? pi_force_body<true, true>(a, p0, p1, f) : pi_force_body<false, true>(a, p0, p1, f);
+  else
+    id ? pi_force_body<true, false>(a, p0, p1, f) : pi_force_body<false, false>(a, p0, p1, f);
 }
 
 #undef PDSHELL_SIMD_FN

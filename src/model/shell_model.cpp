@@ -54,6 +54,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
         (*v)[k] = 0.0;
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
+  f_owner_.assign(std::size_t{kDofsPerPoint} * n_own, 0.0);
   // Phase 2's per-owner record (force_kernel.hpp): its θ-independent part is fixed here,
   // Π and Πb are set by every internal_forces.
   coef_.assign(n_own, kernel::Coefficients{});
@@ -247,17 +248,25 @@ void ShellModel::dilatations(const double* q, double* theta, double* theta_b) co
   dilatations(kernel_args(q), theta, theta_b);
 }
 
-void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta_b) const {
+void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta_b,
+                             double* f_owner) const {
   const Index n_own = cloud_.n_owners();
 #pragma omp parallel for schedule(static)
-  for (Index k0 = 0; k0 < n_own; k0 += kBlock)
-    kernel::dilatations(a, k0, std::min(n_own, k0 + kBlock), theta, theta_b);
+  for (Index k0 = 0; k0 < n_own; k0 += kBlock) {
+    const Index k1 = std::min(n_own, k0 + kBlock);
+    if (f_owner)
+      kernel::dilatations_and_forces(a, k0, k1, theta, theta_b, f_owner);
+    else
+      kernel::dilatations(a, k0, k1, theta, theta_b);
+  }
   if (dilatation_exchange_) dilatation_exchange_(theta, theta_b);
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
-  const kernel::Args a = kernel_args(q);
-  dilatations(a, theta_.data(), theta_b_.data());
+  kernel::Args a = kernel_args(q);
+  // Phase 1 with phase 2's θ-independent terms (one pass over the bonds), then the Π terms.
+  dilatations(a, theta_.data(), theta_b_.data(), f_owner_.data());
+  a.f_owner = f_owner_.data();
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();
@@ -272,7 +281,7 @@ void ShellModel::internal_forces(const double* q, double* f) const {
   const Index n_pts = cloud_.n_points();
 #pragma omp parallel for schedule(static)
   for (Index p0 = 0; p0 < n_pts; p0 += kBlock)
-    kernel::forces(a, p0, std::min(n_pts, p0 + kBlock), f);
+    kernel::theta_forces(a, p0, std::min(n_pts, p0 + kBlock), f);
 }
 
 std::vector<double> ShellModel::energy_density(const double* q) const {
@@ -419,7 +428,7 @@ std::size_t ShellModel::memory_bytes() const {
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,
-                                                  &theta_, &theta_b_})
+                                                  &theta_, &theta_b_, &f_owner_})
     total += bytes(*v);
   total += bytes(coef_);
   const std::size_t per_point = sizeof(double) * (3 + 1 + 6 * 6) + 1;

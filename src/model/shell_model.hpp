@@ -111,8 +111,10 @@ class ShellModel {
   std::size_t memory_bytes() const;
 
  private:
-  // Phase 1 on prepared kernel arguments (then the distributed θ exchange).
-  void dilatations(const kernel::Args& a, double* theta, double* theta_b) const;
+  // Phase 1 on prepared kernel arguments (then the distributed θ exchange); with f_owner, also
+  // phase 2's θ-independent terms per owner (kernel::dilatations_and_forces).
+  void dilatations(const kernel::Args& a, double* theta, double* theta_b,
+                   double* f_owner = nullptr) const;
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
@@ -126,6 +128,7 @@ class ShellModel {
   OwnerConstants c_;
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
+  mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
   bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
