@@ -10,7 +10,10 @@
 //   f_p = μ/ξ (Πb_k A_j + Πb_j A_k) + μ ω (Bb_k A_j + Bb_j A_k) e_b − ξ f_n / 2
 //   f_d = −μ ω ξ (C_k A_j + C_j A_k) D
 //   f_u += f_t t + f_n n,   f_r += f_p p + f_d n
-// with the per-owner coefficients of `Coefficients` (built after phase 1 from θ, θb).
+// with the per-owner coefficients of `Coefficients` (Π, Πb set after phase 1 from θ, θb; the rest
+// fixed). internal_forces runs the B, Bα, S, Bb and C terms of phase 2 inside phase 1's pass
+// (dilatations_and_forces: the same bonds, the same gathered q_j) and only the Π terms after it
+// (theta_forces).
 //
 // The bond loops are written without branches (μ selects, it does not skip) so that they
 // vectorise over the bonds of a family; they are compiled for the baseline x86-64 and, on x86,
