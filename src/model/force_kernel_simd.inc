@@ -62,7 +62,7 @@ PDSHELL_SIMD_FN Lanes lanes(BondIndex c, BondIndex b1) {
 PDSHELL_SIMD_FN V bond_values(const double* p, BondIndex c, const Lanes& ln) {
   return ln.full ? load(p + c) : load_first(p + c, ln.rem);
 }
-// The bond lengths ξ of a chunk (1 in the lanes past the family's end).
+// Bond lengths ξ or their inverses 1/ξ of a chunk (1 in the lanes past the family's end).
 PDSHELL_SIMD_FN V bond_lengths(const double* p, BondIndex c, const Lanes& ln) {
   if (ln.full) return load(p + c);
   const V x = load_first(p + c, ln.rem);

@@ -233,7 +233,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.weight = bonds_.weight.data();
   a.unit_weight = unit_weight_;
   a.flat = flat_;
-  a.x = cloud_.x.data()->data();
+  a.x = cloud_.x.empty() ? nullptr : cloud_.x.front().data();
   for (int c = 0; c < 3; ++c) a.normal[c] = flat_normal_[c];
   a.coef = coef_.data();
   return a;
