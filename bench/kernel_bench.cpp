@@ -43,9 +43,9 @@ constexpr double bytes_of(const std::vector<T>&) {
 }
 
 // Bytes one internal-force evaluation streams from memory per directed bond, from the element
-// types of the arrays the two passes read (force_kernel_simd.inc): the dilatation pass reads
-// nbr, intact, 1/ξ and, unless the model is flat, t and n; the force pass reads them again plus
-// ξ (not flat) and ω (unless every ω = 1). Per-owner and per-point arrays (read and written once
+// types of the arrays the two passes read (force_kernel_simd.inc): both passes read nbr, intact,
+// 1/ξ and, unless the model is flat, t and n; the first (dilatations with the θ-independent
+// forces) also ξ (not flat) and ω (unless every ω = 1). Per-owner and per-point arrays (read and written once
 // per pass) are spread over the bonds per owner. Neighbour data (q_j, x_j, A_j, the j
 // constants) are gathers that the lattice order keeps in cache; not counted.
 double streamed_bytes_per_bond(const ShellModel& m) {
@@ -58,16 +58,18 @@ double streamed_bytes_per_bond(const ShellModel& m) {
   const double bond =
       2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) + (m.unit_weights() ? 0.0 : bytes_of(b.weight));
   const double d = sizeof(double), q = kDofsPerPoint * d, x = flat ? 3 * d : 0.0;
-  // Pass 1 per owner: offset, owner_point, α, h, d, T, q_k (x_k when flat), θ and θb written.
+  // Pass 1 per owner (dilatations_and_forces): offset, owner_point, α, h, d, T, q_k (x_k when
+  // flat), the coefficient record read; θ, θb and the 6 θ-independent forces written.
   const double owner1 = bytes_of(b.offset) + bytes_of(c.owner_point) + bytes_of(k.alpha) +
-                        bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + x + 2 * d;
-  // Owner loop between the passes: A, h, d, a1, θ, a2, T, owner_point, ab, θb, A_b, α, A_cs,
-  // A_bb, A_ct read; the 64-byte coefficient record (force_kernel.hpp) written.
-  const double owner_mid = 14 * d + bytes_of(c.owner_point) + sizeof(kernel::Coefficients);
-  // Pass 2 per owner: offset and the coefficient record; per point: owner_offset, q_k, f_k
-  // written.
-  const double owner2 = bytes_of(b.offset) + sizeof(kernel::Coefficients);
-  const double point2 = bytes_of(c.owner_offset) + 2 * q + x;
+                        bytes_of(c.owner_thickness) + bytes_of(k.d) + d + q + x +
+                        sizeof(kernel::Coefficients) + 2 * d + q;
+  // Owner loop between the passes: A, h, d, a1, θ, a2, T, ab, θb, owner_point read; Π and Πb
+  // written into the 64-byte coefficient record (its line read and written).
+  const double owner_mid = 9 * d + bytes_of(c.owner_point) + 2 * sizeof(kernel::Coefficients);
+  // Pass 2 per owner (theta_forces): offset, the coefficient record and the 6 forces of pass 1;
+  // per point: owner_offset, x_k when flat, f_k written.
+  const double owner2 = bytes_of(b.offset) + sizeof(kernel::Coefficients) + q;
+  const double point2 = bytes_of(c.owner_offset) + q + x;
   const double n_b = static_cast<double>(b.n_bonds());
   return bond + ((owner1 + owner_mid + owner2) * c.n_owners() + point2 * c.n_points()) / n_b;
 }
