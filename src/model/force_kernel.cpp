@@ -17,8 +17,7 @@ namespace {
 // Phase 1 (dilatations), and with Forces also phase 2's θ-independent terms
 // (force_kernel.hpp dilatations_and_forces).
 template <bool Thermal, bool Forces>
-void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, double* theta_b,
-                             double* f_owner) {
+void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
   const double* q = a.q;
   const double* T = a.T;
   const Index* op = a.owner_point;
@@ -72,7 +71,8 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
     theta[k] = Thermal ? dh * s + 2.0 * alpha * TP : dh * s;
     theta_b[k] = dh * sb;
     if constexpr (Forces)
-      for (int c = 0; c < kDofsPerPoint; ++c) f_owner[kDofsPerPoint * std::int64_t{k} + c] = fk[c];
+      for (int c = 0; c < kDofsPerPoint; ++c)
+        a.f_owner[kDofsPerPoint * std::int64_t{k} + c] = fk[c];
   }
 }
 
@@ -108,24 +108,22 @@ void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
 
 void dilatations_baseline(const Args& a, Index k0, Index k1, double* th, double* thb) {
   if (a.thermal)
-    dilatation_force_scalar<true, false>(a, k0, k1, th, thb, nullptr);
+    dilatation_force_scalar<true, false>(a, k0, k1, th, thb);
   else
-    dilatation_force_scalar<false, false>(a, k0, k1, th, thb, nullptr);
+    dilatation_force_scalar<false, false>(a, k0, k1, th, thb);
 }
-void dilatations_and_forces_baseline(const Args& a, Index k0, Index k1, double* th, double* thb,
-                                     double* fo) {
+void dilatations_and_forces_baseline(const Args& a, Index k0, Index k1, double* th, double* thb) {
   if (a.thermal)
-    dilatation_force_scalar<true, true>(a, k0, k1, th, thb, fo);
+    dilatation_force_scalar<true, true>(a, k0, k1, th, thb);
   else
-    dilatation_force_scalar<false, true>(a, k0, k1, th, thb, fo);
+    dilatation_force_scalar<false, true>(a, k0, k1, th, thb);
 }
 
 using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);
-using DilatationForceFn = void (*)(const Args&, Index, Index, double*, double*, double*);
 using ForceFn = void (*)(const Args&, Index, Index, double*);
 struct Impl {
   DilatationFn dilatations;
-  DilatationForceFn dilatations_and_forces;
+  DilatationFn dilatations_and_forces;
   ForceFn theta_forces;
   const char* name;
 };
@@ -296,9 +294,8 @@ const Impl& impl() {
 void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
   impl().dilatations(a, k0, k1, theta, theta_b);
 }
-void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b,
-                            double* f_owner) {
-  impl().dilatations_and_forces(a, k0, k1, theta, theta_b, f_owner);
+void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
+  impl().dilatations_and_forces(a, k0, k1, theta, theta_b);
 }
 void theta_forces(const Args& a, Index p0, Index p1, double* f) {
   impl().theta_forces(a, p0, p1, f);

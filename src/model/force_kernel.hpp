@@ -69,17 +69,17 @@ struct Args {
   const double* weight = nullptr;
   bool unit_weight = false;            // true: every weight is 1 (the array is not read)
   const Coefficients* coef = nullptr;  // per owner
-  const double* f_owner = nullptr;     // theta_forces: per owner, 6 (from dilatations_and_forces)
+  double* f_owner =
+      nullptr;  // per owner, 6: written by dilatations_and_forces, read by theta_forces
 };
 
 // Phase 1 for owners [k0, k1).
 void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
 // Phase 1 for owners [k0, k1) together with the terms of phase 2 that do not depend on θ (B, Bα,
 // S, Bb, C; read from the θ-independent fields of `coef`): the forces and moments they give
-// owner k's point go to f_owner[6k .. 6k+5]. One pass over the bonds does both; only the Π
+// owner k's point go to a.f_owner[6k .. 6k+5]. One pass over the bonds does both; only the Π
 // terms wait for θ.
-void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b,
-                            double* f_owner);
+void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
 // The rest of phase 2 for points [p0, p1), after dilatations_and_forces and the Π, Πb fields of
 // `coef`: f[6p .. 6p+5] = Σ over p's owners of f_owner + their Π terms. Writes those points only.
 void theta_forces(const Args& a, Index p0, Index p1, double* f);

@@ -124,52 +124,13 @@ PDSHELL_SIMD_FN Frame frame(const Args& a, BondIndex c, const Lanes& ln, I jt,
   return f;
 }
 
-template <bool Thermal, bool Identity, bool Flat>
-PDSHELL_SIMD_TARGET void dilatation_body(const Args& a, Index k0, Index k1, double* theta,
-                                         double* theta_b) {
-  const double* q = a.q;
-  const double* T = a.T;
-  const Index* op = a.owner_point;
-  for (Index k = k0; k < k1; ++k) {
-    const Index P = op[k];
-    const double* qk = q + kDofsPerPoint * P;
-    const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
-    const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
-    const OwnerPosition xk = owner_position<Flat>(a, P);
-    const double TP = Thermal ? T[P] : 0.0;
-    const double alpha = a.alpha[k];
-    V s = splat(0.0), sb = splat(0.0);
-    const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
-    for (BondIndex c = b0; c < b1; c += W) {
-      const Lanes ln = lanes(c, b1);
-      const I jo = bond_indices(a.nbr, c, ln);
-      const I jt = Identity ? jo : gather(op, jo);
-      const I jq = jt * kDofsPerPoint;
-      const M ok = intact_mask(a.intact, c, ln);
-      const Frame g = frame<Flat>(a, c, ln, jt, xk);
-      const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &p0 = g.p0, &p1 = g.p1, &p2 = g.p2;
-      const V& inv = g.inv;
-      V e = ((gather(q, jq) - u0) * t0 + (gather(q + 1, jq) - u1) * t1 +
-             (gather(q + 2, jq) - u2) * t2) * inv;
-      const V eb = ((gather(q + 3, jq) - r0) * p0 + (gather(q + 4, jq) - r1) * p1 +
-                    (gather(q + 5, jq) - r2) * p2) * inv;
-      if constexpr (Thermal) e -= alpha * 0.5 * (TP + gather(T, jt));
-      const V Aj = select(ok, gather(a.owner_area, jo));
-      s += e * Aj;
-      sb += eb * Aj;
-    }
-    const double dh = a.d[k] * a.owner_thickness[k];
-    theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
-    theta_b[k] = dh * hsum(sb);
-  }
-}
-
-// Phase 1 with the θ-independent part of phase 2 (force_kernel.hpp `dilatations_and_forces`):
-// one pass over owner k's bonds gives θ_k, θb_k and the forces and moments of the B, Bα, S, Bb
-// and C terms (f_owner[6k..6k+5]); only the Π terms are left for the pass after θ is known.
-template <bool Thermal, bool Identity, bool UnitWeight, bool Flat>
+// Phase 1 (force_kernel.hpp `dilatations`), and with Forces the θ-independent part of phase 2
+// too (`dilatations_and_forces`): one pass over owner k's bonds gives θ_k, θb_k and the forces
+// and moments of the B, Bα, S, Bb and C terms (a.f_owner[6k..6k+5]); only the Π terms are left
+// for the pass after θ is known.
+template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, bool Flat>
 PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1, double* theta,
-                                               double* theta_b, double* f_owner) {
+                                               double* theta_b) {
   const double* q = a.q;
   const double* T = a.T;
   const Index* op = a.owner_point;
@@ -214,6 +175,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       // Phase 1: the mechanical strain e − α_k T_kj.
       s += (Thermal ? e - alpha * TT : e) * Aj;
       sb += eb * Aj;
+      if constexpr (!Forces) continue;
       // Phase 2 without the Π terms.
       const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
       V ftm = (ck.b * Aj_all + gather(cf + 1, jc) * Ak) * e;
@@ -232,9 +194,11 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
     const double dh = a.d[k] * a.owner_thickness[k];
     theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
     theta_b[k] = dh * hsum(sb);
-    double* fo = f_owner + kDofsPerPoint * std::int64_t{k};
-    fo[0] = hsum(fu0), fo[1] = hsum(fu1), fo[2] = hsum(fu2);
-    fo[3] = hsum(fr0), fo[4] = hsum(fr1), fo[5] = hsum(fr2);
+    if constexpr (Forces) {
+      double* fo = a.f_owner + kDofsPerPoint * std::int64_t{k};
+      fo[0] = hsum(fu0), fo[1] = hsum(fu1), fo[2] = hsum(fu2);
+      fo[3] = hsum(fr0), fo[4] = hsum(fr1), fo[5] = hsum(fr2);
+    }
   }
 }
 
@@ -274,44 +238,32 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
   }
 }
 
-template <bool Flat>
-PDSHELL_SIMD_TARGET void dilatations_framed(const Args& a, Index k0, Index k1, double* th,
-                                            double* thb) {
+template <bool Forces, bool UnitWeight, bool Flat>
+PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
+                                        double* thb) {
   // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
-    dilatation_body<true, false, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, true, false, UnitWeight, Flat>(a, k0, k1, th, thb);
   else if (a.one_owner_per_point)
-    dilatation_body<false, true, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, true, UnitWeight, Flat>(a, k0, k1, th, thb);
   else
-    dilatation_body<false, false, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, false, UnitWeight, Flat>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
-  if (a.flat)
-    dilatations_framed<true>(a, k0, k1, th, thb);
-  else
-    dilatations_framed<false>(a, k0, k1, th, thb);
-}
-
-template <bool UnitWeight, bool Flat>
-PDSHELL_SIMD_TARGET void dilatations_forces_of(const Args& a, Index k0, Index k1, double* th,
-                                               double* thb, double* fo) {
-  if (a.thermal)
-    dilatation_force_body<true, false, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
-  else if (a.one_owner_per_point)
-    dilatation_force_body<false, true, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
-  else
-    dilatation_force_body<false, false, UnitWeight, Flat>(a, k0, k1, th, thb, fo);
+  // ω is not read without the forces.
+  a.flat ? dilatations_of<false, true, true>(a, k0, k1, th, thb)
+         : dilatations_of<false, true, false>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k1, double* th,
-                                                double* thb, double* fo) {
+                                                double* thb) {
   if (a.unit_weight)
-    a.flat ? dilatations_forces_of<true, true>(a, k0, k1, th, thb, fo)
-           : dilatations_forces_of<true, false>(a, k0, k1, th, thb, fo);
+    a.flat ? dilatations_of<true, true, true>(a, k0, k1, th, thb)
+           : dilatations_of<true, true, false>(a, k0, k1, th, thb);
   else
-    a.flat ? dilatations_forces_of<false, true>(a, k0, k1, th, thb, fo)
-           : dilatations_forces_of<false, false>(a, k0, k1, th, thb, fo);
+    a.flat ? dilatations_of<true, false, true>(a, k0, k1, th, thb)
+           : dilatations_of<true, false, false>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {

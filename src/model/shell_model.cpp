@@ -236,6 +236,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.x = cloud_.x.empty() ? nullptr : cloud_.x.front().data();
   for (int c = 0; c < 3; ++c) a.normal[c] = flat_normal_[c];
   a.coef = coef_.data();
+  a.f_owner = f_owner_.data();
   return a;
 }
 
@@ -249,13 +250,13 @@ void ShellModel::dilatations(const double* q, double* theta, double* theta_b) co
 }
 
 void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta_b,
-                             double* f_owner) const {
+                             bool with_forces) const {
   const Index n_own = cloud_.n_owners();
 #pragma omp parallel for schedule(static)
   for (Index k0 = 0; k0 < n_own; k0 += kBlock) {
     const Index k1 = std::min(n_own, k0 + kBlock);
-    if (f_owner)
-      kernel::dilatations_and_forces(a, k0, k1, theta, theta_b, f_owner);
+    if (with_forces)
+      kernel::dilatations_and_forces(a, k0, k1, theta, theta_b);
     else
       kernel::dilatations(a, k0, k1, theta, theta_b);
   }
@@ -263,10 +264,9 @@ void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
-  kernel::Args a = kernel_args(q);
+  const kernel::Args a = kernel_args(q);
   // Phase 1 with phase 2's θ-independent terms (one pass over the bonds), then the Π terms.
-  dilatations(a, theta_.data(), theta_b_.data(), f_owner_.data());
-  a.f_owner = f_owner_.data();
+  dilatations(a, theta_.data(), theta_b_.data(), true);
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();

@@ -111,10 +111,10 @@ class ShellModel {
   std::size_t memory_bytes() const;
 
  private:
-  // Phase 1 on prepared kernel arguments (then the distributed θ exchange); with f_owner, also
-  // phase 2's θ-independent terms per owner (kernel::dilatations_and_forces).
+  // Phase 1 on prepared kernel arguments (then the distributed θ exchange); with_forces: also
+  // phase 2's θ-independent terms per owner into f_owner_ (kernel::dilatations_and_forces).
   void dilatations(const kernel::Args& a, double* theta, double* theta_b,
-                   double* f_owner = nullptr) const;
+                   bool with_forces = false) const;
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();
