@@ -85,6 +85,20 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
   return 2.0 / std::sqrt(w2);
 }
 
+namespace {
+// a = M⁻¹ r for point P's six DOFs: free translations over the mass, rotations through the
+// inverse inertia restricted to the free rotations (explicit.hpp); 0 on fixed translations.
+void inverse_mass(const StaticProblem& pb, const ExplicitMasses& M, Index P, const double* r,
+                  double* a) {
+  const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+  const double m = M.mass[P];
+  for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
+  const auto& J = M.inertia_inv[P];
+  for (int k = 0; k < 3; ++k)
+    a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+}
+}  // namespace
+
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
                              int max_iterations, double tolerance, double accept_dt) {
   StableStep out;
@@ -111,26 +125,19 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
                            : I[3 * k] * x[b + 3] + I[3 * k + 1] * x[b + 4] + I[3 * k + 2] * x[b + 5];
     }
   };
-  // y = M⁻¹ x on free DOFs.
-  auto mass_solve = [&](const std::vector<double>& x, std::vector<double>& y) {
-    for (Index P = 0; P < n_pts; ++P) {
-      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-      for (int k = 0; k < 3; ++k)
-        y[b + k] = M.mass[P] > 0.0 && !problem.fixed[b + k] ? x[b + k] / M.mass[P] : 0.0;
-      const auto& J = M.inertia_inv[P];
-      for (int k = 0; k < 3; ++k)
-        y[b + 3 + k] = J[3 * k] * x[b + 3] + J[3 * k + 1] * x[b + 4] + J[3 * k + 2] * x[b + 5];
-    }
+  std::vector<double> v(n), v_prev(n, 0.0), w(n), r(n), r0(n), zero(n, 0.0), Mw(n), terms(n_own);
+  // Σ over the owned DOFs of `terms`, in the global DOF order.
+  auto ordered_sum = [&]() {
+    double sum;
+    problem.ordered_sums(terms, 1, &sum);
+    return sum;
   };
-  std::vector<double> v(n), v_prev(n, 0.0), w(n), r(n), r0(n), zero(n, 0.0), Mw(n),
-      terms(2 * n_own);
-  double sums[2];
-  // The M-norm of w (free DOFs), summed in the global DOF order.
+  // The M-norm of x (free DOFs).
   auto m_norm = [&](const std::vector<double>& x) {
     mass_times(x, Mw);
-    for (std::int64_t i = 0; i < n_own; ++i) terms[2 * i] = x[i] * Mw[i], terms[2 * i + 1] = 0.0;
-    problem.ordered_sums(terms, 2, sums);
-    return sums[0] > 0.0 && std::isfinite(sums[0]) ? std::sqrt(sums[0]) : 0.0;
+    for (std::int64_t i = 0; i < n_own; ++i) terms[i] = x[i] * Mw[i];
+    const double sum = ordered_sum();
+    return sum > 0.0 && std::isfinite(sum) ? std::sqrt(sum) : 0.0;
   };
   // f(0) carries the thermal forces; K x = −(f(x) − f(0)) removes them.
   problem.residual(zero.data(), r0.data(), 0.0);
@@ -151,12 +158,11 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
       problem.residual(v.data(), r.data(), 0.0);
       for (std::int64_t i = 0; i < n_own; ++i) {  // r = K v on free DOFs
         r[i] = problem.fixed[i] ? 0.0 : -(r[i] - r0[i]);
-        terms[2 * i] = v[i] * r[i], terms[2 * i + 1] = 0.0;
+        terms[i] = v[i] * r[i];
       }
-      problem.ordered_sums(terms, 2, sums);
-      const double a = sums[0];  // vᵀ K v = <M⁻¹K v, v>_M
+      const double a = ordered_sum();  // vᵀ K v = <M⁻¹K v, v>_M
       if (!std::isfinite(a)) break;
-      mass_solve(r, w);
+      for (Index P = 0; P < n_pts; ++P) inverse_mass(problem, M, P, r.data(), w.data());
       for (std::int64_t i = 0; i < n_own; ++i)
         w[i] = problem.fixed[i] ? 0.0 : w[i] - (a * v[i] + beta_prev * v_prev[i]);
       alpha.push_back(a);
@@ -270,21 +276,13 @@ struct Dynamics {
   void accelerations(const double* r, double* a) const {
     const Index n_pts = pb.n_owned_points();
 #pragma omp parallel for schedule(static)
-    for (Index P = 0; P < n_pts; ++P) point_acceleration(P, r, a);
-  }
-  void point_acceleration(Index P, const double* r, double* a) const {
-    const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-    const double m = M.mass[P];
-    for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
-    const auto& J = M.inertia_inv[P];
-    for (int k = 0; k < 3; ++k)
-      a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+    for (Index P = 0; P < n_pts; ++P) inverse_mass(pb, M, P, r, a);
   }
 
-  // The end of a step without contact planes, one pass over the owned points: the residual's
-  // loads and fixed DOFs (StaticProblem::residual after internal_residual), a = M⁻¹ r and the
-  // second half kick v = (v + dt/2 a) / (1 + c dt/2), the same arithmetic as those three loops
-  // (`loaded` false: f_ext is zero everywhere and not read). Returns false where v is not finite.
+  // The end of a step, one pass over the owned points after the internal (and contact) forces:
+  // the residual's loads and fixed DOFs (StaticProblem::residual after internal_residual),
+  // a = M⁻¹ r and the second half kick v = (v + dt/2 a) / (1 + c dt/2) (`loaded` false: f_ext is
+  // zero everywhere and not read). Returns false where v is not finite.
   bool finish_step(double lam, bool loaded, double dt, double damp, double* r, double* a,
                    double* v) const {
     const Index n_pts = pb.n_owned_points();
@@ -295,7 +293,7 @@ struct Dynamics {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i)
         r[i] = pb.fixed[i] ? 0.0 : loaded ? r[i] + lam * f_ext[i] : r[i];
-      point_acceleration(P, r, a);
+      inverse_mass(pb, M, P, r, a);
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i) {
         if (!pb.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
         finite = finite && std::isfinite(v[i]);
@@ -520,20 +518,11 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       new_broken = double(model.break_overstressed_bonds(q.data()));
     }
     const double damp = 1.0 / (1.0 + 0.5 * c * dt);
-    bool finite = true;
-    if (settings.contact.empty()) {  // one pass over the points after the forces
-      problem.internal_residual(q.data(), r.data(), breaking);  // breaking exchanged the halo
-      finite = dyn.finish_step(lam_new, loaded, dt, damp, r.data(), a.data(), v.data()) && q_finite;
-    } else {
-      problem.residual(q.data(), r.data(), lam_new);
-      dyn.contact(q.data(), r.data());
-      dyn.accelerations(r.data(), a.data());
-#pragma omp parallel for schedule(static) reduction(&& : finite)
-      for (std::int64_t i = 0; i < n_own; ++i) {
-        if (!problem.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
-        finite = finite && std::isfinite(q[i]) && std::isfinite(v[i]);
-      }
-    }
+    // The forces (breaking exchanged the halo already), contact, then one pass over the points.
+    problem.internal_residual(q.data(), r.data(), breaking);
+    dyn.contact(q.data(), r.data());
+    const bool finite =
+        dyn.finish_step(lam_new, loaded, dt, damp, r.data(), a.data(), v.data()) && q_finite;
     double step_sums[3] = {dW, finite ? 0.0 : 1.0, new_broken};  // one reduction per step
     problem.sum(step_sums, 3);
     dW = step_sums[0];
