@@ -1,5 +1,9 @@
-# Sourced by the MPI test scripts: one OpenMP thread per process, mpirun as root,
+# Sourced by the MPI test scripts: a scratch folder $tmp (removed on exit) and fail=0, one
+# OpenMP thread per process, mpirun as root,
 # `run NP ARGS...` = `$mpiexec -np NP --oversubscribe $exe run ARGS...`, and the comparisons.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
 export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # Idle processes yield the core (CI machines have 2 cores shared with other tests).
 export OMPI_MCA_mpi_yield_when_idle=1

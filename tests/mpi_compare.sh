@@ -13,9 +13,6 @@ set -u
 exe="$1"
 mpiexec="${2:-mpirun}"
 petsc="${3:-}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
 source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/explicit.yaml" <<'YAML'

@@ -15,9 +15,6 @@ set -u
 serial="$1"
 exe="$2"
 mpiexec="${3:-mpirun}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
 source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/plate.yaml" <<'YAML'
