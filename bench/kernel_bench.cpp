@@ -121,7 +121,9 @@ void run(benchmark::State& state, const std::string& geometry) {
   const double bonds = static_cast<double>(m.bonds().n_bonds());
   // One bond evaluation = one directed bond of one full internal-force evaluation (both passes).
   // The instruction set the kernel ran with, and "flat" where bond frames come from positions.
-  state.SetLabel(std::string(kernel::isa()) + (m.flat_frames() ? " flat" : ""));
+  state.SetLabel(std::string(kernel::isa()) +
+                 (m.flat_frames() ? (m.planar() ? " planar" : " flat") : "") +
+                 (m.uniform_coefficients() ? " uniform" : ""));
   state.counters["points"] = m.n_points();
   state.counters["bonds"] = bonds;
   state.counters["bond_evals/s"] =

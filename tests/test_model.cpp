@@ -1,10 +1,11 @@
 // Physics checks of the shell kernel (MODEL.md §3–5): energy equivalence, variational forces,
 // rigid-body invariance, free thermal expansion, drilling consistency, assembled stiffness.
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
-#include <omp.h>
 
 #include "model/stiffness.hpp"
 #include "test_util.hpp"
@@ -376,6 +377,7 @@ TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
   auto stored = build(yaml);
   ::unsetenv("PDSHELL_KERNEL_FLAT");
   ASSERT_TRUE(fast.model.flat_frames());
+  ASSERT_TRUE(fast.model.planar());
   ASSERT_FALSE(stored.model.flat_frames());
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -395,6 +397,74 @@ TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
     EXPECT_GT(scale, 0.0);
     EXPECT_LT(err / scale, 1e-13) << (heated ? "heated" : "unheated");
   }
+}
+
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double err = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    err = std::max(err, std::abs(a[i] - b[i])), scale = std::max(scale, std::abs(b[i]));
+  EXPECT_GT(scale, 0.0);
+  return err / scale;
+}
+
+// The same heated plate turned out of the xy-plane: flat but not planar, so the kernel takes
+// its general flat path (frames from the positions, all components). With q turned alike, the
+// forces and moments are the planar model's, turned: to round-off.
+TEST(Forces, TurnedFlatPlateGivesTurnedForces) {
+  auto b = build(plate_yaml(13, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5));
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(0.3, Vec3::UnitX()))
+          .toRotationMatrix();
+  Case c = b.c;
+  for (auto& x : c.cloud.x) x = R * x + Vec3(0.1, -0.2, 0.3);
+  for (auto& n : c.cloud.owner_normal) n = R * n;
+  for (auto& t : c.cloud.owner_tangent) t = R * t;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (Index p = 0; p < c.cloud.n_points(); ++p)
+    b.model.cloud().temperature[p] = c.cloud.temperature[p] = 40.0 * U(rng);
+  ShellModel turned(c.cloud, c.model);
+  ASSERT_TRUE(b.model.planar());
+  ASSERT_TRUE(turned.flat_frames());
+  ASSERT_FALSE(turned.planar());
+  std::vector<double> q(b.model.n_dofs()), qt(q.size()), f(q.size()), ft(q.size()), fb(q.size());
+  for (auto& v : q) v = 1e-3 * U(rng);
+  for (Index p = 0; p < b.model.n_points(); ++p)
+    for (int v = 0; v < 6; v += 3) {
+      Eigen::Map<Vec3> dst(&qt[6 * p + v]);
+      dst = R * Vec3(&q[6 * p + v]);
+    }
+  b.model.internal_forces(q.data(), f.data());
+  turned.internal_forces(qt.data(), ft.data());
+  for (Index p = 0; p < b.model.n_points(); ++p)
+    for (int v = 0; v < 6; v += 3) {
+      Eigen::Map<Vec3> dst(&fb[6 * p + v]);
+      dst = R.transpose() * Vec3(&ft[6 * p + v]);
+    }
+  EXPECT_LT(max_relative_difference(fb, f), 1e-12);
+}
+
+// One material and thickness: the kernel takes every owner's θ-independent coefficients from
+// one per-area value instead of gathering them (force_kernel.hpp Args::uniform_coef), which
+// gives the gathered coefficients' forces to round-off (PDSHELL_KERNEL_UNIFORM=0: gathered).
+TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
+  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  auto fast = build(yaml);
+  ::setenv("PDSHELL_KERNEL_UNIFORM", "0", 1);
+  auto gathered = build(yaml);
+  ::unsetenv("PDSHELL_KERNEL_UNIFORM");
+  ASSERT_TRUE(fast.model.uniform_coefficients());
+  ASSERT_FALSE(gathered.model.uniform_coefficients());
+  ASSERT_FALSE(random_model(1.0).model.uniform_coefficients());  // random thickness
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (Index p = 0; p < fast.model.n_points(); ++p)
+    fast.model.cloud().temperature[p] = gathered.model.cloud().temperature[p] = 40.0 * U(rng);
+  std::vector<double> q(fast.model.n_dofs()), f1(q.size()), f2(q.size());
+  for (auto& v : q) v = 1e-3 * U(rng);
+  fast.model.internal_forces(q.data(), f1.data());
+  gathered.model.internal_forces(q.data(), f2.data());
+  EXPECT_LT(max_relative_difference(f1, f2), 1e-13);
 }
 
 }  // namespace

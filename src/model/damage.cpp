@@ -28,14 +28,19 @@ BondIndex break_bonds_crossing(const PointCloud& cloud, Bonds& bonds, const Vec3
   BondIndex n_broken = 0;
   const Index n_own = cloud.n_owners();
   for (Index k = 0; k < n_own; ++k) {
-    const Vec3& xk = cloud.x[cloud.owner_point[k]];
     for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
+      // Seen from the lower owner of the pair, so that both directions of a bond decide with
+      // the same arithmetic (the reverse bond's t is exactly −t) and break alike.
+      const Index j = bonds.nbr[i];
+      const bool from_k = k < j;
+      const Vec3& xo = cloud.x[cloud.owner_point[from_k ? k : j]];
+      const Vec3& xe = cloud.x[cloud.owner_point[from_k ? j : k]];
       const Vec3 n(&bonds.n[3 * i]);
-      const Vec3 t(&bonds.t[3 * i]);
+      const Vec3 t = from_k ? Vec3(&bonds.t[3 * i]) : Vec3(-Vec3(&bonds.t[3 * i]));
       const Vec3 s = n.cross(t);
-      // 2D coordinates in the bond's tangent plane (t, s), origin at x_k.
-      auto uv = [&](const Vec3& x) { return Eigen::Vector2d((x - xk).dot(t), (x - xk).dot(s)); };
-      const Eigen::Vector2d p0 = uv(xk), p1 = uv(cloud.x[cloud.owner_point[bonds.nbr[i]]]);
+      // 2D coordinates in the bond's tangent plane (t, s), origin at the lower owner.
+      auto uv = [&](const Vec3& x) { return Eigen::Vector2d((x - xo).dot(t), (x - xo).dot(s)); };
+      const Eigen::Vector2d p0 = uv(xo), p1 = uv(xe);
       const Eigen::Vector2d c0 = uv(a), c1 = uv(b);
       auto cross2 = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
         return u[0] * v[1] - u[1] * v[0];

@@ -65,10 +65,19 @@ struct Args {
   bool flat = false;
   const double* x = nullptr;
   double normal[3] = {0, 0, 0};
+  // Flat in the plane z = const with normal (0, 0, 1): t_z = 0 and p = (−t_y, t_x, 0) are used
+  // without forming them (SIMD kernels).
+  bool planar = false;
   const std::uint8_t* intact = nullptr;
   const double* weight = nullptr;
   bool unit_weight = false;            // true: every weight is 1 (the array is not read)
   const Coefficients* coef = nullptr;  // per owner
+  // Every owner's θ-independent coefficients are x A_k with the same x (one material and
+  // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.
+  bool uniform_coef = false;
+  struct {
+    double b = 0, ba = 0, s = 0, bb = 0, c = 0;
+  } unit;
   double* f_owner =
       nullptr;  // per owner, 6: written by dilatations_and_forces, read by theta_forces
 };

@@ -35,6 +35,27 @@ PDSHELL_SIMD_FN double hsum(V v) {
 
 PDSHELL_SIMD_FN V select(M m, V x) { return reinterpret_cast<V>(m & reinterpret_cast<M>(x)); }
 
+// X_k A_j + X_j A_k of a θ-independent coefficient X (field of `Coefficients` at `field`, owner
+// j's at field[8 j]). With Args::uniform_coef, X = x A with one x for all owners, so the sum is
+// 2 x A_k A_j and nothing is gathered: `xk` is then 2 x A_k (owner_factors).
+template <bool Uniform, class Area>
+PDSHELL_SIMD_FN V coef_sum(double xk, const double* field, I jc, V Aj, Area Ak) {
+  if constexpr (Uniform)
+    return xk * Aj;
+  else
+    return xk * Aj + gather(field, jc) * Ak;
+}
+// Owner k's factors of coef_sum for b, ba, s, bb, c.
+template <bool Uniform>
+PDSHELL_SIMD_FN Coefficients owner_factors(const Args& a, const Coefficients& ck) {
+  if constexpr (!Uniform) return ck;
+  Coefficients f = ck;
+  const double two_a = 2.0 * ck.area;
+  f.b = two_a * a.unit.b, f.ba = two_a * a.unit.ba, f.s = two_a * a.unit.s;
+  f.bb = two_a * a.unit.bb, f.c = two_a * a.unit.c;
+  return f;
+}
+
 // Lanes of the chunk of bonds [c, c + W) of a family ending at b1: in a family's last chunk
 // the lanes past its end read nothing (masked loads give 0; ξ reads 1 there, so every lane stays
 // finite) and are masked out like broken bonds, so there is no scalar remainder loop.
@@ -88,24 +109,35 @@ PDSHELL_SIMD_FN M intact_mask(const std::uint8_t* intact, BondIndex c, const Lan
 // flat model (Args::flat) from the positions: d = x_j − x_k, t = d/ξ (times the stored 1/ξ),
 // ξ = |d|²/ξ, n the common normal — the same frames to round-off (checked when the model is
 // built), with 56 bytes per bond less to stream. No division or square root per bond.
+// A planar model (Args::planar: flat in the plane z = const, n = e_z) has t_z = 0, n = e_z and
+// p = (−t_y, t_x, 0): its components are not formed at all (the dot and accumulate helpers
+// below), about a third of the arithmetic per bond less.
 // Lanes past the family's end get ξ = 1/ξ = 1 (finite, and masked out anyway).
+enum Geometry { kStored, kFlat, kPlanar };
 struct Frame {
   V t0, t1, t2, n0, n1, n2, p0, p1, p2, xi, inv;
 };
 struct OwnerPosition {
   V x0, x1, x2;
 };
-template <bool Flat>
+template <int G>
 PDSHELL_SIMD_FN OwnerPosition owner_position(const Args& a, Index P) {
-  if constexpr (!Flat) return {splat(0.0), splat(0.0), splat(0.0)};
+  if constexpr (G == kStored) return {splat(0.0), splat(0.0), splat(0.0)};
   const double* x = a.x + 3 * P;
   return {splat(x[0]), splat(x[1]), splat(x[2])};
 }
-template <bool Flat>
+template <int G>
 PDSHELL_SIMD_FN Frame frame(const Args& a, BondIndex c, const Lanes& ln, I jt,
                             const OwnerPosition& xk) {
-  Frame f;
-  if constexpr (Flat) {
+  Frame f{};  // 0 in what the planar frame does not form (t2, n, p)
+  if constexpr (G == kPlanar) {
+    const I j3 = jt * 3;
+    const V d0 = gather(a.x, j3) - xk.x0, d1 = gather(a.x + 1, j3) - xk.x1;
+    f.inv = bond_lengths(a.inv_xi, c, ln);
+    f.t0 = d0 * f.inv, f.t1 = d1 * f.inv;
+    f.xi = (d0 * d0 + d1 * d1) * f.inv;
+    return f;  // t2, n, p: implied (planar)
+  } else if constexpr (G == kFlat) {
     const I j3 = jt * 3;
     const V d0 = gather(a.x, j3) - xk.x0, d1 = gather(a.x + 1, j3) - xk.x1,
             d2 = gather(a.x + 2, j3) - xk.x2;
@@ -123,12 +155,49 @@ PDSHELL_SIMD_FN Frame frame(const Args& a, BondIndex c, const Lanes& ln, I jt,
   f.p2 = f.n0 * f.t1 - f.n1 * f.t0;
   return f;
 }
+// v·t, v·p, v·n of 3-vectors v = (v0, v1, v2) in a chunk's frames.
+template <int G>
+PDSHELL_SIMD_FN V dot_t(const Frame& f, V v0, V v1, V v2) {
+  if constexpr (G == kPlanar)
+    return v0 * f.t0 + v1 * f.t1;
+  else
+    return v0 * f.t0 + v1 * f.t1 + v2 * f.t2;
+}
+template <int G>
+PDSHELL_SIMD_FN V dot_p(const Frame& f, V v0, V v1, V v2) {
+  if constexpr (G == kPlanar)
+    return v1 * f.t0 - v0 * f.t1;
+  else
+    return v0 * f.p0 + v1 * f.p1 + v2 * f.p2;
+}
+template <int G>
+PDSHELL_SIMD_FN V dot_n(const Frame& f, V v0, V v1, V v2) {
+  if constexpr (G == kPlanar)
+    return v2;
+  else
+    return v0 * f.n0 + v1 * f.n1 + v2 * f.n2;
+}
+// x t + y n, and x p + y n, as 3-vectors (r0, r1, r2).
+template <int G>
+PDSHELL_SIMD_FN void t_plus_n(const Frame& f, V x, V y, V& r0, V& r1, V& r2) {
+  if constexpr (G == kPlanar)
+    r0 = x * f.t0, r1 = x * f.t1, r2 = y;
+  else
+    r0 = x * f.t0 + y * f.n0, r1 = x * f.t1 + y * f.n1, r2 = x * f.t2 + y * f.n2;
+}
+template <int G>
+PDSHELL_SIMD_FN void p_plus_n(const Frame& f, V x, V y, V& r0, V& r1, V& r2) {
+  if constexpr (G == kPlanar)
+    r0 = -x * f.t1, r1 = x * f.t0, r2 = y;
+  else
+    r0 = x * f.p0 + y * f.n0, r1 = x * f.p1 + y * f.n1, r2 = x * f.p2 + y * f.n2;
+}
 
 // Phase 1 (force_kernel.hpp `dilatations`), and with Forces the θ-independent part of phase 2
 // too (`dilatations_and_forces`): one pass over owner k's bonds gives θ_k, θb_k and the forces
 // and moments of the B, Bα, S, Bb and C terms (a.f_owner[6k..6k+5]); only the Π terms are left
 // for the pass after θ is known.
-template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, bool Flat>
+template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, int G, bool Uniform>
 PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1, double* theta,
                                                double* theta_b) {
   const double* q = a.q;
@@ -140,10 +209,10 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
     const double* qk = q + kDofsPerPoint * P;
     const V u0 = splat(qk[0]), u1 = splat(qk[1]), u2 = splat(qk[2]);
     const V r0 = splat(qk[3]), r1 = splat(qk[4]), r2 = splat(qk[5]);
-    const OwnerPosition xk = owner_position<Flat>(a, P);
+    const OwnerPosition xk = owner_position<G>(a, P);
     const double TP = Thermal ? T[P] : 0.0;
     const double alpha = a.alpha[k];
-    const Coefficients ck = a.coef[k];
+    const Coefficients ck = owner_factors<Uniform>(a, a.coef[k]);
     const double Ak = ck.area;
     V s = splat(0.0), sb = splat(0.0);
     V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
@@ -155,19 +224,18 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const I jq = jt * kDofsPerPoint;
       const I jc = jo * 8;
       const M ok = intact_mask(a.intact, c, ln);
-      const Frame g = frame<Flat>(a, c, ln, jt, xk);
-      const V &t0 = g.t0, &t1 = g.t1, &t2 = g.t2, &n0 = g.n0, &n1 = g.n1, &n2 = g.n2;
-      const V &p0 = g.p0, &p1 = g.p1, &p2 = g.p2, &xi = g.xi, &inv = g.inv;
+      const Frame g = frame<G>(a, c, ln, jt, xk);
+      const V &xi = g.xi, &inv = g.inv;
       const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
       const V w0 = gather(q + 3, jq), w1 = gather(q + 4, jq), w2 = gather(q + 5, jq);
       const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
       const V s0 = w0 + r0, s1 = w1 + r1, s2 = w2 + r2;
       const V h0 = w0 - r0, h1 = w1 - r1, h2 = w2 - r2;
-      const V e = (d0 * t0 + d1 * t1 + d2 * t2) * inv;
-      const V lambda = (d0 * p0 + d1 * p1 + d2 * p2) * inv;
-      const V eb = (h0 * p0 + h1 * p1 + h2 * p2) * inv;
-      const V gamma = (d0 * n0 + d1 * n1 + d2 * n2) * inv + 0.5 * (s0 * p0 + s1 * p1 + s2 * p2);
-      const V drill = 0.5 * (s0 * n0 + s1 * n1 + s2 * n2) - lambda;
+      const V e = dot_t<G>(g, d0, d1, d2) * inv;
+      const V lambda = dot_p<G>(g, d0, d1, d2) * inv;
+      const V eb = dot_p<G>(g, h0, h1, h2) * inv;
+      const V gamma = dot_n<G>(g, d0, d1, d2) * inv + 0.5 * dot_p<G>(g, s0, s1, s2);
+      const V drill = 0.5 * dot_n<G>(g, s0, s1, s2) - lambda;
       const V Aj_all = gather(cf + 7, jc);
       const V Aj = select(ok, Aj_all);
       V TT = splat(0.0);
@@ -178,18 +246,17 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       if constexpr (!Forces) continue;
       // Phase 2 without the Π terms.
       const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
-      V ftm = (ck.b * Aj_all + gather(cf + 1, jc) * Ak) * e;
-      if constexpr (Thermal) ftm -= (ck.ba * Aj_all + gather(cf + 2, jc) * Ak) * TT;
+      V ftm = coef_sum<Uniform>(ck.b, cf + 1, jc, Aj_all, Ak) * e;
+      if constexpr (Thermal) ftm -= coef_sum<Uniform>(ck.ba, cf + 2, jc, Aj_all, Ak) * TT;
       const V ft = om * ftm;
-      const V ws = om * (ck.s * Aj_all + gather(cf + 3, jc) * Ak) * gamma;
-      const V fp = om * (ck.bb * Aj_all + gather(cf + 5, jc) * Ak) * eb - 0.5 * xi * ws;
-      const V fn = -xi * om * (ck.c * Aj_all + gather(cf + 6, jc) * Ak) * drill;
-      fu0 += ft * t0 + ws * n0;
-      fu1 += ft * t1 + ws * n1;
-      fu2 += ft * t2 + ws * n2;
-      fr0 += fp * p0 + fn * n0;
-      fr1 += fp * p1 + fn * n1;
-      fr2 += fp * p2 + fn * n2;
+      const V ws = om * coef_sum<Uniform>(ck.s, cf + 3, jc, Aj_all, Ak) * gamma;
+      const V fp = om * coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak) * eb - 0.5 * xi * ws;
+      const V fn = -xi * om * coef_sum<Uniform>(ck.c, cf + 6, jc, Aj_all, Ak) * drill;
+      V x0, x1, x2;
+      t_plus_n<G>(g, ft, ws, x0, x1, x2);
+      fu0 += x0, fu1 += x1, fu2 += x2;
+      p_plus_n<G>(g, fp, fn, x0, x1, x2);
+      fr0 += x0, fr1 += x1, fr2 += x2;
     }
     const double dh = a.d[k] * a.owner_thickness[k];
     theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
@@ -203,12 +270,12 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
 }
 
 // Phase 2 after dilatation_force_body: the Π terms, added to the owners' f_owner.
-template <bool Identity, bool Flat>
+template <bool Identity, int G>
 PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double* f) {
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;
   for (Index P = p0; P < p1; ++P) {
-    const OwnerPosition xk = owner_position<Flat>(a, P);
+    const OwnerPosition xk = owner_position<G>(a, P);
     double fk[kDofsPerPoint] = {};
     for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k) {
       const double* fo = a.f_owner + kDofsPerPoint * std::int64_t{k};
@@ -223,13 +290,18 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const I jt = Identity ? jo : gather(op, jo);
         const I jc = jo * 8;
         const M ok = intact_mask(a.intact, c, ln);
-        const Frame g = frame<Flat>(a, c, ln, jt, xk);
+        const Frame g = frame<G>(a, c, ln, jt, xk);
         const V Aj = gather(cf + 7, jc);
         const V iv = select(ok, g.inv);
         const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
         const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
-        fu0 += ft * g.t0, fu1 += ft * g.t1, fu2 += ft * g.t2;
-        fr0 += fp * g.p0, fr1 += fp * g.p1, fr2 += fp * g.p2;
+        if constexpr (G == kPlanar) {  // t_z = p_z = 0, p = (−t_y, t_x)
+          fu0 += ft * g.t0, fu1 += ft * g.t1;
+          fr0 -= fp * g.t1, fr1 += fp * g.t0;
+        } else {
+          fu0 += ft * g.t0, fu1 += ft * g.t1, fu2 += ft * g.t2;
+          fr0 += fp * g.p0, fr1 += fp * g.p1, fr2 += fp * g.p2;
+        }
       }
       fk[0] += hsum(fu0), fk[1] += hsum(fu1), fk[2] += hsum(fu2);
       fk[3] += hsum(fr0), fk[4] += hsum(fr1), fk[5] += hsum(fr2);
@@ -238,40 +310,52 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
   }
 }
 
-template <bool Forces, bool UnitWeight, bool Flat>
+template <bool Forces, bool UnitWeight, int G, bool Uniform>
 PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
                                         double* thb) {
   // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
-    dilatation_force_body<Forces, true, false, UnitWeight, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
   else if (a.one_owner_per_point)
-    dilatation_force_body<Forces, false, true, UnitWeight, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
   else
-    dilatation_force_body<Forces, false, false, UnitWeight, Flat>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
+}
+
+template <bool Forces, bool UnitWeight>
+PDSHELL_SIMD_TARGET void dilatations_geometry(const Args& a, Index k0, Index k1, double* th,
+                                              double* thb) {
+  // ω and the coefficients are not read without the forces.
+  const bool uniform = Forces && a.uniform_coef;
+  if (a.planar)
+    uniform ? dilatations_of<Forces, UnitWeight, kPlanar, true>(a, k0, k1, th, thb)
+            : dilatations_of<Forces, UnitWeight, kPlanar, false>(a, k0, k1, th, thb);
+  else if (a.flat)
+    uniform ? dilatations_of<Forces, UnitWeight, kFlat, true>(a, k0, k1, th, thb)
+            : dilatations_of<Forces, UnitWeight, kFlat, false>(a, k0, k1, th, thb);
+  else
+    uniform ? dilatations_of<Forces, UnitWeight, kStored, true>(a, k0, k1, th, thb)
+            : dilatations_of<Forces, UnitWeight, kStored, false>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
-  // ω is not read without the forces.
-  a.flat ? dilatations_of<false, true, true>(a, k0, k1, th, thb)
-         : dilatations_of<false, true, false>(a, k0, k1, th, thb);
+  dilatations_geometry<false, true>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k1, double* th,
                                                 double* thb) {
-  if (a.unit_weight)
-    a.flat ? dilatations_of<true, true, true>(a, k0, k1, th, thb)
-           : dilatations_of<true, true, false>(a, k0, k1, th, thb);
-  else
-    a.flat ? dilatations_of<true, false, true>(a, k0, k1, th, thb)
-           : dilatations_of<true, false, false>(a, k0, k1, th, thb);
+  a.unit_weight ? dilatations_geometry<true, true>(a, k0, k1, th, thb)
+                : dilatations_geometry<true, false>(a, k0, k1, th, thb);
 }
 
 PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {
   const bool id = a.one_owner_per_point;
-  if (a.flat)
-    id ? pi_force_body<true, true>(a, p0, p1, f) : pi_force_body<false, true>(a, p0, p1, f);
+  if (a.planar)
+    id ? pi_force_body<true, kPlanar>(a, p0, p1, f) : pi_force_body<false, kPlanar>(a, p0, p1, f);
+  else if (a.flat)
+    id ? pi_force_body<true, kFlat>(a, p0, p1, f) : pi_force_body<false, kFlat>(a, p0, p1, f);
   else
-    id ? pi_force_body<true, false>(a, p0, p1, f) : pi_force_body<false, false>(a, p0, p1, f);
+    id ? pi_force_body<true, kStored>(a, p0, p1, f) : pi_force_body<false, kStored>(a, p0, p1, f);
 }
 
 #undef PDSHELL_SIMD_FN

@@ -69,6 +69,20 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c.area = A;
   }
   detect_flat();
+  // One per-area value of each θ-independent coefficient for all owners, to round-off (the
+  // kernel then uses that value: a change of at most 1e-14 relative).
+  const char* uniform = std::getenv("PDSHELL_KERNEL_UNIFORM");  // "0": off, for tests
+  if (n_own > 0 && !(uniform && std::string_view(uniform) == "0")) {
+    const kernel::Coefficients& c0 = coef_.front();
+    const double A0 = c0.area;
+    unit_ = {c0.b / A0, c0.ba / A0, c0.s / A0, c0.bb / A0, c0.c / A0};
+    uniform_coef_ = std::all_of(coef_.begin(), coef_.end(), [&](const kernel::Coefficients& c) {
+      const double x[5] = {c.b, c.ba, c.s, c.bb, c.c};
+      for (int f = 0; f < 5; ++f)
+        if (!(std::abs(x[f] / c.area - unit_[f]) <= 1e-14 * std::abs(unit_[f]))) return false;
+      return true;
+    });
+  }
   unit_weight_ =
       std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; });
   one_owner_per_point_ = n_own == cloud_.n_points();
@@ -103,6 +117,10 @@ void ShellModel::detect_flat() {
     }
   flat_ = flat;
   flat_normal_ = N;
+  // In the plane z = const with the normal +z: the kernel's planar path (force_kernel.hpp).
+  planar_ = flat_ && N == Vec3(0.0, 0.0, 1.0);
+  for (Index p = 0; p < cloud_.n_points() && planar_; ++p)
+    planar_ = cloud_.x[p][2] == cloud_.x[0][2];
 }
 
 void ShellModel::apply_lattice_correction() {
@@ -232,7 +250,10 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.intact = bonds_.intact.data();
   a.weight = bonds_.weight.data();
   a.unit_weight = unit_weight_;
+  a.uniform_coef = uniform_coef_;
+  a.unit = {unit_[0], unit_[1], unit_[2], unit_[3], unit_[4]};
   a.flat = flat_;
+  a.planar = planar_;
   a.x = cloud_.x.empty() ? nullptr : cloud_.x.front().data();
   for (int c = 0; c < 3; ++c) a.normal[c] = flat_normal_[c];
   a.coef = coef_.data();

@@ -103,9 +103,13 @@ class ShellModel {
 
   // The force kernel's fast paths, chosen when the model is built (force_kernel.hpp): bond
   // frames computed from the positions (a flat model; PDSHELL_KERNEL_FLAT=0 switches this off,
-  // for tests), and no weight array read (every ω = 1).
+  // for tests), and among flat models a planar one (z = const, normal +z: the frame's zero
+  // components are not formed); no weight array read (every ω = 1); and no coefficient of
+  // another owner read where one material and thickness make them all x A_k with one x.
   bool flat_frames() const { return flat_; }
+  bool planar() const { return planar_; }
   bool unit_weights() const { return unit_weight_; }
+  bool uniform_coefficients() const { return uniform_coef_; }
 
   // Approximate memory of the model in bytes (points, owners, bonds).
   std::size_t memory_bytes() const;
@@ -131,8 +135,11 @@ class ShellModel {
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
+  bool uniform_coef_ = false;     // θ-independent coefficients x A_k with one x (fast path)
+  std::array<double, 5> unit_{};  // that x for b, ba, s, bb, c
   bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
   Vec3 flat_normal_ = Vec3::Zero();
+  bool planar_ = false;  // flat in z = const, normal +z (kernel fast path)
   std::function<void(double*, double*)> dilatation_exchange_;
 };
 
