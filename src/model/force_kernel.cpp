@@ -9,7 +9,17 @@
 #endif
 
 namespace pdshell::kernel {
+
 namespace {
+
+// Owner k's Π and Πb (Args::pi_out) from θ_k, θb_k and the temperature of k's point. Each
+// instruction set has its copy (force_kernel_simd.inc), used by both its fused and its separate
+// pass, so that they contract to FMA alike.
+inline void set_pi(const Args& a, Index k, double theta, double theta_b, double T) {
+  const double A = a.owner_area[k], h = a.owner_thickness[k], d = a.d[k];
+  a.pi_out[k].pi = A * d * (2.0 * a.a1[k] * theta - a.a2[k] * T) * h;
+  a.pi_out[k].pib = A * d * (2.0 * a.ab[k] * theta_b) * h;
+}
 
 // The scalar kernel (baseline x86-64 and any other target): the reference arithmetic, bond by
 // bond, that the SIMD variants (force_kernel_simd.inc) repeat lane by lane. A broken bond is
@@ -70,9 +80,11 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
     const double dh = a.d[k] * a.owner_thickness[k];
     theta[k] = Thermal ? dh * s + 2.0 * alpha * TP : dh * s;
     theta_b[k] = dh * sb;
-    if constexpr (Forces)
+    if constexpr (Forces) {
+      if (a.pi_out) set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[P] : 0.0);
       for (int c = 0; c < kDofsPerPoint; ++c)
         a.f_owner[kDofsPerPoint * std::int64_t{k} + c] = fk[c];
+    }
   }
 }
 
@@ -119,13 +131,21 @@ void dilatations_and_forces_baseline(const Args& a, Index k0, Index k1, double* 
     dilatation_force_scalar<false, true>(a, k0, k1, th, thb);
 }
 
+void pi_coefficients_baseline(const Args& a, Index k0, Index k1, const double* theta,
+                              const double* theta_b) {
+  for (Index k = k0; k < k1; ++k)
+    set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[a.owner_point[k]] : 0.0);
+}
+
 using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);
+using PiFn = void (*)(const Args&, Index, Index, const double*, const double*);
 using ForceFn = void (*)(const Args&, Index, Index, double*);
 struct Impl {
   DilatationFn dilatations;
   DilatationFn dilatations_and_forces;
   ForceFn theta_forces;
   const char* name;
+  PiFn pi_coefficients;
 };
 
 }  // namespace
@@ -266,11 +286,12 @@ namespace {
 
 Impl select_impl() {
   const Impl baseline{dilatations_baseline, dilatations_and_forces_baseline, pi_force_scalar,
-                      "baseline"};
+                      "baseline", pi_coefficients_baseline};
 #ifdef PDSHELL_KERNEL_X86
-  const Impl avx2{avx2::dilatations, avx2::dilatations_and_forces, avx2::theta_forces, "avx2"};
+  const Impl avx2{avx2::dilatations, avx2::dilatations_and_forces, avx2::theta_forces, "avx2",
+                  avx2::pi_coefficients};
   const Impl avx512{avx512::dilatations, avx512::dilatations_and_forces, avx512::theta_forces,
-                    "avx512"};
+                    "avx512", avx512::pi_coefficients};
   __builtin_cpu_init();
   const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
@@ -299,6 +320,10 @@ void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, do
 }
 void theta_forces(const Args& a, Index p0, Index p1, double* f) {
   impl().theta_forces(a, p0, p1, f);
+}
+void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta,
+                     const double* theta_b) {
+  impl().pi_coefficients(a, k0, k1, theta, theta_b);
 }
 const char* isa() { return impl().name; }
 

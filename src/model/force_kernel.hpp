@@ -80,7 +80,19 @@ struct Args {
   } unit;
   double* f_owner =
       nullptr;  // per owner, 6: written by dilatations_and_forces, read by theta_forces
+  // Not null: dilatations_and_forces also sets owner k's Π and Πb in pi_out[k] (the same record
+  // as `coef`; phase 1 reads none of its Π fields) from θ_k, θb_k and the per-owner a1, a2, ab
+  // (MODEL.md §4: Π = A d (2 a1 θ − a2 T) h, Πb = A d 2 ab θb h), saving a pass over the owners.
+  // Null where θ is completed after phase 1 (a distributed model's halo).
+  Coefficients* pi_out = nullptr;
+  const double* a1 = nullptr;
+  const double* a2 = nullptr;
+  const double* ab = nullptr;
 };
+
+// Π and Πb of owners [k0, k1) into a.pi_out from θ, θb (the pass that dilatations_and_forces
+// makes unnecessary where a.pi_out is set; the same arithmetic, so the same bits).
+void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta, const double* theta_b);
 
 // Phase 1 for owners [k0, k1).
 void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b);

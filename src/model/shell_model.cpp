@@ -285,19 +285,19 @@ void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
-  const kernel::Args a = kernel_args(q);
-  // Phase 1 with phase 2's θ-independent terms (one pass over the bonds), then the Π terms.
+  kernel::Args a = kernel_args(q);
+  // Phase 1 with phase 2's θ-independent terms (one pass over the bonds) and the θ-dependent
+  // part of phase 2's per-owner record (Π, Πb; the rest is set at construction), then the Π
+  // terms. A distributed model completes θ after phase 1 and sets Π after that.
+  a.a1 = c_.a1.data(), a.a2 = c_.a2.data(), a.ab = c_.ab.data();
+  if (!dilatation_exchange_) a.pi_out = coef_.data();
   dilatations(a, theta_.data(), theta_b_.data(), true);
   const Index n_own = cloud_.n_owners();
-  const auto& op = cloud_.owner_point;
-  const double* T = cloud_.temperature.data();
-  // The θ-dependent part of phase 2's per-owner record (the rest is set at construction), with
-  // P = 2 a1 θ − a2 T and Q = 2 ab θb of MODEL.md §4.
+  if (dilatation_exchange_) {
+    a.pi_out = coef_.data();
 #pragma omp parallel for schedule(static)
-  for (Index k = 0; k < n_own; ++k) {
-    const double A = cloud_.owner_area[k], h = cloud_.owner_thickness[k];
-    coef_[k].pi = A * c_.d[k] * (2.0 * c_.a1[k] * theta_[k] - c_.a2[k] * T[op[k]]) * h;
-    coef_[k].pib = A * c_.d[k] * (2.0 * c_.ab[k] * theta_b_[k]) * h;
+    for (Index k0 = 0; k0 < n_own; k0 += kBlock)
+      kernel::pi_coefficients(a, k0, std::min(n_own, k0 + kBlock), theta_.data(), theta_b_.data());
   }
   const Index n_pts = cloud_.n_points();
 #pragma omp parallel for schedule(static)
