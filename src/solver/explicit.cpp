@@ -1,13 +1,13 @@
 // Explicit dynamics: velocity Verlet with lumped masses (see explicit.hpp for the equations).
 #include "solver/explicit.hpp"
 
-#include <Eigen/Dense>
+#include <fmt/format.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "model/stiffness.hpp"
@@ -57,6 +57,11 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) M.inertia_inv[P][3 * r + c] = Ji(r, c);
   }
+  M.inv_mass.assign(3 * std::size_t(n_pts), 0.0);
+  for (Index P = 0; P < n_pts; ++P)
+    for (int a = 0; a < 3; ++a)
+      if (M.mass[P] > 0.0 && !problem.fixed[kDofsPerPoint * std::int64_t{P} + a])
+        M.inv_mass[3 * std::size_t(P) + a] = 1.0 / M.mass[P];
   return M;
 }
 
@@ -86,13 +91,18 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
 }
 
 namespace {
-// a = M⁻¹ r for point P's six DOFs: free translations over the mass, rotations through the
-// inverse inertia restricted to the free rotations (explicit.hpp); 0 on fixed translations.
-void inverse_mass(const StaticProblem& pb, const ExplicitMasses& M, Index P, const double* r,
-                  double* a) {
+// 1 where x is Inf or NaN: an integer test, so that loops that check every value vectorise.
+inline std::uint64_t not_finite(double x) {
+  constexpr std::uint64_t exponent = 0x7ff0000000000000ull;
+  return (std::bit_cast<std::uint64_t>(x) & exponent) == exponent;
+}
+
+// a = M⁻¹ r for point P's six DOFs: free translations times the inverse mass, rotations
+// through the inverse inertia restricted to the free rotations (explicit.hpp); 0 on fixed ones.
+inline void inverse_mass(const ExplicitMasses& M, Index P, const double* r, double* a) {
   const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-  const double m = M.mass[P];
-  for (int k = 0; k < 3; ++k) a[b + k] = m > 0.0 && !pb.fixed[b + k] ? r[b + k] / m : 0.0;
+  const double* im = &M.inv_mass[3 * std::size_t(P)];
+  for (int k = 0; k < 3; ++k) a[b + k] = r[b + k] * im[k];
   const auto& J = M.inertia_inv[P];
   for (int k = 0; k < 3; ++k)
     a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
@@ -162,7 +172,7 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
       }
       const double a = ordered_sum();  // vᵀ K v = <M⁻¹K v, v>_M
       if (!std::isfinite(a)) break;
-      for (Index P = 0; P < n_pts; ++P) inverse_mass(problem, M, P, r.data(), w.data());
+      for (Index P = 0; P < n_pts; ++P) inverse_mass(M, P, r.data(), w.data());
       for (std::int64_t i = 0; i < n_own; ++i)
         w[i] = problem.fixed[i] ? 0.0 : w[i] - (a * v[i] + beta_prev * v_prev[i]);
       alpha.push_back(a);
@@ -276,7 +286,7 @@ struct Dynamics {
   void accelerations(const double* r, double* a) const {
     const Index n_pts = pb.n_owned_points();
 #pragma omp parallel for schedule(static)
-    for (Index P = 0; P < n_pts; ++P) inverse_mass(pb, M, P, r, a);
+    for (Index P = 0; P < n_pts; ++P) inverse_mass(M, P, r, a);
   }
 
   // The end of a step, one pass over the owned points after the internal (and contact) forces:
@@ -287,19 +297,19 @@ struct Dynamics {
                    double* v) const {
     const Index n_pts = pb.n_owned_points();
     const double* f_ext = pb.f_ext.data();
-    bool finite = true;
-#pragma omp parallel for schedule(static) reduction(&& : finite)
+    std::uint64_t bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
     for (Index P = 0; P < n_pts; ++P) {
       const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i)
         r[i] = pb.fixed[i] ? 0.0 : loaded ? r[i] + lam * f_ext[i] : r[i];
-      inverse_mass(pb, M, P, r, a);
+      inverse_mass(M, P, r, a);
       for (std::int64_t i = b; i < b + kDofsPerPoint; ++i) {
-        if (!pb.fixed[i]) v[i] = (v[i] + 0.5 * dt * a[i]) * damp;
-        finite = finite && std::isfinite(v[i]);
+        v[i] = pb.fixed[i] ? v[i] : (v[i] + 0.5 * dt * a[i]) * damp;
+        bad |= not_finite(v[i]);
       }
     }
-    return finite;
+    return bad == 0;
   }
 
   double kinetic(const std::vector<double>& v) const {
@@ -428,15 +438,31 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
 #pragma omp parallel for schedule(static) reduction(&& : finite)
     for (std::int64_t blk = 0; blk < nb; ++blk) {
       double w = 0.0;
-      for (std::int64_t i = blk * kWorkBlock; i < std::min(n_own, (blk + 1) * kWorkBlock); ++i) {
-        if (problem.fixed[i]) continue;
-        v[i] += 0.5 * dt * (a[i] - c * v[i]);
-        const double dq = dt * v[i];
-        q[i] += dq;
-        if (loaded) w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
-        finite = finite && std::isfinite(q[i]);
+      std::uint64_t bad = 0;  // 1 where a q is Inf or NaN (all exponent bits set)
+      const std::int64_t i0 = blk * kWorkBlock, i1 = std::min(n_own, (blk + 1) * kWorkBlock);
+      // Selects instead of a branch on fixed DOFs (their v and q stay as they are), so that the
+      // loop vectorises.
+      if (loaded) {
+        for (std::int64_t i = i0; i < i1; ++i) {
+          const bool fr = !problem.fixed[i];
+          const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
+          const double dq = fr ? dt * vi : 0.0;
+          v[i] = vi;
+          q[i] += dq;
+          w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+          bad |= not_finite(q[i]);
+        }
+      } else {
+        for (std::int64_t i = i0; i < i1; ++i) {
+          const bool fr = !problem.fixed[i];
+          const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
+          v[i] = vi;
+          q[i] += fr ? dt * vi : 0.0;
+          bad |= not_finite(q[i]);
+        }
       }
       work_blocks[blk] = w;
+      finite = finite && bad == 0;
     }
     q_finite = finite;
     double dW = 0.0;

@@ -72,6 +72,8 @@ struct ExplicitSettings {
 // Lumped inertia per point (MODEL.md §4), summed over its owners.
 struct ExplicitMasses {
   std::vector<double> mass;                    // [kg], per point
+  // 1/mass on each free translation DOF, 0 on fixed ones and where the mass is 0 (3 per point).
+  std::vector<double> inv_mass;
   std::vector<std::array<double, 9>> inertia;  // rotary inertia tensor, global axes [kg m²]
   // Inverse of the inertia restricted to the point's free rotation DOFs (zero rows and columns
   // for fixed ones), row-major.
