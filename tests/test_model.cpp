@@ -367,15 +367,21 @@ TEST(Forces, IndependentOfThreadCount) {
   EXPECT_EQ(f1, f2);
 }
 
+// The case built with a kernel fast path switched off by its environment variable (=0).
+Built build_without(const std::string& yaml, const char* variable) {
+  ::setenv(variable, "0", 1);
+  auto b = build(yaml);
+  ::unsetenv(variable);
+  return b;
+}
+
 // A flat model takes the kernel's fast path (bond frames from the positions: t, n and ξ are not
 // streamed; force_kernel.hpp), which gives the stored frames' forces to round-off, heated and
 // with broken bonds too. A curved model is never flat (Curved.* tests).
 TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
   const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
   auto fast = build(yaml);
-  ::setenv("PDSHELL_KERNEL_FLAT", "0", 1);
-  auto stored = build(yaml);
-  ::unsetenv("PDSHELL_KERNEL_FLAT");
+  auto stored = build_without(yaml, "PDSHELL_KERNEL_FLAT");
   ASSERT_TRUE(fast.model.flat_frames());
   ASSERT_TRUE(fast.model.planar());
   ASSERT_FALSE(stored.model.flat_frames());
@@ -450,9 +456,7 @@ TEST(Forces, TurnedFlatPlateGivesTurnedForces) {
 TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
   const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
   auto fast = build(yaml);
-  ::setenv("PDSHELL_KERNEL_UNIFORM", "0", 1);
-  auto gathered = build(yaml);
-  ::unsetenv("PDSHELL_KERNEL_UNIFORM");
+  auto gathered = build_without(yaml, "PDSHELL_KERNEL_UNIFORM");
   ASSERT_TRUE(fast.model.uniform_coefficients());
   ASSERT_FALSE(gathered.model.uniform_coefficients());
   ASSERT_FALSE(random_model(1.0).model.uniform_coefficients());  // random thickness
