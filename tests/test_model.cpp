@@ -367,6 +367,15 @@ TEST(Forces, IndependentOfThreadCount) {
   EXPECT_EQ(f1, f2);
 }
 
+// max |a − b| / max |b| (and max |b| > 0).
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double err = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    err = std::max(err, std::abs(a[i] - b[i])), scale = std::max(scale, std::abs(b[i]));
+  EXPECT_GT(scale, 0.0);
+  return err / scale;
+}
+
 // The case built with a kernel fast path switched off by its environment variable (=0).
 Built build_without(const std::string& yaml, const char* variable) {
   ::setenv(variable, "0", 1);
@@ -397,20 +406,8 @@ TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
         fast.model.cloud().temperature[p] = stored.model.cloud().temperature[p] = 40.0 * U(rng);
     fast.model.internal_forces(q.data(), f1.data());
     stored.model.internal_forces(q.data(), f2.data());
-    double err = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < q.size(); ++i)
-      err = std::max(err, std::abs(f1[i] - f2[i])), scale = std::max(scale, std::abs(f2[i]));
-    EXPECT_GT(scale, 0.0);
-    EXPECT_LT(err / scale, 1e-13) << (heated ? "heated" : "unheated");
+    EXPECT_LT(max_relative_difference(f1, f2), 1e-13) << (heated ? "heated" : "unheated");
   }
-}
-
-double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double err = 0.0, scale = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    err = std::max(err, std::abs(a[i] - b[i])), scale = std::max(scale, std::abs(b[i]));
-  EXPECT_GT(scale, 0.0);
-  return err / scale;
 }
 
 // The same heated plate turned out of the xy-plane: flat but not planar, so the kernel takes

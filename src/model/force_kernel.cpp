@@ -12,13 +12,20 @@ namespace pdshell::kernel {
 
 namespace {
 
-// Owner k's Π and Πb (Args::pi_out) from θ_k, θb_k and the temperature of k's point. Each
-// instruction set has its copy (force_kernel_simd.inc), used by both its fused and its separate
-// pass, so that they contract to FMA alike.
-inline void set_pi(const Args& a, Index k, double theta, double theta_b, double T) {
+// Owner k's Π and Πb (Args::pi_out) from θ_k, θb_k and the temperature of k's point. Always
+// inlined, so that each instruction set compiles it once into its fused pass and once into its
+// separate pass (pi_coefficients_of) with the same FMA contraction: the two give the same bits.
+[[gnu::always_inline]] inline void set_pi(const Args& a, Index k, double theta, double theta_b,
+                                          double T) {
   const double A = a.owner_area[k], h = a.owner_thickness[k], d = a.d[k];
   a.pi_out[k].pi = A * d * (2.0 * a.a1[k] * theta - a.a2[k] * T) * h;
   a.pi_out[k].pib = A * d * (2.0 * a.ab[k] * theta_b) * h;
+}
+// The separate pass of set_pi over owners [k0, k1) (force_kernel.hpp pi_coefficients).
+[[gnu::always_inline]] inline void pi_coefficients_of(const Args& a, Index k0, Index k1,
+                                                      const double* theta, const double* theta_b) {
+  for (Index k = k0; k < k1; ++k)
+    set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[a.owner_point[k]] : 0.0);
 }
 
 // The scalar kernel (baseline x86-64 and any other target): the reference arithmetic, bond by
@@ -133,8 +140,7 @@ void dilatations_and_forces_baseline(const Args& a, Index k0, Index k1, double* 
 
 void pi_coefficients_baseline(const Args& a, Index k0, Index k1, const double* theta,
                               const double* theta_b) {
-  for (Index k = k0; k < k1; ++k)
-    set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[a.owner_point[k]] : 0.0);
+  pi_coefficients_of(a, k0, k1, theta, theta_b);
 }
 
 using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);

@@ -35,15 +35,6 @@ PDSHELL_SIMD_FN double hsum(V v) {
 
 PDSHELL_SIMD_FN V select(M m, V x) { return reinterpret_cast<V>(m & reinterpret_cast<M>(x)); }
 
-// Owner k's Π and Πb (Args::pi_out), as the scalar kernel's set_pi, compiled for this
-// instruction set: its fused and separate passes (dilatation_force_body, pi_coefficients)
-// both use it, so they give the same bits.
-PDSHELL_SIMD_FN void set_pi(const Args& a, Index k, double theta, double theta_b, double T) {
-  const double A = a.owner_area[k], h = a.owner_thickness[k], d = a.d[k];
-  a.pi_out[k].pi = A * d * (2.0 * a.a1[k] * theta - a.a2[k] * T) * h;
-  a.pi_out[k].pib = A * d * (2.0 * a.ab[k] * theta_b) * h;
-}
-
 // X_k A_j + X_j A_k of a θ-independent coefficient X (field of `Coefficients` at `field`, owner
 // j's at field[8 j]). With Args::uniform_coef, X = x A with one x for all owners, so the sum is
 // 2 x A_k A_j and nothing is gathered: `xk` is then 2 x A_k (owner_factors).
@@ -368,10 +359,10 @@ PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double*
     id ? pi_force_body<true, kStored>(a, p0, p1, f) : pi_force_body<false, kStored>(a, p0, p1, f);
 }
 
+// set_pi (force_kernel.cpp) is inlined here and into dilatation_force_body alike.
 PDSHELL_SIMD_TARGET void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta,
                                          const double* theta_b) {
-  for (Index k = k0; k < k1; ++k)
-    set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[a.owner_point[k]] : 0.0);
+  pi_coefficients_of(a, k0, k1, theta, theta_b);
 }
 
 #undef PDSHELL_SIMD_FN

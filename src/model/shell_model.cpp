@@ -12,6 +12,14 @@
 
 namespace pdshell {
 
+namespace {
+// A kernel fast path switched off by its environment variable set to 0 (for tests).
+bool fast_path_off(const char* variable) {
+  const char* v = std::getenv(variable);
+  return v && std::string_view(v) == "0";
+}
+}  // namespace
+
 ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     : cloud_(std::move(cloud)), options_(options) {
   if (cloud_.owner_offset.size() != static_cast<std::size_t>(cloud_.n_points()) + 1)
@@ -71,8 +79,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
   detect_flat();
   // One per-area value of each θ-independent coefficient for all owners, to round-off (the
   // kernel then uses that value: a change of at most 1e-14 relative).
-  const char* uniform = std::getenv("PDSHELL_KERNEL_UNIFORM");  // "0": off, for tests
-  if (n_own > 0 && !(uniform && std::string_view(uniform) == "0")) {
+  if (n_own > 0 && !fast_path_off("PDSHELL_KERNEL_UNIFORM")) {
     const kernel::Coefficients& c0 = coef_.front();
     const double A0 = c0.area;
     unit_ = {c0.b / A0, c0.ba / A0, c0.s / A0, c0.bb / A0, c0.c / A0};
@@ -92,8 +99,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
 
 void ShellModel::detect_flat() {
   const Index n_own = cloud_.n_owners();
-  const char* env = std::getenv("PDSHELL_KERNEL_FLAT");
-  flat_ = n_own > 0 && !(env && std::string_view(env) == "0");
+  flat_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_FLAT");
   if (!flat_) return;
   const Vec3 N = cloud_.owner_normal[0];
   for (Index k = 0; k < n_own && flat_; ++k) flat_ = cloud_.owner_normal[k] == N;

@@ -91,7 +91,7 @@ double gershgorin_time_step(const StaticProblem& problem, const ExplicitMasses& 
 }
 
 namespace {
-// 1 where x is Inf or NaN: an integer test, so that loops that check every value vectorise.
+// 1 where x is Inf or NaN: a test on the bits, without a branch.
 inline std::uint64_t not_finite(double x) {
   constexpr std::uint64_t exponent = 0x7ff0000000000000ull;
   return (std::bit_cast<std::uint64_t>(x) & exponent) == exponent;
@@ -440,26 +440,15 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       double w = 0.0;
       std::uint64_t bad = 0;  // 1 where a q is Inf or NaN (all exponent bits set)
       const std::int64_t i0 = blk * kWorkBlock, i1 = std::min(n_own, (blk + 1) * kWorkBlock);
-      // Selects instead of a branch on fixed DOFs (their v and q stay as they are), so that the
-      // loop vectorises.
-      if (loaded) {
-        for (std::int64_t i = i0; i < i1; ++i) {
-          const bool fr = !problem.fixed[i];
-          const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
-          const double dq = fr ? dt * vi : 0.0;
-          v[i] = vi;
-          q[i] += dq;
-          w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
-          bad |= not_finite(q[i]);
-        }
-      } else {
-        for (std::int64_t i = i0; i < i1; ++i) {
-          const bool fr = !problem.fixed[i];
-          const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
-          v[i] = vi;
-          q[i] += fr ? dt * vi : 0.0;
-          bad |= not_finite(q[i]);
-        }
+      // Selects on fixed DOFs (their v and q stay as they are).
+      for (std::int64_t i = i0; i < i1; ++i) {
+        const bool fr = !problem.fixed[i];
+        const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
+        const double dq = fr ? dt * vi : 0.0;
+        v[i] = vi;
+        q[i] += dq;
+        if (loaded) w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
+        bad |= not_finite(q[i]);
       }
       work_blocks[blk] = w;
       finite = finite && bad == 0;
