@@ -213,6 +213,14 @@ PDSHELL_AVX2 M nonzero(const std::uint8_t* p) {
   const M m = reinterpret_cast<M>(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(w)));
   return m != 0;
 }
+// The sum of the lanes as a tree: (v0 + v2) + (v1 + v3). A left-to-right sum is a chain of
+// W − 1 dependent adds with a lane extract each; taken once per owner and accumulator, it cost
+// as much as the Π pass's bond loop (perf, 300² plate).
+PDSHELL_AVX2 double hsum(V v) {
+  typedef double V2 __attribute__((vector_size(16)));
+  const V2 h = V2{v[0], v[1]} + V2{v[2], v[3]};
+  return h[0] + h[1];
+}
 #undef PDSHELL_AVX2
 }  // namespace avx2
 namespace avx512 {
@@ -272,6 +280,14 @@ PDSHELL_AVX512 M nonzero(const std::uint8_t* p) {
   std::memcpy(&w, p, sizeof w);
   const M m = reinterpret_cast<M>(_mm512_maskz_cvtepu8_epi64(0xFF, _mm_cvtsi64_si128(w)));
   return m != 0;
+}
+// The sum of the lanes as a tree: ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)).
+PDSHELL_AVX512 double hsum(V v) {
+  typedef double V4 __attribute__((vector_size(32)));
+  typedef double V2 __attribute__((vector_size(16)));
+  const V4 q = V4{v[0], v[1], v[2], v[3]} + V4{v[4], v[5], v[6], v[7]};
+  const V2 h = V2{q[0], q[1]} + V2{q[2], q[3]};
+  return h[0] + h[1];
 }
 #undef PDSHELL_AVX512
 }  // namespace avx512

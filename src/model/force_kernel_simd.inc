@@ -15,6 +15,7 @@ namespace PDSHELL_SIMD_NS {
 //   V load(const double* p)  I load(const Index* p)   W consecutive values
 //   void load3(const double* p, V& x, V& y, V& z)      W consecutive 3-vectors
 //   M nonzero(const std::uint8_t* p)                    ~0 where p[l] != 0
+//   double hsum(V v)                  the sum of the lanes, in a fixed order
 //   V load_first(const double* p, int rem)  I load_first(const Index* p, int rem)
 //   void load3_first(const double* p, int rem, V& x, V& y, V& z)
 //                                   the same for the first rem < W lanes, 0 in the others
@@ -25,12 +26,6 @@ PDSHELL_SIMD_FN V splat(double x) {
   V v;
   for (int l = 0; l < W; ++l) v[l] = x;
   return v;
-}
-
-PDSHELL_SIMD_FN double hsum(V v) {
-  double s = 0.0;
-  for (int l = 0; l < W; ++l) s += v[l];
-  return s;
 }
 
 PDSHELL_SIMD_FN V select(M m, V x) { return reinterpret_cast<V>(m & reinterpret_cast<M>(x)); }
