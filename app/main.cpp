@@ -237,8 +237,12 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   while (next_snap < snap_t.size() && st.step > 0 && snap_t[next_snap] <= st.time * (1 + 1e-12))
     ++next_snap;
   if (!snap_t.empty() && out.writes()) fs::create_directories(dir / "snapshots");
+  auto snapshot_due = [&](double time) {
+    return next_snap < snap_t.size() && time >= snap_t[next_snap] * (1 - 1e-12);
+  };
+  cb.reads_step = [&](long, double time) { return snapshot_due(time); };
   cb.step = [&](const ExplicitState& s) {
-    if (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) {
+    if (snapshot_due(s.time)) {
       while (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) ++next_snap;
       out.points_csv(snap_file(next_snap - 1), s.q);
     }

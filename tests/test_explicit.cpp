@@ -305,6 +305,51 @@ TEST(Explicit, IndependentOfThreadCount) {
   }
 }
 
+// Where nothing reads a step's state, its end and the next step's kick and drift run as one
+// pass (finish_step with NextDrift). That changes no bit: a run with an energy row at every step
+// (no step fused) ends where a run with rows only at its ends (nearly all fused) ends, with
+// damping, a ramped gravity load (external work) and bonds breaking; and a step callback that
+// asks for one step's state gets the same state there.
+TEST(Explicit, FusedStepsGiveTheSameBits) {
+  const std::vector<std::string> over = {"material.rho=7850", "material.Gc=0.2"};
+  ExplicitState st[2];
+  std::vector<double> q_at[2], v_at[2];
+  const long probe = 150;
+  int calls[2] = {0, 0};
+  for (int run = 0; run < 2; ++run) {
+    auto b = test::build(damage_plate_yaml(), over);
+    auto pb = b.problem();
+    ExplicitSettings s = b.c.explicit_dynamics;
+    s.progress_interval_s = 0;
+    s.end_time = 300 * s.safety * stable_time_step(pb, explicit_masses(pb));  // 300 steps
+    s.energy_every = run == 0 ? 1 : 0;
+    ExplicitCallbacks cb;
+    cb.step = [&, run](const ExplicitState& x) {
+      ++calls[run];
+      if (x.step == probe) q_at[run] = x.q, v_at[run] = x.v;
+    };
+    if (run == 1) cb.reads_step = [&](long step, double) { return step == probe; };
+    st[run] = initial_explicit_state(pb, {}, b.c.initial_velocity);
+    solve_explicit(pb, b.model, s, st[run], cb);
+  }
+  std::int64_t broken = 0;
+  for (auto m : st[0].intact) broken += m == 0;
+  EXPECT_GT(broken, 0);
+  EXPECT_EQ(st[0].energy.size(), std::size_t(st[0].step) + 1);  // every step unfused
+  EXPECT_EQ(st[1].energy.size(), 2u);                           // step 0 and the last
+  EXPECT_EQ(calls[0], calls[1]);  // the callback still runs every step
+  ASSERT_FALSE(q_at[1].empty());
+  EXPECT_EQ(q_at[0], q_at[1]);  // exact comparisons of doubles: bitwise equality
+  EXPECT_EQ(v_at[0], v_at[1]);
+  EXPECT_EQ(st[0].step, st[1].step);
+  EXPECT_EQ(st[0].q, st[1].q);
+  EXPECT_EQ(st[0].v, st[1].v);
+  EXPECT_EQ(st[0].intact, st[1].intact);
+  EXPECT_EQ(st[0].external_work, st[1].external_work);
+  EXPECT_NE(st[0].external_work, 0.0);
+  EXPECT_EQ(st[0].energy.back().kinetic, st[1].energy.back().kinetic);
+}
+
 // The stable step of a joined structure (the T bracket of example 03b, coarse; joint points
 // with an owner in each part): the Lanczos estimate is the limit itself — 2% below it the run
 // keeps its energy, 10% above it the state blows up — and lies far above the Gershgorin bound.

@@ -97,16 +97,42 @@ inline std::uint64_t not_finite(double x) {
   return (std::bit_cast<std::uint64_t>(x) & exponent) == exponent;
 }
 
-// a = M⁻¹ r for point P's six DOFs: free translations times the inverse mass, rotations
-// through the inverse inertia restricted to the free rotations (explicit.hpp); 0 on fixed ones.
-inline void inverse_mass(const ExplicitMasses& M, Index P, const double* r, double* a) {
-  const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+// a = M⁻¹ r for point P's six DOFs r[0..5], a[0..5]: free translations times the inverse mass,
+// rotations through the inverse inertia restricted to the free rotations (explicit.hpp); 0 on
+// fixed ones.
+inline void inverse_mass_of(const ExplicitMasses& M, Index P, const double* r, double* a) {
   const double* im = &M.inv_mass[3 * std::size_t(P)];
-  for (int k = 0; k < 3; ++k) a[b + k] = r[b + k] * im[k];
+  for (int k = 0; k < 3; ++k) a[k] = r[k] * im[k];
   const auto& J = M.inertia_inv[P];
   for (int k = 0; k < 3; ++k)
-    a[b + 3 + k] = J[3 * k] * r[b + 3] + J[3 * k + 1] * r[b + 4] + J[3 * k + 2] * r[b + 5];
+    a[3 + k] = J[3 * k] * r[3] + J[3 * k + 1] * r[4] + J[3 * k + 2] * r[5];
 }
+// The same on the global vectors r, a (point P's DOFs at 6P).
+inline void inverse_mass(const ExplicitMasses& M, Index P, const double* r, double* a) {
+  const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+  inverse_mass_of(M, P, r + b, a + b);
+}
+
+// One DOF's parts of the velocity Verlet step, shared by the separate and the fused passes so
+// that both give the same bits. Fixed DOFs keep their v and q.
+// The first half kick and the drift: v += dt/2 (a − c v), q += dt v; returns the change of q.
+inline double kick_drift(bool fixed, double dt, double c, double a, double& v, double& q) {
+  const double vi = fixed ? v : v + 0.5 * dt * (a - c * v);
+  const double dq = fixed ? 0.0 : dt * vi;
+  v = vi;
+  q += dq;
+  return dq;
+}
+// The second half kick: v = (v + dt/2 a) / (1 + c dt/2), damp = 1 / (1 + c dt/2).
+inline double end_kick(bool fixed, double dt, double damp, double a, double v) {
+  return fixed ? v : (v + 0.5 * dt * a) * damp;
+}
+
+// The passes over the DOFs run in blocks of this many points; a block's external work is summed
+// in it, and the blocks' sums in order, so that the work does not depend on the number of
+// threads (nor on a restart, nor on which steps are fused).
+constexpr Index kBlockPoints = 1024;
+constexpr std::int64_t kBlockDofs = std::int64_t{kDofsPerPoint} * kBlockPoints;
 }  // namespace
 
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
@@ -289,26 +315,62 @@ struct Dynamics {
     for (Index P = 0; P < n_pts; ++P) inverse_mass(M, P, r, a);
   }
 
+  // The next step's first half kick and drift, done by the end of this one (finish_step) where
+  // nothing reads this step's state: its external work per block and whether its q is finite.
+  struct NextDrift {
+    double c = 0.0, lam = 0.0, lam_next = 0.0;  // damping; the load factors of its two ends
+    double* q = nullptr;
+    double* work_blocks = nullptr;
+    bool q_finite = true;
+  };
+
   // The end of a step, one pass over the owned points after the internal (and contact) forces:
   // the residual's loads and fixed DOFs (StaticProblem::residual after internal_residual),
-  // a = M⁻¹ r and the second half kick v = (v + dt/2 a) / (1 + c dt/2) (`loaded` false: f_ext is
-  // zero everywhere and not read). Returns false where v is not finite.
-  bool finish_step(double lam, bool loaded, double dt, double damp, double* r, double* a,
-                   double* v) const {
+  // a = M⁻¹ r and the second half kick (end_kick; `loaded` false: f_ext is zero everywhere and
+  // not read). Returns false where v is not finite. With `next`, the same pass goes on with the
+  // next step's kick and drift (kick_drift), so that a and r are not stored and v and q are
+  // streamed once per step instead of twice; v is then the next step's half-step velocity.
+  bool finish_step(double lam, bool loaded, double dt, double damp, double* r, double* a, double* v,
+                   NextDrift* next) const {
+    return next ? finish_blocks<true>(lam, loaded, dt, damp, r, a, v, *next)
+                : finish_blocks<false>(lam, loaded, dt, damp, r, a, v, *next);
+  }
+
+  template <bool Fused>
+  bool finish_blocks(double lam, bool loaded, double dt, double damp, double* r, double* a,
+                     double* v, NextDrift& next) const {
     const Index n_pts = pb.n_owned_points();
+    const std::int64_t nb = (n_pts + kBlockPoints - 1) / kBlockPoints;
     const double* f_ext = pb.f_ext.data();
-    std::uint64_t bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
-    for (Index P = 0; P < n_pts; ++P) {
-      const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
-      for (std::int64_t i = b; i < b + kDofsPerPoint; ++i)
-        r[i] = pb.fixed[i] ? 0.0 : loaded ? r[i] + lam * f_ext[i] : r[i];
-      inverse_mass(M, P, r, a);
-      for (std::int64_t i = b; i < b + kDofsPerPoint; ++i) {
-        v[i] = pb.fixed[i] ? v[i] : (v[i] + 0.5 * dt * a[i]) * damp;
-        bad |= not_finite(v[i]);
+    const std::uint8_t* fixed = pb.fixed.data();
+    std::uint64_t bad = 0, bad_q = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad, bad_q)
+    for (std::int64_t blk = 0; blk < nb; ++blk) {
+      double w = 0.0;
+      const Index p1 = std::min<Index>(n_pts, Index(blk + 1) * kBlockPoints);
+      for (Index P = Index(blk) * kBlockPoints; P < p1; ++P) {
+        const std::int64_t b = std::int64_t{kDofsPerPoint} * P;
+        double rr[kDofsPerPoint], aa[kDofsPerPoint];
+        for (int k = 0; k < kDofsPerPoint; ++k)
+          rr[k] = fixed[b + k] ? 0.0 : loaded ? r[b + k] + lam * f_ext[b + k] : r[b + k];
+        inverse_mass_of(M, P, rr, aa);
+        for (int k = 0; k < kDofsPerPoint; ++k) {
+          const std::int64_t i = b + k;
+          double vi = end_kick(fixed[i], dt, damp, aa[k], v[i]);
+          bad |= not_finite(vi);
+          if constexpr (Fused) {
+            const double dq = kick_drift(fixed[i], dt, next.c, aa[k], vi, next.q[i]);
+            if (loaded) w += 0.5 * (next.lam + next.lam_next) * f_ext[i] * dq;
+            bad_q |= not_finite(next.q[i]);
+          } else {
+            r[i] = rr[k], a[i] = aa[k];
+          }
+          v[i] = vi;
+        }
       }
+      if constexpr (Fused) next.work_blocks[blk] = w;
     }
+    if constexpr (Fused) next.q_finite = bad_q == 0;
     return bad == 0;
   }
 
@@ -423,30 +485,29 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     for (std::int64_t i : fixed_dofs) q[i] = lam * problem.prescribed[i];
     problem.expand(q.data());
   };
-  // The first half kick and drift, v += dt/2 (a − c v), q += dt v, on free DOFs, and the
-  // external work of the step, summed per block of DOFs and then over the blocks in order, so
-  // the sum does not depend on the number of threads (nor on a restart). Without external
-  // forces (f_ext zero everywhere) f_ext is not read. `q_finite` is set false where a new q is
-  // not finite.
-  constexpr std::int64_t kWorkBlock = 8192;
-  std::vector<double> work_blocks((n_own + kWorkBlock - 1) / kWorkBlock);
+  // The first half kick and drift (kick_drift) on the owned DOFs, and the external work of the
+  // step, per block (kBlockPoints) and then over the blocks in order. Without external forces
+  // (f_ext zero everywhere) f_ext is not read. `q_finite` is set false where a new q is not
+  // finite. finish_step does the same, fused, where a step's state is not read.
+  std::vector<double> work_blocks((n_own + kBlockDofs - 1) / kBlockDofs);
   const bool loaded =
       std::any_of(problem.f_ext.begin(), problem.f_ext.end(), [](double f) { return f != 0.0; });
+  auto sum_work = [&]() {
+    double dW = 0.0;
+    for (double w : work_blocks) dW += w;
+    return dW;
+  };
   auto drift = [&](double dt, double lam, double lam_new, bool& q_finite) {
     const std::int64_t nb = static_cast<std::int64_t>(work_blocks.size());
+    const std::uint8_t* fixed = problem.fixed.data();
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite)
     for (std::int64_t blk = 0; blk < nb; ++blk) {
       double w = 0.0;
       std::uint64_t bad = 0;  // 1 where a q is Inf or NaN (all exponent bits set)
-      const std::int64_t i0 = blk * kWorkBlock, i1 = std::min(n_own, (blk + 1) * kWorkBlock);
-      // Selects on fixed DOFs (their v and q stay as they are).
+      const std::int64_t i0 = blk * kBlockDofs, i1 = std::min(n_own, (blk + 1) * kBlockDofs);
       for (std::int64_t i = i0; i < i1; ++i) {
-        const bool fr = !problem.fixed[i];
-        const double vi = fr ? v[i] + 0.5 * dt * (a[i] - c * v[i]) : v[i];
-        const double dq = fr ? dt * vi : 0.0;
-        v[i] = vi;
-        q[i] += dq;
+        const double dq = kick_drift(fixed[i], dt, c, a[i], v[i], q[i]);
         if (loaded) w += 0.5 * (lam + lam_new) * problem.f_ext[i] * dq;
         bad |= not_finite(q[i]);
       }
@@ -454,9 +515,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       finite = finite && bad == 0;
     }
     q_finite = finite;
-    double dW = 0.0;
-    for (double w : work_blocks) dW += w;
-    return dW;
+    return sum_work();
   };
   auto energy_row = [&]() {
     EnergyRow e;
@@ -471,14 +530,25 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   // Outputs and energy rows on the regular schedule, plus the last step of every run. A run
   // that stops early (a shorter end_time) and is then restarted drops that extra last row, so
   // the continued run's files equal those of an uninterrupted one.
-  auto regular_output = [&]() {
-    if (settings.output_every > 0) return st.step % settings.output_every == 0;
-    if (settings.output_interval > 0.0) return st.time >= st.next_output_time * (1 - 1e-12);
-    return st.step == 0;
+  auto regular_output_at = [&](long step, double time) {
+    if (settings.output_every > 0) return step % settings.output_every == 0;
+    if (settings.output_interval > 0.0) return time >= st.next_output_time * (1 - 1e-12);
+    return step == 0;
   };
-  auto regular_energy = [&]() {
-    if (settings.energy_every > 0) return st.step % settings.energy_every == 0;
-    return regular_output();
+  auto regular_energy_at = [&](long step, double time) {
+    if (settings.energy_every > 0) return step % settings.energy_every == 0;
+    return regular_output_at(step, time);
+  };
+  auto regular_output = [&]() { return regular_output_at(st.step, st.time); };
+  auto regular_energy = [&]() { return regular_energy_at(st.step, st.time); };
+  // Whether anything reads the state (q, v) at the end of `step`: energy rows, outputs,
+  // checkpoints, the step callback (where it does not say), the last step. Elsewhere the end of
+  // the step and the next one's drift are one pass (finish_step with NextDrift).
+  auto observed = [&](long step, double time) {
+    return step >= n_steps || regular_energy_at(step, time) || regular_output_at(step, time) ||
+           (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 &&
+            cb.checkpoint) ||
+           (cb.step && (!cb.reads_step || cb.reads_step(step, time)));
   };
   auto output = [&]() {
     if (settings.output_every <= 0 && settings.output_interval > 0.0 && regular_output())
@@ -519,12 +589,18 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   double broken_total = 0;  // directed bonds, all processes
   for (auto s : model.bonds().intact) broken_total += s == 0;
   broken_total = problem.sum(broken_total);
+  Dynamics::NextDrift next;  // the fused pass's results, for the step after it
+  bool drifted = false;      // this step's kick and drift were done by the previous step's end
   while (st.step < n_steps) {
     const long step = st.step + 1;
     const double t_new = step * dt;
     const double lam_new = lam_at(t_new);
     bool q_finite = true;
-    double dW = drift(dt, lam, lam_new, q_finite);
+    double dW;
+    if (drifted)
+      dW = sum_work(), q_finite = next.q_finite;
+    else
+      dW = drift(dt, lam, lam_new, q_finite);
     apply_prescribed(lam_new);
     set_temperature(t_new);
     double new_broken = 0.0;
@@ -536,8 +612,11 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     // The forces (breaking exchanged the halo already), contact, then one pass over the points.
     problem.internal_residual(q.data(), r.data(), breaking);
     dyn.contact(q.data(), r.data());
-    const bool finite =
-        dyn.finish_step(lam_new, loaded, dt, damp, r.data(), a.data(), v.data()) && q_finite;
+    drifted = !observed(step, t_new);
+    if (drifted) next = {c, lam_new, lam_at((step + 1) * dt), q.data(), work_blocks.data(), true};
+    const bool finite = dyn.finish_step(lam_new, loaded, dt, damp, r.data(), a.data(), v.data(),
+                                        drifted ? &next : nullptr) &&
+                        q_finite;
     double step_sums[3] = {dW, finite ? 0.0 : 1.0, new_broken};  // one reduction per step
     problem.sum(step_sums, 3);
     dW = step_sums[0];

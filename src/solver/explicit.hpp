@@ -138,6 +138,10 @@ struct ExplicitCallbacks {
   // After every step (and at step 0 of a fresh run), with q and v of that step; st.intact is
   // not refreshed (read the model's bonds).
   std::function<void(const ExplicitState&)> step;
+  // Where `step` is set: whether it reads the state at the end of step `step` (time `time`).
+  // Unset: at every step. Steps whose state nothing reads run the end of the step and the next
+  // one's drift as one pass over the DOFs (the same bits, less memory traffic).
+  std::function<bool(long step, double time)> reads_step;
   ProgressFn progress;
 };
 
