@@ -123,7 +123,7 @@ void run(benchmark::State& state, const std::string& geometry) {
   // The instruction set the kernel ran with, and "flat" where bond frames come from positions.
   state.SetLabel(std::string(kernel::isa()) +
                  (m.flat_frames() ? (m.planar() ? " planar" : " flat") : "") +
-                 (m.uniform_coefficients() ? " uniform" : ""));
+                 (m.uniform_coefficients() ? " uniform" : "") + (m.one_area() ? " one-area" : ""));
   state.counters["points"] = m.n_points();
   state.counters["bonds"] = bonds;
   state.counters["bond_evals/s"] =

@@ -41,7 +41,9 @@ TEST(Fracture, GriffithCentreCrack) {
     peak = std::max(peak, sigma);
     if (onset == 0.0 && r.crack_extension > 0.0) onset = sigma;
     if (onset == 0.0) before = sigma;
-    if (sigma <= 0.8 * sigma_c) {
+    // (d) on the loading branch: while the load has not yet passed 0.8 σc. (Once the plate has
+    // come apart, its pieces held, the remaining rows carry σ ≈ 0 with the crack through.)
+    if (peak <= 0.8 * sigma_c) {
       ++below;
       EXPECT_EQ(r.crack_extension, 0.0) << "bonds broke at σ/σc = " << sigma / sigma_c;
     }

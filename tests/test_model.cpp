@@ -468,5 +468,31 @@ TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
   EXPECT_LT(max_relative_difference(f1, f2), 1e-13);
 }
 
+// A built-in plate has exact tangents, so every owner's area is the same to the last bit, and
+// the kernel uses that one value instead of gathering A_j (Args::one_area;
+// PDSHELL_KERNEL_ONE_AREA=0: gathered). A value equal to the gathered ones gives the same bits.
+// A cylinder panel's areas scatter (finite-difference tangents): it gathers them.
+TEST(Forces, OneAreaGivesTheGatheredBits) {
+  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  auto fast = build(yaml);
+  auto gathered = build_without(yaml, "PDSHELL_KERNEL_ONE_AREA");
+  ASSERT_TRUE(fast.model.one_area());
+  ASSERT_TRUE(fast.model.planar());
+  ASSERT_FALSE(gathered.model.one_area());
+  ASSERT_FALSE(build("material: {E: 200.0e9, nu: 0.3}\nshell:\n  geometry: {type: cylinder_panel, "
+                     "radius: 1.0, angle: [0, 60], length: 1.0, n_axial: 8, n_hoop: 8}\n"
+                     "  thickness: 0.05\n")
+                   .model.one_area());  // finite-difference tangents
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (Index p = 0; p < fast.model.n_points(); ++p)
+    fast.model.cloud().temperature[p] = gathered.model.cloud().temperature[p] = 40.0 * U(rng);
+  std::vector<double> q(fast.model.n_dofs()), f1(q.size()), f2(q.size());
+  for (auto& v : q) v = 1e-3 * U(rng);
+  fast.model.internal_forces(q.data(), f1.data());
+  gathered.model.internal_forces(q.data(), f2.data());
+  EXPECT_EQ(f1, f2);  // exact comparison of doubles: bitwise equality
+}
+
 }  // namespace
 }  // namespace pdshell

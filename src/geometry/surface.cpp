@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "core/error.hpp"
 
@@ -12,11 +13,16 @@ struct Metric {
   Vec3 x, rs, rt;
 };
 
-// Position and tangents by central differences (exact enough for smooth maps: O(h²) ~ 1e-10).
+// Position and tangents: the exact ones where the spec has them, else central differences
+// (exact enough for smooth maps: O(h²) ~ 1e-10).
 Metric metric(const SurfaceSpec& sp, double s, double t) {
-  const double hs = 1e-5 * (sp.s1 - sp.s0), ht = 1e-5 * (sp.t1 - sp.t0);
   Metric m;
   m.x = sp.r(s, t);
+  if (sp.tangents) {
+    std::tie(m.rs, m.rt) = sp.tangents(s, t);
+    return m;
+  }
+  const double hs = 1e-5 * (sp.s1 - sp.s0), ht = 1e-5 * (sp.t1 - sp.t0);
   m.rs = (sp.r(s + hs, t) - sp.r(s - hs, t)) / (2 * hs);
   m.rt = (sp.r(s, t + ht) - sp.r(s, t - ht)) / (2 * ht);
   return m;

@@ -31,6 +31,10 @@ struct EdgeSupport {
 struct SurfaceSpec {
   std::string name = "surface";
   std::function<Vec3(double, double)> r;  // the map (s, t) -> position [m]
+  // ∂r/∂s and ∂r/∂t where they are known exactly (the plate: its two axes); empty: central
+  // differences of r. Exact tangents give a plate exactly equal areas (to the last bit), which
+  // the force kernel's one-area path needs; differences leave ~1e-11 of scatter.
+  std::function<std::pair<Vec3, Vec3>(double, double)> tangents;
   double s0 = 0, s1 = 1, t0 = 0, t1 = 1;  // parameter ranges
   int ns = 0, nt = 0;                     // cells along s and t
   bool closed_s = false, closed_t = false;

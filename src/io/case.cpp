@@ -380,6 +380,7 @@ struct Reader {
                      "needs a near-square grid");
       const Vec3 e1 = a1.normalized(), e2 = (a2 - a2.dot(e1) * e1).normalized();
       sp.r = [o, e1, e2](double s, double t) { return Vec3(o + s * e1 + t * e2); };
+      sp.tangents = [e1, e2](double, double) { return std::pair<Vec3, Vec3>(e1, e2); };
       sp.s1 = L, sp.t1 = W, sp.ns = nx, sp.nt = ny;
       // Edges that carry a row of points on the edge itself (to join another part there): the
       // grid shifts by half a cell toward that edge.

@@ -12,7 +12,10 @@ namespace pdshell {
 double crack_interaction_count(double horizon_factor);
 
 // Breaks (μ = 0, both directions) every bond whose segment crosses the crack segment [a, b],
-// measured in the bond's tangent plane (the crack lies on the surface). Returns the number of
+// measured in the bond's tangent plane (the crack lies on the surface). The crack segment is
+// closed: a bond through its end point is cut (on a regular grid a tip often lies exactly on a
+// bond, e.g. a centre crack of whole cells on a diagonal bond's midpoint), so consecutive
+// segments of a polyline crack leave no gap at their common point. Returns the number of
 // directed bonds broken.
 BondIndex break_bonds_crossing(const PointCloud& cloud, Bonds& bonds, const Vec3& a, const Vec3& b);
 

@@ -78,6 +78,10 @@ struct Args {
   struct {
     double b = 0, ba = 0, s = 0, bb = 0, c = 0;
   } unit;
+  // Every owner's area is exactly `area` (to the last bit: a built-in plate): the SIMD kernels
+  // use the value instead of gathering A_j, which gives the same bits.
+  bool one_area = false;
+  double area = 0.0;
   double* f_owner =
       nullptr;  // per owner, 6: written by dilatations_and_forces, read by theta_forces
   // Not null: dilatations_and_forces also sets owner k's Π and Πb in pi_out[k] (the same record

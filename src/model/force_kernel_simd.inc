@@ -192,7 +192,8 @@ PDSHELL_SIMD_FN void p_plus_n(const Frame& f, V x, V y, V& r0, V& r1, V& r2) {
 // too (`dilatations_and_forces`): one pass over owner k's bonds gives θ_k, θb_k and the forces
 // and moments of the B, Bα, S, Bb and C terms (a.f_owner[6k..6k+5]); only the Π terms are left
 // for the pass after θ is known.
-template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, int G, bool Uniform>
+template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, int G, bool Uniform,
+          bool OneArea>
 PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1, double* theta,
                                                double* theta_b) {
   const double* q = a.q;
@@ -231,7 +232,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const V eb = dot_p<G>(g, h0, h1, h2) * inv;
       const V gamma = dot_n<G>(g, d0, d1, d2) * inv + 0.5 * dot_p<G>(g, s0, s1, s2);
       const V drill = 0.5 * dot_n<G>(g, s0, s1, s2) - lambda;
-      const V Aj_all = gather(cf + 7, jc);
+      const V Aj_all = OneArea ? splat(a.area) : gather(cf + 7, jc);  // equal bits either way
       const V Aj = select(ok, Aj_all);
       V TT = splat(0.0);
       if constexpr (Thermal) TT = 0.5 * (TP + gather(T, jt));
@@ -266,7 +267,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
 }
 
 // Phase 2 after dilatation_force_body: the Π terms, added to the owners' f_owner.
-template <bool Identity, int G>
+template <bool Identity, int G, bool OneArea>
 PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double* f) {
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;
@@ -287,7 +288,7 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const I jc = jo * 8;
         const M ok = intact_mask(a.intact, c, ln);
         const Frame g = frame<G>(a, c, ln, jt, xk);
-        const V Aj = gather(cf + 7, jc);
+        const V Aj = OneArea ? splat(a.area) : gather(cf + 7, jc);
         const V iv = select(ok, g.inv);
         const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
         const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
@@ -306,16 +307,25 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
   }
 }
 
-template <bool Forces, bool UnitWeight, int G, bool Uniform>
+template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea = false>
 PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
                                         double* thb) {
   // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
-    dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th, thb);
   else if (a.one_owner_per_point)
-    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th, thb);
   else
-    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform>(a, k0, k1, th, thb);
+    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th,
+                                                                                 thb);
+}
+// With uniform coefficients, also the one-area case (Args::one_area: no coefficient gathered at
+// all in phase 1).
+template <bool Forces, bool UnitWeight, int G>
+PDSHELL_SIMD_TARGET void uniform_dilatations_of(const Args& a, Index k0, Index k1, double* th,
+                                                double* thb) {
+  a.one_area ? dilatations_of<Forces, UnitWeight, G, true, true>(a, k0, k1, th, thb)
+             : dilatations_of<Forces, UnitWeight, G, true, false>(a, k0, k1, th, thb);
 }
 
 template <bool Forces, bool UnitWeight>
@@ -324,13 +334,13 @@ PDSHELL_SIMD_TARGET void dilatations_geometry(const Args& a, Index k0, Index k1,
   // ω and the coefficients are not read without the forces.
   const bool uniform = Forces && a.uniform_coef;
   if (a.planar)
-    uniform ? dilatations_of<Forces, UnitWeight, kPlanar, true>(a, k0, k1, th, thb)
+    uniform ? uniform_dilatations_of<Forces, UnitWeight, kPlanar>(a, k0, k1, th, thb)
             : dilatations_of<Forces, UnitWeight, kPlanar, false>(a, k0, k1, th, thb);
   else if (a.flat)
-    uniform ? dilatations_of<Forces, UnitWeight, kFlat, true>(a, k0, k1, th, thb)
+    uniform ? uniform_dilatations_of<Forces, UnitWeight, kFlat>(a, k0, k1, th, thb)
             : dilatations_of<Forces, UnitWeight, kFlat, false>(a, k0, k1, th, thb);
   else
-    uniform ? dilatations_of<Forces, UnitWeight, kStored, true>(a, k0, k1, th, thb)
+    uniform ? uniform_dilatations_of<Forces, UnitWeight, kStored>(a, k0, k1, th, thb)
             : dilatations_of<Forces, UnitWeight, kStored, false>(a, k0, k1, th, thb);
 }
 
@@ -344,14 +354,22 @@ PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k
                 : dilatations_geometry<true, false>(a, k0, k1, th, thb);
 }
 
-PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {
+template <bool OneArea>
+PDSHELL_SIMD_TARGET void theta_forces_of(const Args& a, Index p0, Index p1, double* f) {
   const bool id = a.one_owner_per_point;
   if (a.planar)
-    id ? pi_force_body<true, kPlanar>(a, p0, p1, f) : pi_force_body<false, kPlanar>(a, p0, p1, f);
+    id ? pi_force_body<true, kPlanar, OneArea>(a, p0, p1, f)
+       : pi_force_body<false, kPlanar, OneArea>(a, p0, p1, f);
   else if (a.flat)
-    id ? pi_force_body<true, kFlat>(a, p0, p1, f) : pi_force_body<false, kFlat>(a, p0, p1, f);
+    id ? pi_force_body<true, kFlat, OneArea>(a, p0, p1, f)
+       : pi_force_body<false, kFlat, OneArea>(a, p0, p1, f);
   else
-    id ? pi_force_body<true, kStored>(a, p0, p1, f) : pi_force_body<false, kStored>(a, p0, p1, f);
+    id ? pi_force_body<true, kStored, OneArea>(a, p0, p1, f)
+       : pi_force_body<false, kStored, OneArea>(a, p0, p1, f);
+}
+
+PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {
+  a.one_area ? theta_forces_of<true>(a, p0, p1, f) : theta_forces_of<false>(a, p0, p1, f);
 }
 
 // set_pi (force_kernel.cpp) is inlined here and into dilatation_force_body alike.

@@ -90,6 +90,10 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
       return true;
     });
   }
+  // One area for every owner, bit for bit (the kernel then reads none: the same result).
+  one_area_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_ONE_AREA") &&
+              std::all_of(cloud_.owner_area.begin(), cloud_.owner_area.end(),
+                          [&](double A) { return A == cloud_.owner_area.front(); });
   unit_weight_ =
       std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; });
   one_owner_per_point_ = n_own == cloud_.n_points();
@@ -258,6 +262,8 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.unit_weight = unit_weight_;
   a.uniform_coef = uniform_coef_;
   a.unit = {unit_[0], unit_[1], unit_[2], unit_[3], unit_[4]};
+  a.one_area = one_area_;
+  a.area = one_area_ ? cloud_.owner_area.front() : 0.0;
   a.flat = flat_;
   a.planar = planar_;
   a.x = cloud_.x.empty() ? nullptr : cloud_.x.front().data();

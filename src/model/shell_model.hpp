@@ -110,6 +110,7 @@ class ShellModel {
   bool planar() const { return planar_; }
   bool unit_weights() const { return unit_weight_; }
   bool uniform_coefficients() const { return uniform_coef_; }
+  bool one_area() const { return one_area_; }  // every owner's area the same, bit for bit
 
   // Approximate memory of the model in bytes (points, owners, bonds).
   std::size_t memory_bytes() const;
@@ -137,6 +138,7 @@ class ShellModel {
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
   bool uniform_coef_ = false;     // θ-independent coefficients x A_k with one x (fast path)
   std::array<double, 5> unit_{};  // that x for b, ba, s, bb, c
+  bool one_area_ = false;         // every owner has the same area (kernel fast path)
   bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
   Vec3 flat_normal_ = Vec3::Zero();
   bool planar_ = false;  // flat in z = const, normal +z (kernel fast path)
