@@ -69,6 +69,7 @@ struct Args {
   // without forming them (SIMD kernels).
   bool planar = false;
   const std::uint8_t* intact = nullptr;
+  BondIndex n_bonds = 0;  // the length of `intact` (the kernels read no state past it)
   const double* weight = nullptr;
   bool unit_weight = false;            // true: every weight is 1 (the array is not read)
   const Coefficients* coef = nullptr;  // per owner

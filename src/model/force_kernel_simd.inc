@@ -93,8 +93,14 @@ PDSHELL_SIMD_FN void bond_vectors(const double* p, BondIndex c, const Lanes& ln,
 PDSHELL_SIMD_FN I bond_indices(const Index* p, BondIndex c, const Lanes& ln) {
   return ln.full ? load(p + c) : load_first(p + c, ln.rem);
 }
-PDSHELL_SIMD_FN M intact_mask(const std::uint8_t* intact, BondIndex c, const Lanes& ln) {
+// A family's last chunk reads W bond states as a full one does, the ones past the family's end
+// (the next family's, still inside the array) masked out; only the array's last chunk builds the
+// mask lane by lane. (A lane-by-lane mask in every family's last chunk cost a chain of compares
+// and branches per owner.)
+PDSHELL_SIMD_FN M intact_mask(const Args& a, BondIndex c, const Lanes& ln) {
+  const std::uint8_t* intact = a.intact;
   if (ln.full) return nonzero(intact + c);
+  if (c + W <= a.n_bonds) return ln.live & nonzero(intact + c);
   M m;
   for (int l = 0; l < W; ++l) m[l] = l < ln.rem && intact[c + l] ? -1 : 0;
   return m;
@@ -219,7 +225,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const I jt = Identity ? jo : gather(op, jo);
       const I jq = jt * kDofsPerPoint;
       const I jc = jo * 8;
-      const M ok = intact_mask(a.intact, c, ln);
+      const M ok = intact_mask(a, c, ln);
       const Frame g = frame<G>(a, c, ln, jt, xk);
       const V &xi = g.xi, &inv = g.inv;
       const V v0 = gather(q, jq), v1 = gather(q + 1, jq), v2 = gather(q + 2, jq);
@@ -286,7 +292,7 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const I jo = bond_indices(a.nbr, c, ln);
         const I jt = Identity ? jo : gather(op, jo);
         const I jc = jo * 8;
-        const M ok = intact_mask(a.intact, c, ln);
+        const M ok = intact_mask(a, c, ln);
         const Frame g = frame<G>(a, c, ln, jt, xk);
         const V Aj = OneArea ? splat(a.area) : gather(cf + 7, jc);
         const V iv = select(ok, g.inv);

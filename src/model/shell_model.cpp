@@ -258,6 +258,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.xi = bonds_.xi.data();
   a.inv_xi = bonds_.inv_xi.data();
   a.intact = bonds_.intact.data();
+  a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
   a.unit_weight = unit_weight_;
   a.uniform_coef = uniform_coef_;
