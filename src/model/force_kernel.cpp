@@ -221,6 +221,25 @@ PDSHELL_AVX2 double hsum(V v) {
   const V2 h = V2{v[0], v[1]} + V2{v[2], v[3]};
   return h[0] + h[1];
 }
+// out[i] = hsum(v[i]) for 4 vectors at once, with the same additions in the same order (so the
+// same bits): the lanes transposed while they are added, 4 shuffles and 3 adds for all four.
+PDSHELL_AVX2 void hsum4(const V* v, double* out) {
+  const __m256d a = reinterpret_cast<__m256d>(v[0]), b = reinterpret_cast<__m256d>(v[1]),
+                c = reinterpret_cast<__m256d>(v[2]), d = reinterpret_cast<__m256d>(v[3]);
+  // [a0+a2, a1+a3, b0+b2, b1+b3] and the same of c, d.
+  const __m256d p =
+      _mm256_add_pd(_mm256_permute2f128_pd(a, b, 0x20), _mm256_permute2f128_pd(a, b, 0x31));
+  const __m256d q =
+      _mm256_add_pd(_mm256_permute2f128_pd(c, d, 0x20), _mm256_permute2f128_pd(c, d, 0x31));
+  // [a, c, b, d]
+  const __m256d r = _mm256_add_pd(_mm256_unpacklo_pd(p, q), _mm256_unpackhi_pd(p, q));
+  out[0] = r[0], out[1] = r[2], out[2] = r[1], out[3] = r[3];
+}
+// The same for 8 vectors.
+PDSHELL_AVX2 void hsum8(const V* v, double* out) {
+  hsum4(v, out);
+  hsum4(v + 4, out + 4);
+}
 #undef PDSHELL_AVX2
 }  // namespace avx2
 namespace avx512 {
@@ -288,6 +307,27 @@ PDSHELL_AVX512 double hsum(V v) {
   const V4 q = V4{v[0], v[1], v[2], v[3]} + V4{v[4], v[5], v[6], v[7]};
   const V2 h = V2{q[0], q[1]} + V2{q[2], q[3]};
   return h[0] + h[1];
+}
+// out[i] = hsum(v[i]) for 8 vectors at once, with the same additions in the same order (so the
+// same bits): the lanes transposed while they are added, 14 shuffles and 7 adds for all eight
+// (hsum one by one: 48 instructions).
+PDSHELL_AVX512 void hsum8(const V* v, double* out) {
+  __m512d x[8];
+  for (int i = 0; i < 8; ++i) x[i] = reinterpret_cast<__m512d>(v[i]);
+  // Pairs (a, b): [a0+a4, a1+a5, a2+a6, a3+a7, b0+b4, b1+b5, b2+b6, b3+b7].
+  __m512d p[4];
+  for (int i = 0; i < 4; ++i)
+    p[i] = _mm512_add_pd(_mm512_shuffle_f64x2(x[2 * i], x[2 * i + 1], 0x44),
+                         _mm512_shuffle_f64x2(x[2 * i], x[2 * i + 1], 0xEE));
+  // [A0+A2, A1+A3] of a, b, c, d (A_l = a_l + a_{l+4}), and of e, f, g, h.
+  const __m512d q0 =
+      _mm512_add_pd(_mm512_shuffle_f64x2(p[0], p[1], 0x88), _mm512_shuffle_f64x2(p[0], p[1], 0xDD));
+  const __m512d q1 =
+      _mm512_add_pd(_mm512_shuffle_f64x2(p[2], p[3], 0x88), _mm512_shuffle_f64x2(p[2], p[3], 0xDD));
+  // [a, e, b, f, c, g, d, h]
+  const V r =
+      reinterpret_cast<V>(_mm512_add_pd(_mm512_unpacklo_pd(q0, q1), _mm512_unpackhi_pd(q0, q1)));
+  for (int i = 0; i < 4; ++i) out[i] = r[2 * i], out[4 + i] = r[2 * i + 1];
 }
 #undef PDSHELL_AVX512
 }  // namespace avx512

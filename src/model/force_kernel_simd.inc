@@ -16,6 +16,7 @@ namespace PDSHELL_SIMD_NS {
 //   void load3(const double* p, V& x, V& y, V& z)      W consecutive 3-vectors
 //   M nonzero(const std::uint8_t* p)                    ~0 where p[l] != 0
 //   double hsum(V v)                  the sum of the lanes, in a fixed order
+//   void hsum8(const V* v, double* out)   out[i] = hsum(v[i]), i < 8, the same bits
 //   V load_first(const double* p, int rem)  I load_first(const Index* p, int rem)
 //   void load3_first(const double* p, int rem, V& x, V& y, V& z)
 //                                   the same for the first rem < W lanes, 0 in the others
@@ -261,13 +262,19 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       fr0 += x0, fr1 += x1, fr2 += x2;
     }
     const double dh = a.d[k] * a.owner_thickness[k];
-    theta[k] = Thermal ? dh * hsum(s) + 2.0 * alpha * TP : dh * hsum(s);
-    theta_b[k] = dh * hsum(sb);
+    double sums[8];  // hsum of each
+    if constexpr (Forces) {
+      const V acc[8] = {s, sb, fu0, fu1, fu2, fr0, fr1, fr2};
+      hsum8(acc, sums);
+    } else {
+      sums[0] = hsum(s), sums[1] = hsum(sb);
+    }
+    theta[k] = Thermal ? dh * sums[0] + 2.0 * alpha * TP : dh * sums[0];
+    theta_b[k] = dh * sums[1];
     if constexpr (Forces) {
       if (a.pi_out) set_pi(a, k, theta[k], theta_b[k], a.T ? a.T[P] : 0.0);
       double* fo = a.f_owner + kDofsPerPoint * std::int64_t{k};
-      fo[0] = hsum(fu0), fo[1] = hsum(fu1), fo[2] = hsum(fu2);
-      fo[3] = hsum(fr0), fo[4] = hsum(fr1), fo[5] = hsum(fr2);
+      for (int c = 0; c < kDofsPerPoint; ++c) fo[c] = sums[2 + c];
     }
   }
 }
