@@ -8,6 +8,8 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <map>
 
 #include "core/error.hpp"
 #include "model/stiffness.hpp"
@@ -21,7 +23,7 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
   ExplicitMasses M;
   M.mass.assign(n_pts, 0.0);
   M.inertia.assign(n_pts, {});
-  M.inertia_inv.assign(n_pts, {});
+  std::vector<ExplicitMasses::Inverse> inv(n_pts, ExplicitMasses::Inverse{});
   M.inertia_min.assign(n_pts, 0.0);
   for (Index P = 0; P < n_pts; ++P) {
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
@@ -55,13 +57,23 @@ ExplicitMasses explicit_masses(const StaticProblem& problem) {
     for (int a = 0; a < 3; ++a)
       if (fixed_rot[a]) Ji.row(a).setZero(), Ji.col(a).setZero();
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) M.inertia_inv[P][3 * r + c] = Ji(r, c);
+      for (int c = 0; c < 3; ++c) inv[P].inertia[3 * r + c] = Ji(r, c);
   }
-  M.inv_mass.assign(3 * std::size_t(n_pts), 0.0);
   for (Index P = 0; P < n_pts; ++P)
     for (int a = 0; a < 3; ++a)
       if (M.mass[P] > 0.0 && !problem.fixed[kDofsPerPoint * std::int64_t{P} + a])
-        M.inv_mass[3 * std::size_t(P) + a] = 1.0 / M.mass[P];
+        inv[P].mass[a] = 1.0 / M.mass[P];
+  // The distinct records, by their bits, in the order of their first point.
+  static_assert(sizeof(ExplicitMasses::Inverse) == 12 * sizeof(std::uint64_t));
+  std::map<std::array<std::uint64_t, 12>, std::uint32_t> seen;
+  M.inverse_of.resize(n_pts);
+  for (Index P = 0; P < n_pts; ++P) {
+    std::array<std::uint64_t, 12> key;
+    std::memcpy(key.data(), &inv[P], sizeof(ExplicitMasses::Inverse));
+    const auto [it, added] = seen.try_emplace(key, static_cast<std::uint32_t>(M.inverse.size()));
+    if (added) M.inverse.push_back(inv[P]);
+    M.inverse_of[P] = it->second;
+  }
   return M;
 }
 
@@ -101,9 +113,10 @@ inline std::uint64_t not_finite(double x) {
 // rotations through the inverse inertia restricted to the free rotations (explicit.hpp); 0 on
 // fixed ones.
 inline void inverse_mass_of(const ExplicitMasses& M, Index P, const double* r, double* a) {
-  const double* im = &M.inv_mass[3 * std::size_t(P)];
+  const ExplicitMasses::Inverse& inv = M.inverse[M.inverse_of[P]];
+  const double* im = inv.mass;
   for (int k = 0; k < 3; ++k) a[k] = r[k] * im[k];
-  const auto& J = M.inertia_inv[P];
+  const double* J = inv.inertia;
   for (int k = 0; k < 3; ++k)
     a[3 + k] = J[3 * k] * r[3] + J[3 * k + 1] * r[4] + J[3 * k + 2] * r[5];
 }

@@ -72,13 +72,19 @@ struct ExplicitSettings {
 // Lumped inertia per point (MODEL.md §4), summed over its owners.
 struct ExplicitMasses {
   std::vector<double> mass;                    // [kg], per point
-  // 1/mass on each free translation DOF, 0 on fixed ones and where the mass is 0 (3 per point).
-  std::vector<double> inv_mass;
   std::vector<std::array<double, 9>> inertia;  // rotary inertia tensor, global axes [kg m²]
-  // Inverse of the inertia restricted to the point's free rotation DOFs (zero rows and columns
-  // for fixed ones), row-major.
-  std::vector<std::array<double, 9>> inertia_inv;
   std::vector<double> inertia_min;             // smallest eigenvalue of `inertia`
+  // A point's inverse mass: 1/mass on each free translation DOF (0 on fixed ones and where the
+  // mass is 0), and the inverse of the inertia restricted to its free rotation DOFs (zero rows
+  // and columns for fixed ones), row-major.
+  struct Inverse {
+    double mass[3];
+    double inertia[9];
+  };
+  // Point P's is inverse[inverse_of[P]]: the distinct records once each (a regular grid has a
+  // handful), so that the explicit update streams 4 bytes per point for them instead of 96.
+  std::vector<Inverse> inverse;
+  std::vector<std::uint32_t> inverse_of;
 };
 
 ExplicitMasses explicit_masses(const StaticProblem& problem);
