@@ -67,6 +67,37 @@ for f in points.csv result.vtu result.pvd; do
   else echo "FAIL: $f differs after the 2 → 1 process restart"; fail=1; fi
 done
 
+# Two separate plates, one turned out of the xy-plane: each process holds one of them, so on
+# its own it would see a flat model (or a planar one) and take that kernel path, with other
+# round-off than the whole model's stored frames. The paths are agreed over the processes
+# (ShellModel::choose_kernel_paths): the same bits on 1 and 2.
+cat > "$tmp/two.yaml" <<'YAML'
+material: {E: 200.0e9, nu: 0.3, rho: 7850.0}
+parts:
+  - name: a
+    geometry: {type: plate, length: 0.2, width: 0.1, nx: 20, ny: 10}
+    thickness: 0.01
+    clamped: [left]
+  - name: b
+    geometry: {type: plate, length: 0.2, width: 0.1, nx: 20, ny: 10, origin: [0.5, 0, 0],
+               axis2: [0, 0.6, 0.8]}
+    thickness: 0.02
+    clamped: [right]
+initial_velocity:
+  - {velocity: [0, 0, 1.0]}
+solver: {type: explicit, end_time: 2.0e-5}
+output: {plots: false, vtu: false}
+YAML
+for np in 1 2; do
+  run $np "$tmp/two.yaml" -o "$tmp/t$np" 2>"$tmp/t$np.log" || { echo "FAIL: two plates on $np"; cat "$tmp/t$np.log"; exit 1; }
+done
+if grep -q "rank 0: 240 owned + 0 halo" "$tmp/t2.log" && cmp -s "$tmp/t1/points.csv" "$tmp/t2/points.csv"; then
+  echo "ok   two plates, one per process: points.csv identical on 1 and 2 processes"
+else
+  echo "FAIL: two plates, one per process: 1 and 2 processes differ (or not one plate each)"
+  compare "$tmp/t1/points.csv" "$tmp/t2/points.csv" 1e-10 1e-10 1e-10; grep distributed "$tmp/t2.log"; fail=1
+fi
+
 for np in 1 2; do
   run $np "$tmp/adr.yaml" -o "$tmp/a$np" 2>"$tmp/a$np.log" || { echo "FAIL: adr on $np"; cat "$tmp/a$np.log"; exit 1; }
 done

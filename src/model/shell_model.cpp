@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <string_view>
 
@@ -76,34 +77,63 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c.c = 0.5 * c_.A_ct[k] * h;
     c.area = A;
   }
-  detect_flat();
-  // One per-area value of each θ-independent coefficient for all owners, to round-off (the
-  // kernel then uses that value: a change of at most 1e-14 relative).
-  if (n_own > 0 && !fast_path_off("PDSHELL_KERNEL_UNIFORM")) {
-    const kernel::Coefficients& c0 = coef_.front();
-    const double A0 = c0.area;
-    unit_ = {c0.b / A0, c0.ba / A0, c0.s / A0, c0.bb / A0, c0.c / A0};
-    uniform_coef_ = std::all_of(coef_.begin(), coef_.end(), [&](const kernel::Coefficients& c) {
-      const double x[5] = {c.b, c.ba, c.s, c.bb, c.c};
-      for (int f = 0; f < 5; ++f)
-        if (!(std::abs(x[f] / c.area - unit_[f]) <= 1e-14 * std::abs(unit_[f]))) return false;
-      return true;
-    });
-  }
-  // One area for every owner, bit for bit (the kernel then reads none: the same result).
-  one_area_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_ONE_AREA") &&
-              std::all_of(cloud_.owner_area.begin(), cloud_.owner_area.end(),
-                          [&](double A) { return A == cloud_.owner_area.front(); });
-  unit_weight_ =
-      std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; });
+  choose_kernel_paths([](double v) { return v; });
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
 }
 
+void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
+  // Collective where `max` is: every process makes the same calls in the same order.
+  auto all = [&](bool b) { return max(b ? 0.0 : 1.0) == 0.0; };
+  auto min = [&](double v) { return -max(-v); };
+  auto same = [&](double v) { return max(v) == min(v); };
+  const Index n_own = cloud_.n_owners();
+  detect_flat();
+  const bool flat = all(flat_);
+  bool same_normal = true;
+  for (int c = 0; c < 3; ++c) same_normal = same(flat_normal_[c]) && same_normal;
+  flat_ = flat && same_normal;
+  const double z0 = cloud_.x.empty() ? 0.0 : cloud_.x.front()[2];
+  const bool planar = all(planar_), same_z = same(z0);
+  planar_ = flat_ && planar && same_z;
+  // One per-area value x of each θ-independent coefficient for all owners, to round-off (the
+  // kernel then uses that value: a change of at most 1e-14 relative). x is the smallest of the
+  // owners' values (the same for any number of processes).
+  const bool uniform_wanted = !fast_path_off("PDSHELL_KERNEL_UNIFORM");
+  auto per_area = [](const kernel::Coefficients& c, int f) {
+    const double x[5] = {c.b, c.ba, c.s, c.bb, c.c};
+    return x[f] / c.area;
+  };
+  for (int f = 0; f < 5; ++f) {
+    double m = std::numeric_limits<double>::infinity();
+    for (const auto& c : coef_) m = std::min(m, per_area(c, f));
+    unit_[f] = min(m);
+  }
+  uniform_coef_ = uniform_wanted && n_own > 0 &&
+                  std::all_of(coef_.begin(), coef_.end(), [&](const kernel::Coefficients& c) {
+                    for (int f = 0; f < 5; ++f)
+                      if (!(std::abs(per_area(c, f) - unit_[f]) <= 1e-14 * std::abs(unit_[f])))
+                        return false;
+                    return true;
+                  });
+  uniform_coef_ = all(uniform_coef_);
+  // One area for every owner, bit for bit (the kernel then reads none: the same result).
+  const double A0 = n_own > 0 ? cloud_.owner_area.front() : 0.0;
+  one_area_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_ONE_AREA") &&
+              std::all_of(cloud_.owner_area.begin(), cloud_.owner_area.end(),
+                          [&](double A) { return A == A0; });
+  const bool one_area = all(one_area_), same_area = same(A0);
+  one_area_ = one_area && same_area;
+  unit_weight_ = all(
+      std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; }));
+}
+
 void ShellModel::detect_flat() {
   const Index n_own = cloud_.n_owners();
   flat_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_FLAT");
+  planar_ = false;
+  flat_normal_ = Vec3::Zero();
   if (!flat_) return;
   const Vec3 N = cloud_.owner_normal[0];
   for (Index k = 0; k < n_own && flat_; ++k) flat_ = cloud_.owner_normal[k] == N;

@@ -111,6 +111,12 @@ class ShellModel {
   bool unit_weights() const { return unit_weight_; }
   bool uniform_coefficients() const { return uniform_coef_; }
   bool one_area() const { return one_area_; }  // every owner's area the same, bit for bit
+  // Chooses the paths above. Each process of a distributed model sees only its own points, so
+  // distribute_model calls this again with `max` the maximum over the processes (collective):
+  // a path is taken where it holds on every process, with values (the normal, the per-area
+  // coefficients, the area) that are the same on all, so that the arithmetic, and the bits, do
+  // not depend on the number of processes. The constructor calls it with the identity.
+  void choose_kernel_paths(const std::function<double(double)>& max);
 
   // Approximate memory of the model in bytes (points, owners, bonds).
   std::size_t memory_bytes() const;
