@@ -447,6 +447,22 @@ TEST(Forces, TurnedFlatPlateGivesTurnedForces) {
   EXPECT_LT(max_relative_difference(fb, f), 1e-12);
 }
 
+// The same random temperatures (±40 K) on the two builds of one case, and the internal forces
+// of both at the same random q.
+template <class Built>
+std::pair<std::vector<double>, std::vector<double>> heated_forces_of_both(Built& a, Built& b,
+                                                                          unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (Index p = 0; p < a.model.n_points(); ++p)
+    a.model.cloud().temperature[p] = b.model.cloud().temperature[p] = 40.0 * U(rng);
+  std::vector<double> q(a.model.n_dofs()), fa(q.size()), fb(q.size());
+  for (auto& v : q) v = 1e-3 * U(rng);
+  a.model.internal_forces(q.data(), fa.data());
+  b.model.internal_forces(q.data(), fb.data());
+  return {fa, fb};
+}
+
 // One material and thickness: the kernel takes every owner's θ-independent coefficients from
 // one per-area value instead of gathering them (force_kernel.hpp Args::uniform_coef), which
 // gives the gathered coefficients' forces to round-off (PDSHELL_KERNEL_UNIFORM=0: gathered).
@@ -457,14 +473,7 @@ TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
   ASSERT_TRUE(fast.model.uniform_coefficients());
   ASSERT_FALSE(gathered.model.uniform_coefficients());
   ASSERT_FALSE(random_model(1.0).model.uniform_coefficients());  // random thickness
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (Index p = 0; p < fast.model.n_points(); ++p)
-    fast.model.cloud().temperature[p] = gathered.model.cloud().temperature[p] = 40.0 * U(rng);
-  std::vector<double> q(fast.model.n_dofs()), f1(q.size()), f2(q.size());
-  for (auto& v : q) v = 1e-3 * U(rng);
-  fast.model.internal_forces(q.data(), f1.data());
-  gathered.model.internal_forces(q.data(), f2.data());
+  const auto [f1, f2] = heated_forces_of_both(fast, gathered, 9);
   EXPECT_LT(max_relative_difference(f1, f2), 1e-13);
 }
 
@@ -483,14 +492,7 @@ TEST(Forces, OneAreaGivesTheGatheredBits) {
                      "radius: 1.0, angle: [0, 60], length: 1.0, n_axial: 8, n_hoop: 8}\n"
                      "  thickness: 0.05\n")
                    .model.one_area());  // finite-difference tangents
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (Index p = 0; p < fast.model.n_points(); ++p)
-    fast.model.cloud().temperature[p] = gathered.model.cloud().temperature[p] = 40.0 * U(rng);
-  std::vector<double> q(fast.model.n_dofs()), f1(q.size()), f2(q.size());
-  for (auto& v : q) v = 1e-3 * U(rng);
-  fast.model.internal_forces(q.data(), f1.data());
-  gathered.model.internal_forces(q.data(), f2.data());
+  const auto [f1, f2] = heated_forces_of_both(fast, gathered, 11);
   EXPECT_EQ(f1, f2);  // exact comparison of doubles: bitwise equality
 }
 
