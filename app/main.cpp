@@ -243,7 +243,7 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   cb.reads_step = [&](long, double time) { return snapshot_due(time); };
   cb.step = [&](const ExplicitState& s) {
     if (snapshot_due(s.time)) {
-      while (next_snap < snap_t.size() && s.time >= snap_t[next_snap] * (1 - 1e-12)) ++next_snap;
+      while (snapshot_due(s.time)) ++next_snap;
       out.points_csv(snap_file(next_snap - 1), s.q);
     }
   };

@@ -376,6 +376,9 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
   return err / scale;
 }
 
+// The plate the kernel-path tests compare on (thermal: α = 1.2e-5, one clamped edge).
+std::string kernel_path_plate() { return plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5); }
+
 // The case built with a kernel fast path switched off by its environment variable (=0).
 Built build_without(const std::string& yaml, const char* variable) {
   ::setenv(variable, "0", 1);
@@ -388,7 +391,7 @@ Built build_without(const std::string& yaml, const char* variable) {
 // streamed; force_kernel.hpp), which gives the stored frames' forces to round-off, heated and
 // with broken bonds too. A curved model is never flat (Curved.* tests).
 TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
-  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
   auto stored = build_without(yaml, "PDSHELL_KERNEL_FLAT");
   ASSERT_TRUE(fast.model.flat_frames());
@@ -432,18 +435,18 @@ TEST(Forces, TurnedFlatPlateGivesTurnedForces) {
   ASSERT_FALSE(turned.planar());
   std::vector<double> q(b.model.n_dofs()), qt(q.size()), f(q.size()), ft(q.size()), fb(q.size());
   for (auto& v : q) v = 1e-3 * U(rng);
-  for (Index p = 0; p < b.model.n_points(); ++p)
-    for (int v = 0; v < 6; v += 3) {
-      Eigen::Map<Vec3> dst(&qt[6 * p + v]);
-      dst = R * Vec3(&q[6 * p + v]);
+  // out = R in, for each point's translation and rotation 3-vectors.
+  auto turn = [](const Eigen::Matrix3d& R, const std::vector<double>& in,
+                 std::vector<double>& out) {
+    for (std::size_t i = 0; i < in.size(); i += 3) {
+      Eigen::Map<Vec3> dst(&out[i]);
+      dst = R * Vec3(&in[i]);
     }
+  };
+  turn(R, q, qt);
   b.model.internal_forces(q.data(), f.data());
   turned.internal_forces(qt.data(), ft.data());
-  for (Index p = 0; p < b.model.n_points(); ++p)
-    for (int v = 0; v < 6; v += 3) {
-      Eigen::Map<Vec3> dst(&fb[6 * p + v]);
-      dst = R.transpose() * Vec3(&ft[6 * p + v]);
-    }
+  turn(R.transpose(), ft, fb);
   EXPECT_LT(max_relative_difference(fb, f), 1e-12);
 }
 
@@ -467,7 +470,7 @@ std::pair<std::vector<double>, std::vector<double>> heated_forces_of_both(Built&
 // one per-area value instead of gathering them (force_kernel.hpp Args::uniform_coef), which
 // gives the gathered coefficients' forces to round-off (PDSHELL_KERNEL_UNIFORM=0: gathered).
 TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
-  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
   auto gathered = build_without(yaml, "PDSHELL_KERNEL_UNIFORM");
   ASSERT_TRUE(fast.model.uniform_coefficients());
@@ -482,7 +485,7 @@ TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
 // PDSHELL_KERNEL_ONE_AREA=0: gathered). A value equal to the gathered ones gives the same bits.
 // A cylinder panel's areas scatter (finite-difference tangents): it gathers them.
 TEST(Forces, OneAreaGivesTheGatheredBits) {
-  const std::string yaml = plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5);
+  const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
   auto gathered = build_without(yaml, "PDSHELL_KERNEL_ONE_AREA");
   ASSERT_TRUE(fast.model.one_area());

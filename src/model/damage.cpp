@@ -36,7 +36,7 @@ BondIndex break_bonds_crossing(const PointCloud& cloud, Bonds& bonds, const Vec3
       const Vec3& xo = cloud.x[cloud.owner_point[from_k ? k : j]];
       const Vec3& xe = cloud.x[cloud.owner_point[from_k ? j : k]];
       const Vec3 n(&bonds.n[3 * i]);
-      const Vec3 t = from_k ? Vec3(&bonds.t[3 * i]) : Vec3(-Vec3(&bonds.t[3 * i]));
+      const Vec3 t = (from_k ? 1.0 : -1.0) * Vec3(&bonds.t[3 * i]);
       const Vec3 s = n.cross(t);
       // 2D coordinates in the bond's tangent plane (t, s), origin at the lower owner.
       auto uv = [&](const Vec3& x) { return Eigen::Vector2d((x - xo).dot(t), (x - xo).dot(s)); };

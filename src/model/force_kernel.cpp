@@ -312,21 +312,21 @@ PDSHELL_AVX512 double hsum(V v) {
 // same bits): the lanes transposed while they are added, 14 shuffles and 7 adds for all eight
 // (hsum one by one: 48 instructions).
 PDSHELL_AVX512 void hsum8(const V* v, double* out) {
-  __m512d x[8];
-  for (int i = 0; i < 8; ++i) x[i] = reinterpret_cast<__m512d>(v[i]);
+  // (Vector-extension shuffles: GCC 12's _mm512_shuffle_f64x2 and unpack intrinsics warn of an
+  // "uninitialized" operand at every use.)
   // Pairs (a, b): [a0+a4, a1+a5, a2+a6, a3+a7, b0+b4, b1+b5, b2+b6, b3+b7].
-  __m512d p[4];
+  V p[4];
   for (int i = 0; i < 4; ++i)
-    p[i] = _mm512_add_pd(_mm512_shuffle_f64x2(x[2 * i], x[2 * i + 1], 0x44),
-                         _mm512_shuffle_f64x2(x[2 * i], x[2 * i + 1], 0xEE));
+    p[i] = __builtin_shuffle(v[2 * i], v[2 * i + 1], M{0, 1, 2, 3, 8, 9, 10, 11}) +
+           __builtin_shuffle(v[2 * i], v[2 * i + 1], M{4, 5, 6, 7, 12, 13, 14, 15});
   // [A0+A2, A1+A3] of a, b, c, d (A_l = a_l + a_{l+4}), and of e, f, g, h.
-  const __m512d q0 =
-      _mm512_add_pd(_mm512_shuffle_f64x2(p[0], p[1], 0x88), _mm512_shuffle_f64x2(p[0], p[1], 0xDD));
-  const __m512d q1 =
-      _mm512_add_pd(_mm512_shuffle_f64x2(p[2], p[3], 0x88), _mm512_shuffle_f64x2(p[2], p[3], 0xDD));
+  const V q0 = __builtin_shuffle(p[0], p[1], M{0, 1, 4, 5, 8, 9, 12, 13}) +
+               __builtin_shuffle(p[0], p[1], M{2, 3, 6, 7, 10, 11, 14, 15});
+  const V q1 = __builtin_shuffle(p[2], p[3], M{0, 1, 4, 5, 8, 9, 12, 13}) +
+               __builtin_shuffle(p[2], p[3], M{2, 3, 6, 7, 10, 11, 14, 15});
   // [a, e, b, f, c, g, d, h]
-  const V r =
-      reinterpret_cast<V>(_mm512_add_pd(_mm512_unpacklo_pd(q0, q1), _mm512_unpackhi_pd(q0, q1)));
+  const V r = __builtin_shuffle(q0, q1, M{0, 8, 2, 10, 4, 12, 6, 14}) +
+              __builtin_shuffle(q0, q1, M{1, 9, 3, 11, 5, 13, 7, 15});
   for (int i = 0; i < 4; ++i) out[i] = r[2 * i], out[4 + i] = r[2 * i + 1];
 }
 #undef PDSHELL_AVX512

@@ -194,6 +194,19 @@ PDSHELL_SIMD_FN void p_plus_n(const Frame& f, V x, V y, V& r0, V& r1, V& r2) {
   else
     r0 = x * f.p0 + y * f.n0, r1 = x * f.p1 + y * f.n1, r2 = x * f.p2 + y * f.n2;
 }
+// r += x t, and r += x p (the planar frame: t_z = p_z = 0, p = (−t_y, t_x)).
+template <int G>
+PDSHELL_SIMD_FN void add_t(const Frame& f, V x, V& r0, V& r1, V& r2) {
+  r0 += x * f.t0, r1 += x * f.t1;
+  if constexpr (G != kPlanar) r2 += x * f.t2;
+}
+template <int G>
+PDSHELL_SIMD_FN void add_p(const Frame& f, V x, V& r0, V& r1, V& r2) {
+  if constexpr (G == kPlanar)
+    r0 -= x * f.t1, r1 += x * f.t0;
+  else
+    r0 += x * f.p0, r1 += x * f.p1, r2 += x * f.p2;
+}
 
 // Phase 1 (force_kernel.hpp `dilatations`), and with Forces the θ-independent part of phase 2
 // too (`dilatations_and_forces`): one pass over owner k's bonds gives θ_k, θb_k and the forces
@@ -305,13 +318,8 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const V iv = select(ok, g.inv);
         const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
         const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
-        if constexpr (G == kPlanar) {  // t_z = p_z = 0, p = (−t_y, t_x)
-          fu0 += ft * g.t0, fu1 += ft * g.t1;
-          fr0 -= fp * g.t1, fr1 += fp * g.t0;
-        } else {
-          fu0 += ft * g.t0, fu1 += ft * g.t1, fu2 += ft * g.t2;
-          fr0 += fp * g.p0, fr1 += fp * g.p1, fr2 += fp * g.p2;
-        }
+        add_t<G>(g, ft, fu0, fu1, fu2);
+        add_p<G>(g, fp, fr0, fr1, fr2);
       }
       fk[0] += hsum(fu0), fk[1] += hsum(fu1), fk[2] += hsum(fu2);
       fk[3] += hsum(fr0), fk[4] += hsum(fr1), fk[5] += hsum(fr2);

@@ -554,14 +554,15 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   };
   auto regular_output = [&]() { return regular_output_at(st.step, st.time); };
   auto regular_energy = [&]() { return regular_energy_at(st.step, st.time); };
+  auto checkpoint_at = [&](long step) {
+    return settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 && cb.checkpoint;
+  };
   // Whether anything reads the state (q, v) at the end of `step`: energy rows, outputs,
   // checkpoints, the step callback (where it does not say), the last step. Elsewhere the end of
   // the step and the next one's drift are one pass (finish_step with NextDrift).
   auto observed = [&](long step, double time) {
     return step >= n_steps || regular_energy_at(step, time) || regular_output_at(step, time) ||
-           (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 &&
-            cb.checkpoint) ||
-           (cb.step && (!cb.reads_step || cb.reads_step(step, time)));
+           checkpoint_at(step) || (cb.step && (!cb.reads_step || cb.reads_step(step, time)));
   };
   auto output = [&]() {
     if (settings.output_every <= 0 && settings.output_interval > 0.0 && regular_output())
@@ -650,7 +651,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       output();
     }
     if (cb.step) cb.step(st);
-    if (settings.checkpoint_every > 0 && step % settings.checkpoint_every == 0 && cb.checkpoint) {
+    if (checkpoint_at(step)) {
       st.intact = model.bonds().intact;
       cb.checkpoint(st);
     }
