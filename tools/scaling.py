@@ -90,8 +90,9 @@ def explicit(sizes, threads, d, seconds):
     out the set-up (model build, stable-step power iteration), which dominates short runs."""
     rows = []
     for n in sizes:
-        # Enough steps for about `seconds` of stepping at ~15e6 bond evaluations/s, 28 bonds/point.
-        k = max(30, int(seconds * 15e6 / (28 * n * n)))
+        # Enough steps for about `seconds` of stepping at ~1.5e8 bond evaluations/s (2 threads,
+        # the flat plate's kernel), 28 bonds/point.
+        k = max(30, int(seconds * 1.5e8 / (28 * n * n)))
         path = os.path.join(d, f"e{n}.yaml")
         with open(path, "w") as f:
             f.write(PLATE.format(n=n, end=f"{k * 1e-9:.6e}"))
@@ -115,13 +116,13 @@ def explicit(sizes, threads, d, seconds):
         wall, rss = re.findall(r"TIME ([0-9.]+) ([0-9]+)", "".join(log))[-1]
         if len(marks) >= 2:
             per_step = (marks[-1][0] - marks[0][0]) / (marks[-1][1] - marks[0][1])
+            over = f"over steps {marks[0][1]}..{marks[-1][1]}"
         else:  # a short run: from the stable-step line to the end (includes the final output)
             per_step = (time.monotonic() - t_start - setup) / k
-            print(f"explicit {n}x{n}: fewer than two progress lines, coarse estimate (raise "
-                  f"--seconds)", file=sys.stderr)
+            over = f"over all {k} steps (fewer than two progress lines: coarse; raise --seconds)"
         rows.append((n, n * n, per_step, setup, int(rss) * 1024, load()))
-        print(f"explicit {n}x{n}: {per_step * 1e3:.1f} ms/step over steps {marks[0][1]}..{marks[-1][1]},"
-              f" set-up {setup:.1f} s, total {float(wall):.1f} s, load {rows[-1][-1]}", file=sys.stderr)
+        print(f"explicit {n}x{n}: {per_step * 1e3:.1f} ms/step {over}, set-up {setup:.1f} s, "
+              f"total {float(wall):.1f} s, load {rows[-1][-1]}", file=sys.stderr)
     return rows
 
 
