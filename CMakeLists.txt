@@ -8,6 +8,9 @@ option(PDSHELL_ENABLE_MPI "Build pdshell_mpi (needs MPI: Debian libopenmpi-dev)"
 # With MPI: implicit solves on several processes through PETSc (Debian libpetsc-real-dev), when
 # pkg-config finds it.
 option(PDSHELL_ENABLE_PETSC "pdshell_mpi: distributed implicit solves through PETSc, if found" ON)
+# libFuzzer targets fuzz/fuzz_case and fuzz/fuzz_gmsh (needs clang++: configure a build folder of
+# its own with -DCMAKE_CXX_COMPILER=clang++; tools/fuzz.sh does).
+option(PDSHELL_ENABLE_FUZZ "Build the libFuzzer targets in fuzz/ (clang++ only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -18,6 +21,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(PkgConfig REQUIRED)
@@ -41,6 +45,7 @@ find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
 add_library(pdshell_lib STATIC
+  src/core/limits.cpp
   src/points/point_cloud.cpp
   src/points/joints.cpp
   src/geometry/surface.cpp
@@ -61,6 +66,7 @@ add_library(pdshell_lib STATIC
   src/io/yaml_node.cpp
   src/io/case.cpp
   src/io/output.cpp
+  src/io/output_set.cpp
   src/io/checkpoint.cpp
   src/parallel/partition.cpp
 )
@@ -68,7 +74,7 @@ target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
 target_compile_options(pdshell_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(pdshell_lib PRIVATE PDSHELL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(pdshell_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt OpenMP::OpenMP_CXX
+target_link_libraries(pdshell_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt ZLIB::ZLIB OpenMP::OpenMP_CXX
                       PkgConfig::MUPARSER ${CHOLMOD_LIB} pdshell_comm)
 # The one translation unit that talks to MPI: here its one-process version. pdshell_mpi compiles
 # it again with MPI into the executable itself, whose definitions then take precedence over this
@@ -89,4 +95,7 @@ if(PDSHELL_ENABLE_BENCH)
   if(benchmark_FOUND)
     add_subdirectory(bench)
   endif()
+endif()
+if(PDSHELL_ENABLE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

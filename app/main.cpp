@@ -8,13 +8,16 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 #include "io/case.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv.hpp"
 #include "io/output.hpp"
+#include "io/output_set.hpp"
 #include "io/vtu.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/comm.hpp"
@@ -30,6 +33,7 @@ using namespace pdshell;
 
 namespace {
 
+constexpr double kMinMeanFamily = 6.0;  // bonds per family, see check_family_sizes
 int g_rank = 0;       // this process in a distributed run: only rank 0 logs and writes
 bool g_setup = true;  // reading and checking the case: the same on every process
 void log(const std::string& s) {
@@ -43,6 +47,7 @@ struct Results {
   const ShellModel& model;
   const Partition* part = nullptr;
   PointCloud* global = nullptr;  // distributed: the whole cloud (temperatures refreshed here)
+  Fingerprint fingerprint;       // of the global case: checkpoints carry it
 
   bool writes() const { return !part || part->comm.rank() == 0; }
   // Global q and φ on rank 0 (and the global cloud's temperatures).
@@ -91,17 +96,17 @@ struct Results {
   }
   // Checkpoints hold the global state (any process count can continue them).
   void checkpoint(const fs::path& path, const ExplicitState& s) const {
-    if (!part) return write_checkpoint(path, s);
+    if (!part) return write_checkpoint(path, s, fingerprint);
     ExplicitState g = s;
     g.q = part->gather_points(s.q.data(), kDofsPerPoint);
     g.v = part->gather_points(s.v.data(), kDofsPerPoint);
     g.intact = part->gather_bonds(s.intact);
-    if (writes()) write_checkpoint(path, g);
+    if (writes()) write_checkpoint(path, g, fingerprint);
   }
   ExplicitState restart(const fs::path& path) const {
-    if (!part) return read_checkpoint(path, model.n_dofs(), model.bonds().n_bonds());
+    if (!part) return read_checkpoint(path, model.n_dofs(), model.bonds().n_bonds(), fingerprint);
     ExplicitState s = read_checkpoint(path, std::int64_t{kDofsPerPoint} * part->n_global_points(),
-                                      part->n_global_bonds());
+                                      part->n_global_bonds(), fingerprint);
     s.q = part->local_points(s.q, kDofsPerPoint);
     s.v = part->local_points(s.v, kDofsPerPoint);
     s.intact = part->local_bonds(s.intact, model.bonds().offset);
@@ -172,8 +177,46 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
                   model.bonds().n_bonds(), model.n_dofs()));
 }
 
+// A static solve of a structure that nothing holds is singular: refuse it before the solve
+// (the implicit solver would find it after assembling; ADR would iterate until max_iterations).
+void check_supported(const Case& c) {
+  if (c.solver.type == "explicit") return;  // a free body moves
+  for (auto f : c.fixed)
+    if (f) return;
+  throw Error(c.file.string() + ": supports",
+              "the model is not sufficiently constrained: nothing holds it (no clamped edges, "
+              "supports, constraints or clamped groups); a static solver (" + c.solver.type +
+                  ") needs supports, an explicit run does not");
+}
+
+// Families too small to carry bending and transverse shear (a horizon of about one spacing) make
+// a singular model; refuse them naming the horizon factor, not later as "not constrained".
+void check_family_sizes(const Case& c, const ShellModel& model) {
+  const auto& cl = model.cloud();
+  const auto& off = model.bonds().offset;
+  std::vector<double> bonds(cl.parts.size(), 0.0), owners(cl.parts.size(), 0.0);
+  for (Index o = 0; o < cl.n_owners(); ++o) {
+    if (cl.fictitious[cl.owner_point[o]]) continue;
+    bonds[cl.owner_part[o]] += double(off[o + 1] - off[o]);
+    owners[cl.owner_part[o]] += 1.0;
+  }
+  for (std::size_t k = 0; k < cl.parts.size(); ++k) {
+    if (owners[k] == 0.0) continue;
+    const double mean = bonds[k] / owners[k];
+    if (mean < kMinMeanFamily)
+      throw Error(c.file.string() + ": " + (cl.parts.size() > 1 ? "parts." + std::to_string(k) + "." : std::string("model.")) + "horizon_factor",
+                  fmt::format("part '{}' has families of {:.1f} bonds on average (horizon {:.4g} m "
+                              "= {} x spacing {:.4g} m): too few to carry bending and shear; "
+                              "at least {} are needed (horizon_factor 1.5 or more; the default is "
+                              "3.015)",
+                              cl.parts[k].name, mean, cl.parts[k].delta(),
+                              cl.parts[k].horizon_factor, cl.parts[k].spacing, kMinMeanFamily));
+  }
+}
+
 int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   Case c = read_case(file, sets);
+  check_supported(c);
   double fsum[6] = {0, 0, 0, 0, 0, 0};
   std::int64_t n_fixed = 0;
   for (std::size_t i = 0; i < c.f_ext.size(); ++i) {
@@ -183,6 +226,7 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   const std::string name = c.name;
   const std::string solver = c.solver.type;
   ShellModel model(std::move(c.cloud), c.model);
+  check_family_sizes(c, model);
   describe(c, model);
   for (const auto& p : model.cloud().parts)
     std::cout << fmt::format("part {}: spacing {:.6g} m, horizon {:.6g} m (m = {})\n", p.name,
@@ -197,25 +241,24 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
             << fmt::format("total applied force: [{:.6g}, {:.6g}, {:.6g}] N, moment [{:.6g}, "
                            "{:.6g}, {:.6g}] N m\n",
                            fsum[0], fsum[1], fsum[2], fsum[3], fsum[4], fsum[5])
-            << fmt::format("memory estimate: model {:.1f} MB", model.memory_bytes() / 1e6);
-  // Implicit: preconditioner ~ 36 entries per bond (12 B each) plus Cholesky fill (~3x).
-  if (solver == "implicit")
-    std::cout << fmt::format(", implicit solver ~{:.0f} MB", nb * 36.0 * 12.0 * 4.0 / 1e6);
-  std::cout << "\ncase '" << name << "' is valid (solver: " << solver << ")\n";
+            << fmt::format("memory: model {:.1f} MB allocated", model.memory_bytes() / 1e6);
+  const MemoryEstimate est = estimate_memory(model.n_points(), nb);
+  std::cout << fmt::format("; estimate for the run with {} {:.1f} MB (limit {:.1f} GB{})\n", solver,
+                           est.total(solver) / 1e6, memory_limit() / 1e9,
+                           physical_memory_bytes() > 0 && memory_limit() == physical_memory_bytes()
+                               ? ": this machine's memory"
+                               : ", --max-memory");
+  check_memory(file + ": solver.type", est, solver);
+  std::cout << "case '" << name << "' is valid (solver: " << solver << ")\n";
   return 0;
 }
 
 // Explicit dynamics: a PVD series (one VTU per output under DIR/series/), energy.csv and
-// checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run.
+// checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run. `st` is the
+// state to start from (fresh, or read from a checkpoint).
 SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& model,
-                         const Results& out, const fs::path& dir, const std::string& restart) {
-  ExplicitState st;
-  if (!restart.empty()) {
-    st = out.restart(restart);
-    log(fmt::format("restarting from {} at step {} (t = {:.6g} s)", restart, st.step, st.time));
-  } else {
-    st = initial_explicit_state(pb, {}, c.initial_velocity);
-  }
+                         const Results& out, OutputSet& outset, ExplicitState& st) {
+  const fs::path dir = outset.stage();
   if (out.writes()) fs::create_directories(dir / "series");
   auto frame_name = [](long step) { return fmt::format("series/step_{:08d}.vtu", step); };
   ExplicitCallbacks cb;
@@ -228,7 +271,10 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
       if (out.writes()) write_pvd(dir / "result.pvd", frames);
     }
   };
-  cb.checkpoint = [&](const ExplicitState& s) { out.checkpoint(dir / "checkpoint.bin", s); };
+  cb.checkpoint = [&](const ExplicitState& s) {
+    out.checkpoint(dir / "checkpoint.bin", s);
+    outset.keep_on_failure();  // a failed or killed run can continue from it
+  };
   // Damage snapshots (output.snapshots, s): points CSVs in DIR/snapshots/ at the first step with
   // t >= each time; a restart skips the times its checkpoint has passed (taken before).
   const auto& snap_t = c.output.snapshots;
@@ -270,12 +316,40 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   return res;
 }
 
+// Whether two paths name the same folder (either may not exist).
+bool same_folder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+}
+
 int cmd_run(const std::string& file, const std::string& outdir, const std::vector<std::string>& sets,
             const std::string& restart) {
   const auto t0 = std::chrono::steady_clock::now();
   Case c = read_case(file, sets);
+  if (!restart.empty() && c.solver.type != "explicit")
+    throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
+  check_supported(c);
   if (!outdir.empty()) c.output.dir = outdir;
   const Comm comm = Comm::world();
+  // The output folder is checked (and its staging folder made) before any heavy work; every
+  // process agrees, so that a failure on rank 0 ends them all.
+  const fs::path final_dir = c.output.dir;
+  const bool restart_in_stage =
+      !restart.empty() && same_folder(fs::path(restart).parent_path(), OutputSet::stage_of(final_dir));
+  std::optional<OutputSet> outset;
+  {
+    std::string why;
+    try {
+      outset.emplace(final_dir, outdir.empty() ? c.file.string() + ": output.dir" : "-o",
+                     comm.rank() == 0, restart_in_stage);
+    } catch (const Error& e) {
+      why = e.what();
+    }
+    const bool failed = comm.sum(std::int64_t(why.empty() ? 0 : 1)) > 0;
+    if (failed) throw Error::collective("", why.empty() ? "the output folder failed on rank 0" : why);
+  }
+  const Fingerprint fingerprint = case_fingerprint(c);  // of the whole case, on every process
   std::unique_ptr<Partition> part;
   PointCloud global;
   if (comm.distributed()) {
@@ -297,19 +371,45 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   ShellModel model(std::move(c.cloud), c.model);
   if (part) distribute_model(model, *part);
+  // The solver's memory, now that the bonds are counted (this process's share).
+  check_memory(c.file.string() + ": solver.type",
+               estimate_memory(model.n_points(), model.bonds().n_bonds()), c.solver.type);
+  check_family_sizes(c, model);
   g_setup = false;  // from here on an error may concern one process only
   describe(c, model, part.get(), &global);
   if (part && part->comm.rank() != 0) global = PointCloud{};  // only rank 0 writes
   StaticProblem pb = make_problem(model, c);
   pb.partition = part.get();
-  const Results out{model, part.get(), &global};
+  const Results out{model, part.get(), &global, fingerprint};
+  const fs::path dir = outset->stage();  // results go here, and become final_dir at the end
+  ExplicitState start;
+  if (c.solver.type == "explicit") {
+    if (!restart.empty()) {
+      start = out.restart(restart);
+      const long n_steps = explicit_step_count(c.explicit_dynamics.end_time, start.dt);
+      if (start.step > n_steps)
+        throw Error::collective(
+            c.file.string() + ": solver.end_time",
+            fmt::format("the checkpoint {} is at t = {:.6g} s (step {}), past end_time = {:.6g} s",
+                        restart, start.time, start.step, c.explicit_dynamics.end_time));
+      if (start.step == n_steps) {  // nothing is written: every folder stays as it is
+        log(fmt::format("the checkpoint {} is at the end time already (t = {:.6g} s, step {}): "
+                        "nothing to do, {} is unchanged (raise solver.end_time to continue)",
+                        restart, start.time, start.step, final_dir.string()));
+        return 0;
+      }
+      log(fmt::format("restarting from {} at step {} (t = {:.6g} s)", restart, start.step,
+                      start.time));
+      const fs::path from = fs::path(restart).parent_path();
+      if (out.writes()) outset->adopt(from.empty() ? fs::path(".") : from);
+    } else {
+      start = initial_explicit_state(pb, {}, c.initial_velocity);
+    }
+  }
   log(fmt::format("solving with {} ...", c.solver.type));
-  if (!restart.empty() && c.solver.type != "explicit")
-    throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
-  const fs::path dir = c.output.dir;
   std::vector<HistoryRow> history;
   // Quasi-static series: written into series.tmp/ as the run goes, renamed to series/ (with
-  // result.pvd) only when the run completes, so a failed run leaves nothing that looks complete.
+  // result.pvd) when the run completes.
   const fs::path tmp = dir / "series.tmp";
   std::vector<std::pair<double, std::string>> series;
   std::vector<std::pair<double, std::string>> snaps;  // (time, csv in tmp)
@@ -336,23 +436,31 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     };
   }
   SolveResult res;
-  if (c.solver.type == "explicit") {
-    res = run_explicit(c, pb, model, out, dir, restart);
-    log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
-  } else {
-    if (c.solver.type == "quasi_static")
-      res = solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history, on_step);
+  try {
+    if (c.solver.type == "explicit") {
+      res = run_explicit(c, pb, model, out, *outset, start);
+      log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
+    } else {
+      if (c.solver.type == "quasi_static")
+        res = solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history, on_step);
 #ifdef PDSHELL_HAVE_PETSC
-    else if (c.solver.type == "implicit" && part)
-      res = solve_implicit_petsc(pb, c.solver, log);
+      else if (c.solver.type == "implicit" && part)
+        res = solve_implicit_petsc(pb, c.solver, log);
 #endif
-    else
-      res = solve_static(pb, c.solver, log);
-    log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
-                    res.iterations, res.residual, res.wall_s));
+      else
+        res = solve_static(pb, c.solver, log);
+      log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
+                      res.iterations, res.residual, res.wall_s));
+    }
+  } catch (...) {
+    if (out.writes() && fs::exists(dir / "checkpoint.bin"))
+      log(fmt::format("the run did not complete; {} is unchanged. Its last checkpoint: {} "
+                      "(continue with --restart {})",
+                      final_dir.string(), (dir / "checkpoint.bin").string(),
+                      (dir / "checkpoint.bin").string()));
+    throw;
   }
 
-  if (out.writes()) fs::create_directories(c.output.dir);
   out.points_csv(dir / "points.csv", res.q);
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
@@ -398,7 +506,8 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     if (!note.empty()) log(note);
   }
   out.summary(dir / "summary.json", res, info);
-  log(fmt::format("results in {}", dir.string()));
+  outset->commit();
+  log(fmt::format("results in {}", final_dir.string()));
   return 0;
 }
 
@@ -422,10 +531,26 @@ int main(int argc, char** argv) {
       ->expected(1, 1000);
   run->add_option("--restart", restart,
                   "continue an explicit run from a checkpoint (DIR/checkpoint.bin)");
+  double max_memory_gb = 0.0;
+  const char* mem_help = "refuse models that need more memory than this (GB; default: this "
+                         "machine's memory)";
+  run->add_option("--max-memory", max_memory_gb, mem_help)->check(CLI::PositiveNumber);
   auto* check = app.add_subcommand("check", "validate a case and print the model size");
   check->add_option("case", file, "case file (YAML)")->required();
   check->add_option("--set", sets, "override a case key")->expected(1, 1000);
-  CLI11_PARSE(app, argc, argv);
+  check->add_option("--max-memory", max_memory_gb, mem_help)->check(CLI::PositiveNumber);
+  if (argc < 2) {  // a bare `pdshell`: what it can do
+    std::cerr << app.help();
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "pdshell: error: " << e.what() << " (pdshell --help lists the commands and "
+              << "options)" << std::endl;
+    return 2;
+  }
   // Distributed: errors while reading and checking the case, and collective ones (after a
   // global reduction, Error::collective), are the same on every process (rank 0 reports them);
   // any other later one may concern one process only: it is reported with its rank and ends the
@@ -439,11 +564,18 @@ int main(int argc, char** argv) {
     abort_run(code);
     return code;
   };
+  if (max_memory_gb > 0.0) set_memory_limit(max_memory_gb * 1e9);
   try {
     if (run->parsed()) return cmd_run(file, outdir, sets, restart);
     if (check->parsed()) return g_rank == 0 ? cmd_check(file, sets) : 0;
   } catch (const pdshell::Error& e) {
-    return report("error", e.what(), 2, e.is_collective());
+    // An error of a solver or the model names a key of the case ("solver.dt"): say which file.
+    const std::string& w = e.where();
+    const bool bare_key = !w.empty() && !file.empty() &&
+                          w.find_first_not_of("abcdefghijklmnopqrstuvwxyz_0123456789.") ==
+                              std::string::npos;
+    const std::string msg = bare_key ? file + ": " + e.what() : std::string(e.what());
+    return report("error", msg.c_str(), 2, e.is_collective());
   } catch (const std::exception& e) {
     return report("internal error", e.what(), 1, false);
   }

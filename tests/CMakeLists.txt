@@ -79,3 +79,5 @@ example_test(example_06_glass_cup_physical 06_glass_cup/physical.yaml ex06phys
 example_test(example_07_dropped_egg 07_dropped_egg/case.yaml ex07
   shell.geometry.ns=48 shell.geometry.nt=24 solver.dt=2.0e-8 solver.end_time=2.0e-6
   output.snapshots=[2.0e-6])
+
+add_test(NAME bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run.sh $<TARGET_FILE:pdshell>)

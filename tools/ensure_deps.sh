@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Install the Debian packages pdshell needs, if any are missing (Debian 12, run as root).
 # `ensure_deps.sh mpi` adds OpenMPI and PETSc for the distributed build (PDSHELL_ENABLE_MPI=ON,
-# ./test).
+# ./test). `ensure_deps.sh fuzz` adds clang 14 with its sanitizer and libFuzzer runtimes and its
+# OpenMP (libomp) for the fuzz targets (tools/fuzz.sh); these must install.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
-      libsuitesparse-dev libmuparser-dev libgtest-dev libgmock-dev libbenchmark-dev
+      libsuitesparse-dev libmuparser-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
       python3-matplotlib libopenblas0-pthread)
 extra=()
 if [ "${1:-}" = "mpi" ]; then extra=(libopenmpi-dev openmpi-bin libpetsc-real-dev); fi
+if [ "${1:-}" = "fuzz" ]; then pkgs+=(clang libclang-rt-14-dev libomp-14-dev); fi
 missing=() missing_extra=()
 for p in "${pkgs[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

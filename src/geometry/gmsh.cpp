@@ -392,6 +392,12 @@ int gmsh_corner_count(int type) {
 
 GmshMesh read_gmsh(const std::filesystem::path& file) {
   const std::string fname = file.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw Error(fname, "cannot open the mesh file: it does not exist");
+  if (std::filesystem::is_directory(file, ec))
+    throw Error(fname, "is a directory, not a mesh file");
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw Error(fname, "is not a regular file (a device or pipe?), not a mesh file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(fname, "cannot open the mesh file");
   std::ostringstream buf;
@@ -616,7 +622,7 @@ Index add_gmsh_part(PointCloud& cloud, const GmshPartSpec& spec) {
 
   std::vector<char> fict(n_el, 0);
   for (const std::string& g : spec.fictitious_groups)
-    for (int e : group_elements(mesh, g, "fictitious group", where)) fict[e] = 1;
+    for (int e : group_elements(mesh, g, "clamped group (clamped_groups)", where)) fict[e] = 1;
 
   std::vector<Vec3> x(mesh.nodes.size());
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = spec.scale * mesh.nodes[i];
@@ -725,7 +731,7 @@ std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshNodeMeshSpec& spe
   }
   std::vector<char> clamped(n_el, 0);
   for (const std::string& g : spec.clamped_groups)
-    for (int e : group_elements(mesh, g, "clamped group", where)) {
+    for (int e : group_elements(mesh, g, "clamped group (clamped_groups)", where)) {
       if (elem_part[e] < 0)
         throw Error(where, "the clamped group \"" + g +
                                "\" is in no part: list it in the groups of the part it clamps");

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "core/limits.hpp"
 
 namespace pdshell {
 namespace {
@@ -35,6 +36,15 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
                   std::vector<Ghost>* ghosts) {
   if (sp.ns < 1 || sp.nt < 1) throw Error("geometry", "a surface needs at least 1x1 points");
   const double ds = (sp.s1 - sp.s0) / sp.ns, dt = (sp.t1 - sp.t0) / sp.nt;
+  // Sizes first (a huge grid is refused before its first point is evaluated): the material grid
+  // with the family size of a regular lattice, π m² bonds per point.
+  const double bonds_per_point = std::max(1.0, 3.14159265358979 * sp.horizon_factor * sp.horizon_factor);
+  auto check_size = [&](double n_points) {
+    const double n = std::min(n_points, 9e18);
+    const double nb = std::min(n * std::min(bonds_per_point, std::max(0.0, n - 1)), 9e18);
+    check_memory("", estimate_memory(static_cast<std::int64_t>(n), static_cast<std::int64_t>(nb)), "");
+  };
+  check_size(double(sp.ns) * double(sp.nt));
 
   // Spacing: area-weighted mean over the material points of the larger physical cell side.
   double spacing = sp.spacing;
@@ -69,8 +79,12 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
     const double tm = e == 2 ? sp.t0 : e == 3 ? sp.t1 : 0.5 * (sp.t0 + sp.t1);
     const Metric m = metric(sp, sm, tm);
     const double step = e < 2 ? m.rs.norm() * ds : m.rt.norm() * dt;
-    layers[e] = static_cast<int>(std::ceil(delta / step - 1e-9));
+    const double n_layers = std::ceil(delta / step - 1e-9);
+    if (!(n_layers < 1e9))  // the grid check below refuses it; keep the count in range
+      check_size(std::max(n_layers, 1e9) * double(e < 2 ? sp.nt : sp.ns));
+    layers[e] = static_cast<int>(n_layers);
   }
+  check_size(double(cloud.n_points()) + (double(sp.ns) + layers[0] + layers[1]) * (double(sp.nt) + layers[2] + layers[3]));
   const int i0 = -layers[0], i1 = sp.ns + layers[1], j0 = -layers[2], j1 = sp.nt + layers[3];
 
   auto& all = cloud.sets[sp.name];
@@ -87,7 +101,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
     edge[e] = &cloud.sets[sp.name + "." + sp.edge_names[e]];
     elen[e] = &cloud.edge_lengths[sp.name + "." + sp.edge_names[e]];
   }
-  std::vector<Index> grid((i1 - i0) * (j1 - j0), -1);  // (i, j) -> point
+  std::vector<Index> grid(std::size_t(i1 - i0) * std::size_t(j1 - j0), -1);  // (i, j) -> point
   struct Pending {
     Index point;
     int i, j;
@@ -107,7 +121,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       if (sp.flip_normal) nrm = -nrm;
       const bool real = in_s && in_t;
       const Index p = cloud.add_point(m.x, part, sp.material, area, sp.thickness, nrm, m.rs, !real);
-      grid[(j - j0) * (i1 - i0) + (i - i0)] = p;
+      grid[std::size_t(j - j0) * std::size_t(i1 - i0) + std::size_t(i - i0)] = p;
       if (!real) {
         fict.push_back(p);
         const int es = i < 0 ? 0 : (i >= sp.ns ? 1 : -1), et = j < 0 ? 2 : (j >= sp.nt ? 3 : -1);
@@ -151,7 +165,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       throw Error("geometry", "a mirrored edge needs at least as many rows as layers (" +
                                   std::to_string(std::max({layers[0], layers[1], layers[2],
                                                            layers[3]})) + ")");
-    gh.partner = grid[(j - j0) * (i1 - i0) + (i - i0)];
+    gh.partner = grid[std::size_t(j - j0) * std::size_t(i1 - i0) + std::size_t(i - i0)];
     if (ghosts) ghosts->push_back(gh);
   }
   return part;

@@ -16,6 +16,7 @@
 #include "geometry/gmsh.hpp"
 #include "geometry/surface.hpp"
 #include "points/joints.hpp"
+#include "core/limits.hpp"
 #include "core/random.hpp"
 #include "io/yaml_node.hpp"
 
@@ -101,6 +102,14 @@ struct Reader {
     return ids;
   }
 
+  // A grid of a x b points whose count does not fit the point indices is refused here, before
+  // the surface is built (which checks its memory with the layers).
+  static void check_grid(YamlMap& g, double a, double b) {
+    if (a * b <= 2147483647.0) return;
+    const double n = std::min(a * b, 9e18);
+    check_memory(g.where(""), estimate_memory(std::int64_t(n), std::int64_t(std::min(9e18, 28.0 * n))), "");
+  }
+
   // Counts along two directions: `na`, `nb` keys or a `spacing` (m) over lengths la, lb.
   static std::pair<int, int> counts(YamlMap& g, const char* na, const char* nb, double la,
                                     double lb) {
@@ -109,12 +118,14 @@ struct Reader {
       if (!(sp > 0.0)) g.fail("spacing", "must be positive");
       if (g.has(na) || g.has(nb))
         g.fail("spacing", std::string("give either spacing or ") + na + "/" + nb + ", not both");
-      return {static_cast<int>(std::max(1L, std::lround(la / sp))),
-              static_cast<int>(std::max(1L, std::lround(lb / sp)))};
+      const double a = std::max(1.0, std::round(la / sp)), b = std::max(1.0, std::round(lb / sp));
+      check_grid(g, a, b);
+      return {static_cast<int>(a), static_cast<int>(b)};
     }
     const long a = g.require_int(na), b = g.require_int(nb);
     if (a < 1) g.fail(na, "must be at least 1");
     if (b < 1) g.fail(nb, "must be at least 1");
+    check_grid(g, double(a), double(b));
     return {static_cast<int>(a), static_cast<int>(b)};
   }
 
@@ -765,10 +776,11 @@ struct Reader {
   }
 
   void read_constraint(YamlMap m) {
+    const std::vector<Index> pts = select(m, "");  // first: its keys are then known to fail()
     const std::vector<int> ids = parse_dofs(m, "dofs");
     const double value = m.get_double("value", 0.0);
     LoadChannel* ch = open_channel(m);
-    for (Index p : select(m, ""))
+    for (Index p : pts)
       for (int id : ids) {
         const std::int64_t d = kDofsPerPoint * p + id;
         c.fixed[d] = 1;
@@ -976,6 +988,16 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     join_parts(c.cloud, join_tol * smin, &r.layer_dofs, &c.cloud.ghosts);
   }
   c.cloud.finalize();
+  {  // The families' size before they are built: π m² bonds per point, at most the part's points.
+    std::vector<double> n_part(c.cloud.parts.size(), 0.0);
+    for (Index o = 0; o < c.cloud.n_owners(); ++o) n_part[c.cloud.owner_part[o]] += 1.0;
+    double nb = 0.0;
+    for (std::size_t k = 0; k < n_part.size(); ++k) {
+      const double m = c.cloud.parts[k].horizon_factor;
+      nb += n_part[k] * std::min(std::max(0.0, n_part[k] - 1.0), 3.14159265358979 * m * m);
+    }
+    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), std::int64_t(std::min(nb, 9e18))), "");
+  }
   auto& real = c.cloud.sets["all"];
   for (Index p = 0; p < c.cloud.n_points(); ++p)
     if (!c.cloud.fictitious[p]) real.push_back(p);
@@ -1090,8 +1112,8 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     read_history(solver, ex.history);
     ex.progress_interval_s = solver.get_double("progress_interval", 2.0);
   }
-  c.solver.tolerance = solver.get_double("tolerance", 0.0);
-  if (c.solver.tolerance < 0.0 || c.solver.tolerance >= 1.0)
+  c.solver.tolerance = solver.get_double("tolerance", 0.0);  // 0: the solver's default
+  if (solver.has("tolerance") && !(c.solver.tolerance > 0.0 && c.solver.tolerance < 1.0))
     solver.fail("tolerance", "must be in (0, 1)");
   c.solver.max_iterations = solver.get_int("max_iterations", 0);
   if (c.solver.max_iterations < 0) solver.fail("max_iterations", "must not be negative");
@@ -1103,7 +1125,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
   c.solver.petsc_options = solver.get_string("petsc_options", "");
   if (!c.channels.empty() && c.solver.type != "quasi_static")
-    throw Error(file + ": " + c.channels.front().where,
+    throw Error(c.channels.front().where,
                 "an entry's own history needs solver.type: quasi_static (other solvers scale "
                 "every load by solver.history, or solve once)");
   solver.finish();
@@ -1166,24 +1188,81 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
 
 }  // namespace
 
+namespace {
+
+// yaml-cpp accepts a quoted string whose closing quote is missing: it runs on over the following
+// lines. No value of a case spans lines inside quotes, so such a string is a missing quote.
+void check_quoted_scalars(const YAML::Node& n, const std::string& text, const std::string& file) {
+  if (n.IsScalar()) {
+    const auto m = n.Mark();
+    if (m.pos < 0 || std::size_t(m.pos) >= text.size()) return;
+    const char q = text[m.pos];
+    if (q != '"' && q != '\'') return;
+    bool closed = false;
+    for (std::size_t i = m.pos + 1; i < text.size() && text[i] != '\n'; ++i) {
+      if (q == '"' && text[i] == '\\') {
+        ++i;  // an escaped character
+      } else if (text[i] == q) {
+        if (q == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+          ++i;  // '' is a quote inside single quotes
+        } else {
+          closed = true;
+          break;
+        }
+      }
+    }
+    if (!closed)
+      throw Error(file + ":" + std::to_string(m.line + 1),
+                  std::string("malformed YAML: the string quoted with ") + text[m.pos] +
+                      " here runs on over several lines: is its closing quote missing?");
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) check_quoted_scalars(kv.second, text, file);
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) check_quoted_scalars(e, text, file);
+  }
+}
+
+}  // namespace
+
 Case read_case_text(const std::string& text, const std::string& file,
                     const std::vector<std::string>& overrides) {
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw Error(file + ":" + std::to_string(e.mark.line + 1),
-                "malformed YAML: " + e.msg);
+    // A tab in the indentation is the most common cause, and yaml-cpp does not say so.
+    std::string hint;
+    std::istringstream lines(text);
+    std::string line;
+    for (int k = 0; std::getline(lines, line) && k <= e.mark.line; ++k) {
+      const auto lead = line.find_first_not_of(" \t");
+      if (line.substr(0, lead).find('\t') != std::string::npos) {
+        hint = " (line " + std::to_string(k + 1) + " is indented with a tab: YAML indents with "
+               "spaces only)";
+        break;
+      }
+    }
+    throw Error(file + ":" + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg + hint);
   }
+  check_unique_keys(doc, file);
+  check_quoted_scalars(doc, text, file);
   return build_case(doc, file, std::filesystem::path(file), overrides);
 }
 
 Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw Error(file.string(), "is a directory, not a case file");
   std::ifstream in(file);
   if (!in) throw Error(file.string(), "cannot open the case file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return read_case_text(ss.str(), file.string(), overrides);
+  const std::string text = ss.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw Error(file.string(), "the case file is empty");
+  if (text.find('\0') != std::string::npos)
+    throw Error(file.string(), "not a text file (it holds NUL bytes): give a YAML case file");
+  return read_case_text(text, file.string(), overrides);
 }
 
 }  // namespace pdshell

@@ -1,7 +1,13 @@
 #include "io/output.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -127,22 +133,50 @@ void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
 
 namespace {
 
-// Runs `/usr/bin/python3 tools/<script> <args>`; returns its output as a note ("" on success).
-std::string run_tool(const std::string& script_name, const std::string& args) {
+// Runs `/usr/bin/python3 tools/<script> <args...>` as a child process with an argument vector
+// (no shell: names and paths reach the script as they are); returns its output as a note ("" on
+// success).
+std::string run_tool(const std::string& script_name, const std::vector<std::string>& args) {
   const char* env = std::getenv("PDSHELL_TOOLS");
   const std::filesystem::path tools = env ? env : std::filesystem::path(PDSHELL_SOURCE_DIR) / "tools";
   const auto script = tools / script_name;
-  if (!std::filesystem::exists("/usr/bin/python3")) return "plots skipped: /usr/bin/python3 not found";
+  const std::string python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python)) return "plots skipped: /usr/bin/python3 not found";
   if (!std::filesystem::exists(script)) return "plots skipped: " + script.string() + " not found";
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' {} 2>&1", script.string(), args);
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return "plots skipped: cannot start python";
+  std::vector<std::string> argv_s = {python, script.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0) return "plots skipped: cannot create a pipe";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  if (err != 0) {
+    close(fds[0]);
+    return "plots skipped: cannot start python (" + std::string(std::strerror(err)) + ")";
+  }
   std::string out;
   char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) out += buf;
-  const int rc = pclose(pipe);
+  for (;;) {
+    const ssize_t k = read(fds[0], buf, sizeof buf);
+    if (k > 0) out.append(buf, std::size_t(k));
+    else if (k == 0 || errno != EINTR) break;
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   while (!out.empty() && out.back() == '\n') out.pop_back();
-  if (rc != 0) return "plots failed: " + out;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "plots failed: " + out;
   return out;  // the script prints a note when matplotlib is missing
 }
 
@@ -150,16 +184,16 @@ std::string run_tool(const std::string& script_name, const std::string& args) {
 
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
                        const std::string& title) {
-  return run_tool("plot_fields.py", fmt::format("'{}' '{}' --title '{}'", points_csv.string(),
-                                                dir.string(), title));
+  return run_tool("plot_fields.py", {points_csv.string(), dir.string(), "--title=" + title});
 }
 
 std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
                              const std::vector<double>& times, const std::filesystem::path& dir,
                              const std::string& title, double range) {
-  std::string args = fmt::format("'{}' --title '{}' --range {}", dir.string(), title, range);
+  std::vector<std::string> args = {dir.string(), "--title=" + title, "--range",
+                                   fmt::format("{}", range)};
   for (std::size_t i = 0; i < csvs.size(); ++i)
-    args += fmt::format(" '{}={:.6g}'", csvs[i].string(), times[i]);
+    args.push_back(fmt::format("{}={:.6g}", csvs[i].string(), times[i]));
   return run_tool("plot_damage.py", args);
 }
 

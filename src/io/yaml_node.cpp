@@ -1,6 +1,8 @@
 #include "io/yaml_node.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <map>
 
 namespace pdshell {
 
@@ -40,12 +42,22 @@ YAML::Node YamlMap::raw(const std::string& key) {
 double YamlMap::to_double(const YAML::Node& n, const std::string& where) {
   if (!n.IsScalar()) throw Error(where, "expected a number");
   const std::string s = n.Scalar();
+  // YAML's own spellings of the special values (.nan, .inf, -.Inf, ...).
+  std::string low;
+  for (char ch : s) low += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (low == ".nan" || low == ".inf" || low == "+.inf" || low == "-.inf")
+    throw Error(where, "expected a finite number, got '" + s + "'");
   try {
     std::size_t pos = 0;
     const double v = std::stod(s, &pos);
     if (pos != s.size()) throw std::invalid_argument(s);
     if (!std::isfinite(v)) throw Error(where, "expected a finite number, got '" + s + "'");
+    if (std::abs(v) > kMaxInputMagnitude)
+      throw Error(where, "'" + s + "' is out of range: input numbers are limited to +-1e30 (check "
+                         "the units)");
     return v;
+  } catch (const std::out_of_range&) {
+    throw Error(where, "expected a finite number, got '" + s + "' (beyond the range of a double)");
   } catch (const std::logic_error&) {
     throw Error(where, "expected a number, got '" + s + "'");
   }
@@ -139,6 +151,33 @@ void YamlMap::finish() const {
   }
 }
 
+namespace {
+
+void check_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;  // key -> line (1-based)
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      const int line = kv.first.Mark().line + 1;
+      const std::string where = path.empty() ? k : path + "." + k;
+      if (auto it = seen.find(k); it != seen.end())
+        throw Error(file + ":" + std::to_string(line) + ": " + where,
+                    "duplicate key (first given on line " + std::to_string(it->second) + ")");
+      seen[k] = line;
+      check_unique_keys(kv.second, file, where);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_unique_keys(n[i], file, path + "." + std::to_string(i));
+  }
+}
+
+}  // namespace
+
+void check_unique_keys(const YAML::Node& doc, const std::string& file) {
+  check_unique_keys(doc, file, "");
+}
+
 void apply_override(YAML::Node root, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -156,8 +195,14 @@ void apply_override(YAML::Node root, const std::string& assignment, const std::s
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    throw Error("--set " + assignment, std::string("cannot parse value: ") + e.what());
+    throw Error("--set " + assignment, "cannot parse the value '" + value + "': " + e.msg +
+                                           " (quote it, e.g. --set 'name=\"a: b\"')");
   }
+  auto prefix = [&](std::size_t n) {  // the first n parts, dotted
+    std::string out;
+    for (std::size_t k = 0; k < n; ++k) out += (k ? "." : "") + parts[k];
+    return out;
+  };
   // Walk down with plain nodes (yaml-cpp nodes are handles, assignment through them edits root).
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -167,19 +212,32 @@ void apply_override(YAML::Node root, const std::string& assignment, const std::s
       char* end = nullptr;
       const long idx = std::strtol(p.c_str(), &end, 10);
       if (*end != '\0' || idx < 0 || idx >= static_cast<long>(cur.size()))
-        throw Error(file + ": " + key, "'" + p + "' is not an index of this list");
+        throw Error("--set " + assignment, "'" + p + "' is not an index of the list " + file +
+                                               ": " + prefix(i) + " (it has " +
+                                               std::to_string(cur.size()) + " items, from 0)");
       chain.push_back(cur[idx]);
-    } else {
+    } else if (cur.IsMap() || cur.IsNull() || !cur.IsDefined()) {
       if (!cur[p] || cur[p].IsNull()) cur[p] = YAML::Node(YAML::NodeType::Map);
       chain.push_back(cur[p]);
+    } else {
+      throw Error("--set " + assignment,
+                  "'" + prefix(i) + "' is a value, not a map: it has no key '" + p + "'");
     }
   }
   YAML::Node last = chain.back();
+  if (last.IsScalar()) {
+    throw Error("--set " + assignment, "'" + prefix(parts.size() - 1) +
+                                           "' is a value, not a map: it has no key '" +
+                                           parts.back() + "'");
+  }
   if (last.IsSequence()) {
     char* end = nullptr;
     const long idx = std::strtol(parts.back().c_str(), &end, 10);
     if (*end != '\0' || idx < 0 || idx >= static_cast<long>(last.size()))
-      throw Error(file + ": " + key, "'" + parts.back() + "' is not an index of this list");
+      throw Error("--set " + assignment, "'" + parts.back() + "' is not an index of the list " +
+                                             file + ": " + prefix(parts.size() - 1) +
+                                             " (it has " + std::to_string(last.size()) +
+                                             " items, from 0)");
     last[idx] = parsed;
   } else {
     last[parts.back()] = parsed;

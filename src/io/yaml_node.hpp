@@ -51,6 +51,14 @@ class YamlMap {
   std::set<std::string> known_;
 };
 
+// Input numbers beyond this magnitude are refused (no physical input in SI or mm-N-MPa units
+// comes near it; products of larger ones overflow).
+constexpr double kMaxInputMagnitude = 1e30;
+
+// Throws Error("file:line: a.b.key", "duplicate key ...") for a key given twice in one map
+// (yaml-cpp keeps both and a lookup finds the first).
+void check_unique_keys(const YAML::Node& doc, const std::string& file);
+
 // Applies "a.b.c=value" overrides (dotted YAML keys; list items by index) to a document.
 void apply_override(YAML::Node root, const std::string& assignment, const std::string& file);
 

@@ -74,6 +74,7 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
   const std::int64_t n = problem.n_dofs();
   const std::vector<double> lam = adr_masses(problem);
   const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 1000000;
+  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kAdrDefaultTolerance;
 
   SolveResult res;
   res.solver = "adr";
@@ -97,7 +98,7 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
     if (!std::isfinite(rel))
       throw Error::collective(
           "solver", fmt::format("ADR diverged (NaN or Inf in the state) at iteration {}", it));
-    if (rel <= settings.tolerance) break;
+    if (rel <= tol) break;
     adr_damp(problem, lam, q, v, f, f_old);
     if (progress && settings.progress_interval_s > 0.0) {
       const auto now = Clock::now();
@@ -112,12 +113,12 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
   res.iterations = std::min(it, max_it);
   res.residual = rel;
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (rel > settings.tolerance)
+  if (rel > tol)
     throw Error("solver.max_iterations",
                 fmt::format("ADR did not converge: relative residual {:.3e} after {} iterations "
                             "(tolerance {:.1e}); raise solver.max_iterations, loosen "
                             "solver.tolerance, or use solver.type: implicit",
-                            rel, max_it, settings.tolerance));
+                            rel, max_it, tol));
   return res;
 }
 

@@ -345,8 +345,9 @@ struct Dynamics {
   // streamed once per step instead of twice; v is then the next step's half-step velocity.
   bool finish_step(double lam, bool loaded, double dt, double damp, double* r, double* a, double* v,
                    NextDrift* next) const {
+    NextDrift unused;  // not read unfused (a reference must not bind to null)
     return next ? finish_blocks<true>(lam, loaded, dt, damp, r, a, v, *next)
-                : finish_blocks<false>(lam, loaded, dt, damp, r, a, v, *next);
+                : finish_blocks<false>(lam, loaded, dt, damp, r, a, v, unused);
   }
 
   template <bool Fused>
@@ -464,7 +465,13 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
                                          "step",
                                          st.dt, dt));
   st.dt = dt;
-  const long n_steps = static_cast<long>(std::ceil(settings.end_time / dt - 1e-9));
+  const double steps = std::ceil(settings.end_time / dt - 1e-9);
+  if (!(steps <= kMaxExplicitSteps))
+    throw Error("solver.end_time",
+                fmt::format("{:.4g} s takes {:.3g} steps of dt = {:.4g} s, more than the {:.0e} "
+                            "allowed: shorten end_time (or check its units)",
+                            settings.end_time, steps, dt, kMaxExplicitSteps));
+  const long n_steps = explicit_step_count(settings.end_time, dt);
   if (cb.progress)
     cb.progress(fmt::format("explicit: stable step 2/ω_max: Lanczos {} ({} iterations), "
                             "Gershgorin bound {:.4g} s{}; using dt = {:.4g} s ({}), {} steps to "

@@ -18,6 +18,7 @@
 // Δt = safety·Δt_crit.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -120,6 +121,14 @@ struct EnergyRow {
 };
 
 // Everything a run needs to continue bit for bit (the checkpoint's content).
+// The most steps one explicit run may take (solver.end_time / dt): 1e10 steps of even a tiny
+// model run for days.
+constexpr double kMaxExplicitSteps = 1e10;
+// The number of steps to t = end_time with step dt (as solve_explicit counts them).
+inline long explicit_step_count(double end_time, double dt) {
+  return static_cast<long>(std::ceil(end_time / dt - 1e-9));
+}
+
 struct ExplicitState {
   long step = 0;
   double dt = 0.0;

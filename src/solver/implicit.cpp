@@ -605,7 +605,7 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const std::int64_t n = problem.n_dofs();
-  const double tol = settings.tolerance > 0.0 ? settings.tolerance : 1e-8;
+  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kImplicitDefaultTolerance;
   const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 2000;
   const int restart = std::max(5, settings.gmres_restart);
 

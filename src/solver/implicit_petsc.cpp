@@ -119,7 +119,7 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   const auto t0 = Clock::now();
   const ShellModel& model = *problem.model;
   const std::int64_t n = problem.n_dofs(), n_owned = problem.n_owned_dofs();
-  const double tol = settings.tolerance > 0.0 ? settings.tolerance : 1e-8;
+  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kImplicitDefaultTolerance;
   const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 2000;
   const int restart = std::max(5, settings.gmres_restart);
   const Comm comm = problem.partition ? problem.partition->comm : Comm{};

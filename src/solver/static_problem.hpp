@@ -82,6 +82,9 @@ struct StaticProblem {
   double norm_free(const double* r) const;
 };
 
+constexpr double kAdrDefaultTolerance = 1e-6;       // solver.tolerance left out, ADR
+constexpr double kImplicitDefaultTolerance = 1e-8;  // solver.tolerance left out, implicit
+
 struct SolverSettings {
   std::string type = "implicit";    // implicit | adr | quasi_static
   double tolerance = 0.0;           // relative residual ||r|| / ||r(q0)||; 0: default

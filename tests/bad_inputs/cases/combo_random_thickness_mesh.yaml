@@ -1,0 +1,14 @@
+# expect-rc: 2
+# expect: shell.thickness
+# expect: mesh parts
+# cmd: check
+# copy: tests/data/rect_4x3_quads.msh
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: mesh, file: rect_4x3_quads.msh, points: nodes}
+  thickness: {mean: 0.1, spread: 0.01}
+loads:
+  - {type: pressure, value: 1.0e3}
+constraints:
+  - {set: left, dofs: all}
+output: {plots: false}

@@ -1,0 +1,12 @@
+# expect-rc: 2
+# expect: loads.0
+# expect: only one of set, at, box, where
+# cmd: check
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.1
+  clamped: [left]
+loads:
+  - {type: pressure, value: 1.0e3, set: all, box: [[0, 0, -1], [1, 1, 1]]}
+output: {plots: false}

@@ -1,0 +1,16 @@
+# note: a node coordinate is not a number
+# expect-rc: 2
+# expect: shell.geometry.file
+# expect: msh_bad_number.msh
+# expect: 'abc'
+# cmd: check
+# copy: tests/bad_inputs/data/msh_bad_number.msh
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: mesh, file: msh_bad_number.msh, points: nodes}
+  thickness: 0.1
+loads:
+  - {type: pressure, value: 1.0e3}
+constraints:
+  - {set: left, dofs: all}
+output: {plots: false}

@@ -1,0 +1,16 @@
+# note: only line elements
+# expect-rc: 2
+# expect: shell.geometry.file
+# expect: msh_lines_only.msh
+# expect: no surface elements
+# cmd: check
+# copy: tests/bad_inputs/data/msh_lines_only.msh
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: mesh, file: msh_lines_only.msh, points: nodes}
+  thickness: 0.1
+loads:
+  - {type: pressure, value: 1.0e3}
+constraints:
+  - {set: left, dofs: all}
+output: {plots: false}

@@ -1,0 +1,16 @@
+# note: the file ends inside $Nodes
+# expect-rc: 2
+# expect: shell.geometry.file
+# expect: msh_truncated.msh
+# expect: unexpected end of file
+# cmd: check
+# copy: tests/bad_inputs/data/msh_truncated.msh
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: mesh, file: msh_truncated.msh, points: nodes}
+  thickness: 0.1
+loads:
+  - {type: pressure, value: 1.0e3}
+constraints:
+  - {set: left, dofs: all}
+output: {plots: false}

@@ -1,0 +1,13 @@
+# note: only uz is held: the in-plane rigid motions are free
+# expect-rc: 2
+# expect: not sufficiently constrained
+# cmd: run
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.1
+loads:
+  - {type: edge_load, edge: right, force_per_length: [1.0e3, 0, 0]}
+constraints:
+  - {set: all, dofs: [uz]}
+output: {plots: false}

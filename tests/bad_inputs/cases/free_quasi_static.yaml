@@ -1,0 +1,12 @@
+# note: no support at all: must not "hold the piece in place" and write zeros
+# expect-rc: 2
+# expect: not sufficiently constrained
+# cmd: run
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.1
+loads:
+  - {type: edge_load, edge: right, force_per_length: [0, 0, -1.0e3]}
+output: {plots: false}
+solver: {type: quasi_static, steps: 2, progress_interval: 0}

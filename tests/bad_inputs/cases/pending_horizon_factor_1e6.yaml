@@ -1,0 +1,15 @@
+# note: a 10x10 plate with a horizon of 1e6 spacings (and 1e6 clamped layers)
+# pending-fix: yes
+# expect-rc: 2
+# expect: needs about
+# cmd: run
+# timeout: 10
+model: {horizon_factor: 1.0e6}
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.1
+  clamped: [left]
+loads:
+  - {type: edge_load, edge: right, force_per_length: [0, 0, -1.0e3]}
+output: {plots: false}

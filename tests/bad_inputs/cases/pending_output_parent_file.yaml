@@ -1,0 +1,16 @@
+# note: the output folder cannot be made (its parent is a regular file): refused before solving
+# pending-fix: yes
+# expect-rc: 2
+# expect: cannot create
+# reject: solving with
+# cmd: run
+# args: -o @TMP@/afile/sub
+# setup: out_parent_file
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.1
+  clamped: [left]
+loads:
+  - {type: edge_load, edge: right, force_per_length: [0, 0, -1.0e3]}
+output: {plots: false}

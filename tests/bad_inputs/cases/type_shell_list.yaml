@@ -1,0 +1,10 @@
+# expect-rc: 2
+# expect: type_shell_list.yaml: shell
+# expect: expected a map
+# cmd: check
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  - geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+    thickness: 0.1
+loads:
+  - {type: edge_load, edge: right, force_per_length: [0, 0, -1.0e3]}
