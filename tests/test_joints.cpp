@@ -124,5 +124,31 @@ TEST(Joints, MixedThicknessSeriesSprings) {
   EXPECT_NEAR(u_end / expected, 1.0, 0.02);
 }
 
+// A pressure given for one part (`set: panel`) loads only that part's surface: at the joint
+// points the stringers' owners get nothing. Its resultant is p Σ A n over the panel's owners,
+// and the symmetric panel (θ = 75..105°, stringers at ±y) carries no lateral force. (Before, the
+// stringers' owners of the joint points were loaded too: 2 % of the resultant sideways.)
+TEST(Joints, PressureLoadsOnlyItsPart) {
+  auto b = test::build_file("examples/03_stiffened_panel/case.yaml",
+                      {"parts.0.geometry.n_axial=30", "parts.0.geometry.n_hoop=30",
+                       "parts.1.geometry.nx=30", "parts.2.geometry.nx=30", "parts.3.geometry.nx=30",
+                       "parts.4.geometry.nx=30", "parts.1.geometry.ny=3", "parts.2.geometry.ny=3",
+                       "parts.3.geometry.ny=3", "parts.4.geometry.ny=3"});
+  const PointCloud& cl = b.c.cloud;
+  Vec3 total = Vec3::Zero(), expected = Vec3::Zero();
+  for (Index p = 0; p < cl.n_points(); ++p)
+    for (int a = 0; a < 3; ++a) total[a] += b.c.f_ext[kDofsPerPoint * p + a];
+  Index joint_owners = 0;
+  for (Index o = 0; o < cl.n_owners(); ++o) {
+    const Index p = cl.owner_point[o];
+    if (cl.owner_offset[p + 1] - cl.owner_offset[p] > 1 && cl.owner_part[o] != 0) ++joint_owners;
+    if (cl.owner_part[o] == 0 && !cl.fictitious[p]) expected += -1.0e6 * cl.owner_area[o] * cl.owner_normal[o];
+  }
+  ASSERT_GT(joint_owners, 0);  // the case has joint points
+  EXPECT_LT((total - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_LT(std::abs(total[1]), 1e-9 * total.norm());  // no lateral force
+  EXPECT_LT(std::abs(total[0]), 1e-9 * total.norm());  // nor an axial one
+}
+
 }  // namespace
 }  // namespace pdshell

@@ -53,6 +53,20 @@ TEST(Solvers, AdrMatchesImplicitOnFlatShell30) {
               adr.iterations, adr.wall_s, imp.iterations, imp.wall_s);
 }
 
+// solver.tolerance left out (0) means the documented default for ADR, 1e-6, not 0: the solve
+// stops there instead of running to max_iterations against a tolerance it cannot reach.
+TEST(Solvers, AdrAppliesItsDefaultTolerance) {
+  auto b = build_example({"shell.geometry.nx=20", "shell.geometry.ny=20"});
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  s.tolerance = 0.0;
+  s.max_iterations = 200000;
+  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  EXPECT_LE(adr.residual, kAdrDefaultTolerance);
+  EXPECT_GT(adr.residual, 0.05 * kAdrDefaultTolerance);  // it stopped at the default, not below
+  EXPECT_LT(adr.iterations, s.max_iterations);
+}
+
 // A whole implicit static solve (assembly, CHOLMOD factorisation, GMRES with the OpenMP force
 // kernel as operator) gives bitwise the same displacements, iteration count and residual on 1
 // and 2 OpenMP threads: every OpenMP loop writes only its own entries and no OpenMP loop reduces

@@ -527,6 +527,27 @@ struct Reader {
     return c.cloud.sets.at(full);
   }
 
+  // The part a load entry is restricted to: its `part` key, or the part whose set it selects
+  // (`set: panel` or `set: panel.<name>`); -1 for a selection across parts.
+  Index part_of_selection(YamlMap& m) {
+    auto find = [&](const std::string& name) {
+      for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
+        if (c.cloud.parts[i].name == name) return static_cast<Index>(i);
+      return Index{-1};
+    };
+    if (m.has("part")) {
+      const std::string name = m.require_string("part");
+      const Index k = find(name);
+      if (k < 0) m.fail("part", "no part named '" + name + "'");
+      return k;
+    }
+    if (!m.has("set")) return -1;
+    const std::string set = resolved_set_name(m.require_string("set"));
+    if (const Index k = find(set); k >= 0) return k;
+    const auto dot = set.find('.');
+    return dot == std::string::npos ? Index{-1} : find(set.substr(0, dot));
+  }
+
   std::string resolved_set_name(const std::string& name) {
     if (!c.cloud.sets.count(name) && c.cloud.parts.size() == 1)
       return c.cloud.parts[0].name + "." + name;
@@ -743,10 +764,14 @@ struct Reader {
       const Vec3 p = m.require_vec3("force_per_length");
       for (std::size_t i = 0; i < pts.size(); ++i) add_force(pts[i], p * len[i], Vec3::Zero());
     } else if (type == "pressure") {
+      // A pressure acts on the surface of the part it is given for: at a joint point only that
+      // part's owner is loaded (the other parts' owners there are other surfaces).
       const double value = m.require_double("value");
+      const Index only = part_of_selection(m);
       for (Index p : select(m, "all"))
         for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
-          add_force(p, value * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());
+          if (only < 0 || c.cloud.owner_part[o] == only)
+            add_force(p, value * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());
     } else if (type == "body_force") {
       const Vec3 b = m.require_vec3("value");
       for (Index p : select(m, "all"))
