@@ -1,4 +1,4 @@
-// Curved shells (MODEL.md §6): rigid-body invariance of curved panels and closed cylinders,
+// Curved shells (docs/model.md §6): rigid-body invariance of curved panels and closed cylinders,
 // membrane response of a pressurised tube.
 #include <gtest/gtest.h>
 
@@ -73,7 +73,7 @@ TEST(Curved, RigidMotionOfClosedCylinderIsForceFree) {
 }
 
 // A uniform normal displacement w of a cylinder gives the hoop strain w/R through the bond frames
-// (membrane–bending coupling of curved shells, MODEL.md §6): the dilatation of an interior point.
+// (membrane–bending coupling of curved shells, docs/model.md §6): the dilatation of an interior point.
 TEST(Curved, NormalDisplacementGivesHoopStrain) {
   const double R = 2.0, w = 1e-4;
   auto b = test::build(panel_yaml(20, 250, R, "[0, 360]"));  // square cells: 0.05 x 0.050
@@ -84,7 +84,7 @@ TEST(Curved, NormalDisplacementGivesHoopStrain) {
   });
   std::vector<double> th(m.cloud().n_owners()), thb(th.size());
   m.dilatations(q.data(), th.data(), thb.data());
-  // Interior point (x near 0.5): θ ≈ 0.98 (ε_hoop) as on the flat lattice (MODEL.md §3).
+  // Interior point (x near 0.5): θ ≈ 0.98 (ε_hoop) as on the flat lattice (docs/model.md §3).
   Index k = 0;
   for (Index o = 0; o < m.cloud().n_owners(); ++o)
     if (std::abs(m.cloud().x[m.cloud().owner_point[o]][0] - 0.5) <

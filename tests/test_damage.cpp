@@ -1,4 +1,4 @@
-// Fracture groundwork (MODEL.md §8): the crack interaction count and pre-existing cracks.
+// Fracture groundwork (docs/model.md §8): the crack interaction count and pre-existing cracks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,7 +63,7 @@ TEST(Damage, PreExistingCrackBreaksCrossingBondsAndOpens) {
 namespace pdshell {
 namespace {
 
-// The one-sided micropotentials add up to the strain energy without drilling (MODEL.md §8).
+// The one-sided micropotentials add up to the strain energy without drilling (docs/model.md §8).
 TEST(Damage, MicropotentialsSumToPointEnergy) {
   auto b = test::build(test::plate_yaml(15, 1.0, 0.02, 0.3, "model: {k0: 0}\n"));
   const auto& m = b.model;
@@ -114,7 +114,7 @@ TEST(Damage, BondsBreakAboveCriticalEnergyReleaseRate) {
   EXPECT_EQ(broken, n);
 }
 
-// model.damage_strain: the mechanical reading (MODEL.md §8) sees a heated body held at u = 0 as
+// model.damage_strain: the mechanical reading (docs/model.md §8) sees a heated body held at u = 0 as
 // compressed by α T and a free expansion u = α T x as unstrained; the total reading sees the
 // opposite. The two energies are the same quadratic form of ∓α T, so they agree exactly.
 TEST(Damage, ThermalStrainInTheCriterion) {

@@ -1,4 +1,4 @@
-// Explicit dynamics (MODEL.md §4, §9): energy conservation, membrane wave speed, cantilever
+// Explicit dynamics (docs/model.md §4, §9): energy conservation, membrane wave speed, cantilever
 // bending frequency against beam theory, bitwise restart, and the stable-step guard.
 #include <gtest/gtest.h>
 
@@ -208,7 +208,7 @@ void check_cantilever_frequency(bool lattice_correction) {
   EXPECT_NEAR(w_pd / w_tim, 1.0, 0.03);
 }
 
-// The seed's model (no lattice correction) is stiff in bending along the lattice axes (MODEL.md
+// The seed's model (no lattice correction) is stiff in bending along the lattice axes (docs/model.md
 // §3: W_pd/W_ccm up to 1.03 and more): measured +3.00%, on the tolerance itself, so it is not
 // part of the suite; run it with --gtest_also_run_disabled_tests (docs/verification.md).
 TEST(Explicit, DISABLED_CantileverFrequencySeedModel) { check_cantilever_frequency(false); }

@@ -1,4 +1,4 @@
-// Fracture validation (MODEL.md §8): Griffith's centre crack and the double-torsion plate against
+// Fracture validation (docs/model.md §8): Griffith's centre crack and the double-torsion plate against
 // linear elastic fracture mechanics, and no growth below the threshold. Coarse resolutions; the
 // resolution studies are in docs/verification.md.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Stiffened and joined structures (MODEL.md §7): parts, joint points, smooth continuation.
+// Stiffened and joined structures (docs/model.md §7): parts, joint points, smooth continuation.
 #include <gtest/gtest.h>
 
 #include <cmath>

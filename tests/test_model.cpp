@@ -1,4 +1,4 @@
-// Physics checks of the shell kernel (MODEL.md §3–5): energy equivalence, variational forces,
+// Physics checks of the shell kernel (docs/model.md §3–5): energy equivalence, variational forces,
 // rigid-body invariance, free thermal expansion, drilling consistency, assembled stiffness.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -76,7 +76,7 @@ double energy_ratio(const EnergyCase& ec, double nu, const std::string& extra = 
 
 class HomogeneousEnergy : public ::testing::TestWithParam<EnergyCase> {};
 
-// (a) PD energy density at an interior point equals the classical one within 3% (MODEL.md §3),
+// (a) PD energy density at an interior point equals the classical one within 3% (docs/model.md §3),
 // for the seed's §7.1 material (ν = 0.45), with the fields aligned with the lattice.
 TEST_P(HomogeneousEnergy, MatchesClassicalWithinThreePercent) {
   const EnergyCase ec = GetParam();
@@ -172,7 +172,7 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
   std::vector<double> th(b.model.cloud().n_owners()), thb(th.size());
   b.model.dilatations(q.data(), th.data(), thb.data());
   const Index k = b.model.cloud().owner_offset[nearest(b.model, 0.5, 0.5)];
-  // Lattice sums without volume correction: θ ≈ 0.98 (εx + εy) per MODEL.md §3.
+  // Lattice sums without volume correction: θ ≈ 0.98 (εx + εy) per docs/model.md §3.
   EXPECT_NEAR(th[k] / 3e-3, 0.98, 0.02);
 }
 

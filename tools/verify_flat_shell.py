@@ -443,7 +443,7 @@ def write_report(md_path, img_dir, results, interp_err, sizes, t_total, binid, t
     w("")
     w("## What is compared")
     w("")
-    w("* **Case** (seed §7.1, MODEL.md §11): square plate L = W = 1 m, E = 200 GPa, ν = 0.45, "
+    w("* **Case** (seed §7.1, docs/model.md §11): square plate L = W = 1 m, E = 200 GPa, ν = 0.45, "
       "left edge x = 0 clamped, uniform line loads on the right edge x = L: px (+x) and pz (−z).")
     w("  Two thicknesses: L/h = 10 (`examples/01_flat_shell/case.yaml`, h = 0.1 m, "
       "px = 1e7 N/m, pz = −1e7 N/m) and L/h = 100 (`examples/01_flat_shell/thin.yaml`, "
@@ -714,7 +714,7 @@ def write_report(md_path, img_dir, results, interp_err, sizes, t_total, binid, t
       "too stiff in the interior too, by less: the soft clamp offsets part of it.")
     w("")
     w("**Drilling rotation rz.** rz is a penalty DOF in PD (its reaction on u, v is dropped, "
-      "MODEL.md §4) and a finite-difference quantity in the FEA reference, which the FEA "
+      "docs/model.md §4) and a finite-difference quantity in the FEA reference, which the FEA "
       "README trusts only away from the clamped corners, so large differences were "
       f"expected: {e(r10, 'rz', 0)} → {e(r10, 'rz', -1)} % overall. The rz table shows what "
       "they are made of. In the interior the rz DOF equals ½(∂uy/∂x − ∂ux/∂y) of PD's own "
@@ -818,7 +818,7 @@ dilatation term subtracts from it; the bond-sum error is then amplified, which i
 (uniaxial 1.024 → 1.041 → 1.075 for ν = 0.45 → 0.3 → 0). A scalar correction (one factor on
 all bonds, or a volume correction) cannot remove the anisotropy, since it scales the
 along-lattice and diagonal moments alike; only direction-dependent bond weights could. The
-dilatation from the lattice sums is θ ≈ 0.98 (ε_x + ε_y), as MODEL.md §3 says.
+dilatation from the lattice sums is θ ≈ 0.98 (ε_x + ε_y), as docs/model.md §3 says.
 
 For the flat shell at ν = 0.45 these ratios mean an in-plane C11 2.4 % and C11 + C12 1.0 %
 too large, i.e. an effective Young's modulus about 4.6 % too high and a Poisson ratio of about

@@ -4,7 +4,7 @@
 # Units: m, Pa, kg/m³, 1/K, J/m², s. Formulas as read from the garbled seed: README.md.
 name: glass_cup
 # The damage criterion measures the deformation alone (README.md: the reading of the seed under
-# which damage starts at the hot/cold interface at ~2 μs; physical.yaml has MODEL.md's criterion).
+# which damage starts at the hot/cold interface at ~2 μs; physical.yaml has docs/model.md's criterion).
 model: {damage_strain: total}
 material: {E: 68.0e9, nu: 0.17, rho: 2710.0, alpha: 8.5e-6, Gc: 5.2941}
 shell:

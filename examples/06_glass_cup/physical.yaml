@@ -3,7 +3,7 @@
 # Explicit dynamics with bond breaking to 60 μs; damage maps every 10 μs.
 # Units: m, Pa, kg/m³, 1/K, J/m², s. Formulas as read from the garbled seed: README.md.
 name: glass_cup_physical
-# MODEL.md's criterion on the mechanical strain e − α T, and only bonds with a stretched face
+# docs/model.md's criterion on the mechanical strain e − α T, and only bonds with a stretched face
 # break (a suddenly heated zone starts in compression): README.md, "The physical criterion".
 model: {tension_only_breaking: true}
 material: {E: 68.0e9, nu: 0.17, rho: 2710.0, alpha: 8.5e-6, Gc: 5.2941}

@@ -63,7 +63,7 @@ Bonds build_bonds(const PointCloud& cloud, double join_angle_deg) {
             const Index pq = cloud.owner_part[q];
             double d = d_o;
             if (pq != po) {
-              // Across parts only where the surfaces continue smoothly (MODEL.md §7 joins
+              // Across parts only where the surfaces continue smoothly (docs/model.md §7 joins
               // meeting parts through joint points only); the larger horizon keeps families
               // symmetric.
               if (cloud.owner_normal[o].dot(cloud.owner_normal[q]) < join_cos) continue;
@@ -97,7 +97,7 @@ Bonds build_bonds(const PointCloud& cloud, double join_angle_deg) {
       const Vec3 d = cloud.x[cloud.owner_point[q]] - xk;
       b.xi[i] = d.norm();
       b.inv_xi[i] = 1.0 / b.xi[i];
-      // Bond frame normal: normalised mean of the two normals (MODEL.md §6).
+      // Bond frame normal: normalised mean of the two normals (docs/model.md §6).
       Vec3 nb_vec = cloud.owner_normal[o] + cloud.owner_normal[q];
       const double nn = nb_vec.norm();
       Vec3 tv = d - d.dot(nb_vec / std::max(nn, 1e-300)) * (nb_vec / std::max(nn, 1e-300));

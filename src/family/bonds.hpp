@@ -14,7 +14,7 @@ struct Bonds {
   std::vector<Index> nbr;         // neighbour owner (same part)
   std::vector<double> xi;         // reference bond length |x_j - x_k| [m]
   std::vector<double> inv_xi;     // 1 / xi (the force kernel multiplies: no division per bond)
-  // Bond-frame unit vectors (MODEL.md §2, §6), 3 per bond: t = in-plane bond direction (bond
+  // Bond-frame unit vectors (docs/model.md §2, §6), 3 per bond: t = in-plane bond direction (bond
   // vector projected on the bond frame's tangent plane), n = bond normal; p = n x t.
   std::vector<double> t;
   std::vector<double> n;
@@ -28,7 +28,7 @@ struct Bonds {
 // (plus a relative tolerance of 1e-9 so that the lattice shell at exactly delta is kept), and
 // owners of another part whose normal is within `join_angle_deg` of this one's (parts that
 // continue each other smoothly, e.g. coplanar neighbours), within the larger of the two horizons.
-// Parts meeting at an angle interact only through shared joint points (MODEL.md §7).
+// Parts meeting at an angle interact only through shared joint points (docs/model.md §7).
 // Uses a uniform cell list; never all pairs. Throws pdshell::Error on degenerate frames.
 Bonds build_bonds(const PointCloud& cloud, double join_angle_deg = 5.0);
 

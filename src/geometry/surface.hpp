@@ -1,5 +1,5 @@
 // Parametric surface patches r(s, t): the one generator behind plates, cylindrical panels,
-// surfaces of revolution and user expressions (MODEL.md §6: every point carries its frame).
+// surfaces of revolution and user expressions (docs/model.md §6: every point carries its frame).
 //
 // ns × nt cell-centred points in parameter space; point area = |r_s × r_t| Δs Δt (surface
 // metric), normal = r_s × r_t / |·| (optionally flipped), first tangent = r_s / |r_s|.

@@ -968,7 +968,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   const std::string damage_strain = model.get_string("damage_strain", "mechanical");
   if (damage_strain != "mechanical" && damage_strain != "total")
-    model.fail("damage_strain", "must be 'mechanical' (e - alpha T, MODEL.md §8) or 'total' (the "
+    model.fail("damage_strain", "must be 'mechanical' (e - alpha T, docs/model.md §8) or 'total' (the "
                                 "deformation alone), not '" + damage_strain + "'");
   c.model.damage_from_mechanical_strain = damage_strain == "mechanical";
   c.model.join_angle = model.get_double("join_angle", 5.0);

@@ -1,4 +1,4 @@
-// Fracture groundwork (MODEL.md §8): the crack-crossing interaction count Nc and pre-existing
+// Fracture groundwork (docs/model.md §8): the crack-crossing interaction count Nc and pre-existing
 // cracks. (Energy-release-rate bond breaking and load stepping are the fracture issue's work.)
 #pragma once
 #include "family/bonds.hpp"
@@ -8,7 +8,7 @@ namespace pdshell {
 
 // Nc: directed interactions that cross a crack segment of length Δx on the square lattice of
 // cell-centred points with horizon m Δx — a bond crossing the segment's interior counts 1, one
-// through an end ½ (MODEL.md §8). Nc(3.015) = 36. The critical bond energy is gc = Gc / Nc.
+// through an end ½ (docs/model.md §8). Nc(3.015) = 36. The critical bond energy is gc = Gc / Nc.
 double crack_interaction_count(double horizon_factor);
 
 // Breaks (μ = 0, both directions) every bond whose segment crosses the crack segment [a, b],

@@ -1,10 +1,10 @@
-// The inner loops of ShellModel's two force phases (MODEL.md §3–4; the global-axes bond measures
+// The inner loops of ShellModel's two force phases (docs/model.md §3–4; the global-axes bond measures
 // are in shell_model.hpp), as pure functions over ranges of owners / points.
 //
 // Phase 1, owner k:  θ_k  = d_k h_k Σ_j μ (e − α_k T_kj) A_j + 2 α_k T_k
 //                    θb_k = d_k h_k Σ_j μ e_b A_j
 // Phase 2, point P, bond k→j (V_j = h_k A_j, V_k = h_j A_k; every "X_k A_j + X_j A_k" pair is the
-// W_k half plus the W_j half of MODEL.md §4, with the neighbour volume of shell_model.hpp):
+// W_k half plus the W_j half of docs/model.md §4, with the neighbour volume of shell_model.hpp):
 //   f_t = μ/ξ (Π_k A_j + Π_j A_k) + μ ω [(B_k A_j + B_j A_k) e − (Bα_k A_j + Bα_j A_k) T_kj]
 //   f_n = μ ω (S_k A_j + S_j A_k) γ
 //   f_p = μ/ξ (Πb_k A_j + Πb_j A_k) + μ ω (Bb_k A_j + Bb_j A_k) e_b − ξ f_n / 2
@@ -87,7 +87,7 @@ struct Args {
       nullptr;  // per owner, 6: written by dilatations_and_forces, read by theta_forces
   // Not null: dilatations_and_forces also sets owner k's Π and Πb in pi_out[k] (the same record
   // as `coef`; phase 1 reads none of its Π fields) from θ_k, θb_k and the per-owner a1, a2, ab
-  // (MODEL.md §4: Π = A d (2 a1 θ − a2 T) h, Πb = A d 2 ab θb h), saving a pass over the owners.
+  // (docs/model.md §4: Π = A d (2 a1 θ − a2 T) h, Πb = A d 2 ab θb h), saving a pass over the owners.
   // Null where θ is completed after phase 1 (a distributed model's halo).
   Coefficients* pi_out = nullptr;
   const double* a1 = nullptr;

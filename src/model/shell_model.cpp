@@ -236,7 +236,7 @@ inline void cross3(const double* a, const double* b, double* c) {
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-// The five bond measures of MODEL.md §2 in global form (see shell_model.hpp).
+// The five bond measures of docs/model.md §2 in global form (see shell_model.hpp).
 struct BondMeasures {
   double e, eb, gamma, drill;
   double p[3];

@@ -1,15 +1,15 @@
-// The 6-DOF ordinary state-based peridynamic shell (MODEL.md §2–6, seed Eq. 19–46).
+// The 6-DOF ordinary state-based peridynamic shell (docs/model.md §2–6, seed Eq. 19–46).
 //
 // All kernels work in global axes with per-bond unit vectors t (in-plane bond direction),
-// n (bond normal) and p = n x t. With Δu = u_j − u_k the bond measures of MODEL.md §2 read
+// n (bond normal) and p = n x t. With Δu = u_j − u_k the bond measures of docs/model.md §2 read
 //   e   = Δu·t/ξ            stretch              λ  = Δu·p/ξ        in-plane rotation
 //   e_b = (r_j − r_k)·p/ξ   bending stretch      γ  = Δu·n/ξ + (r_k + r_j)·p/2   shear
 //   D   = (r_k + r_j)·n/2 − λ                    drilling mismatch
 // which is the seed's local-frame form (ψ = r̄y c − r̄x s = r·p, etc.) rotated to global axes.
-// Energy U = Σ_k A_k W_k (MODEL.md §3); forces are nodal, f = −∂U/∂q, except that the drilling
+// Energy U = Σ_k A_k W_k (docs/model.md §3); forces are nodal, f = −∂U/∂q, except that the drilling
 // energy acts on rotations only (its reaction on u is dropped, seed §3.3), so K is unsymmetric
 // in the rz–u block. Point-wise thickness/material: the W_k half of a bond uses k's constants and
-// the neighbour volume A_j h_k — k's own thickness, not V_j = A_j h_j as MODEL.md §4 writes: with
+// the neighbour volume A_j h_k — k's own thickness, not V_j = A_j h_j as docs/model.md §4 writes: with
 // V_j a point's energy under homogeneous strain would depend on its neighbours' thickness, and a
 // thick–thin junction would be too soft (measured: 2.1% extra elongation of a two-thickness bar,
 // tests/test_joints.cpp). Both agree when h_k = h_j.
@@ -38,7 +38,7 @@ struct ModelOptions {
   // e − α T_kj is positive, so compressed bonds never break (a suddenly heated zone is in
   // uniform compression before it can expand; the energy criterion alone breaks it at once).
   bool tension_only_breaking = false;
-  // The strain the damage criterion measures (MODEL.md §8 uses the mechanical one). false: the
+  // The strain the damage criterion measures (docs/model.md §8 uses the mechanical one). false: the
   // total deformation, i.e. the micropotential without its thermal terms (w with T = 0) — a
   // reading of the seed's §7.6 under which a suddenly heated body is undamaged until it moves
   // (examples/06_glass_cup). Not physical for a free expansion (it breaks a body that expands
@@ -48,7 +48,7 @@ struct ModelOptions {
   std::vector<std::array<Vec3, 2>> cracks;
 };
 
-// Per-owner constants of MODEL.md §3 (already multiplied by the owner's area where noted).
+// Per-owner constants of docs/model.md §3 (already multiplied by the owner's area where noted).
 struct OwnerConstants {
   std::vector<double> d;        // 2/(π h δ²)
   std::vector<double> a1, a2, a3, ab;
@@ -70,7 +70,7 @@ class ShellModel {
   Index n_points() const { return cloud_.n_points(); }
   std::int64_t n_dofs() const { return std::int64_t{kDofsPerPoint} * n_points(); }
 
-  // Phase 1: dilatations θ_k and θb_k per owner (MODEL.md §3).
+  // Phase 1: dilatations θ_k and θb_k per owner (docs/model.md §3).
   void dilatations(const double* q, double* theta, double* theta_b) const;
   // Distributed runs (parallel/partition.hpp): `fn` is called at the end of every dilatations()
   // (so also inside internal_forces, energies and bond breaking) with θ and θb of all owners, to
@@ -86,7 +86,7 @@ class ShellModel {
   // Total strain energy U = Σ_k A_k W_k [J].
   double strain_energy(const double* q) const;
 
-  // Bond energy release rates g_kj = (ĝ_kj + ĝ_jk)/2 of every directed bond (MODEL.md §8):
+  // Bond energy release rates g_kj = (ĝ_kj + ĝ_jk)/2 of every directed bond (docs/model.md §8):
   // ĝ_kj = w_kj (A_j h_k) A_k / (Δx h_k) from the one-sided micropotential w_kj (membrane,
   // bending, shear; drilling excluded), so that Σ_j w_kj A_j h_k = W_k without drilling. Broken
   // bonds get 0. [J/m²]
@@ -98,7 +98,7 @@ class ShellModel {
   // Returns the number of directed bonds broken.
   BondIndex break_overstressed_bonds(const double* q);
 
-  // Local damage φ per point: 1 − Σ μ V_j / Σ V_j over all its families (MODEL.md §8, Eq. 51).
+  // Local damage φ per point: 1 − Σ μ V_j / Σ V_j over all its families (docs/model.md §8, Eq. 51).
   std::vector<double> damage() const;
 
   // The force kernel's fast paths, chosen when the model is built (force_kernel.hpp): bond

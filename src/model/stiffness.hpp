@@ -26,7 +26,7 @@ SparseMatrix assemble_bond_stiffness(const ShellModel& model, const std::vector<
 // and columns are folded onto their partners.
 
 // Gershgorin bound Σ_j |K_ij| of the full linear stiffness (bond terms + dilatation terms) for
-// every DOF, without storing K: the ADR stable-mass bound of MODEL.md §9.
+// every DOF, without storing K: the ADR stable-mass bound of docs/model.md §9.
 std::vector<double> stiffness_row_abs_sums(const ShellModel& model);
 
 }  // namespace pdshell

@@ -1,4 +1,4 @@
-// Joining parts (MODEL.md §7): coincident points of different parts become one joint point with
+// Joining parts (docs/model.md §7): coincident points of different parts become one joint point with
 // an owner in each part (the duplicate is removed), so a joint point has one set of 6 DOFs.
 #pragma once
 #include <vector>

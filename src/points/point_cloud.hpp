@@ -2,7 +2,7 @@
 //
 // A structure is a list of parts. Every point belongs to at least one part; a joint point belongs
 // to several. Each (point, part) membership is an *owner*: it carries the area, thickness, material
-// and frame the point has in that part, and owns a family of bonds and a dilatation (MODEL.md §7).
+// and frame the point has in that part, and owns a family of bonds and a dilatation (docs/model.md §7).
 // Owners are stored sorted by point, so the owners of point p are owner_offset[p]..[p+1].
 #pragma once
 #include <array>

@@ -1,4 +1,4 @@
-// Adaptive dynamic relaxation (MODEL.md §9; seed App. E; Kilic & Madenci 2010).
+// Adaptive dynamic relaxation (docs/model.md §9; seed App. E; Kilic & Madenci 2010).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

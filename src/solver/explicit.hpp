@@ -1,8 +1,8 @@
-// Explicit dynamics (MODEL.md §9): velocity Verlet on the force kernel with the real lumped
-// masses and rotary inertias of MODEL.md §4, an automatic stable time step, optional
+// Explicit dynamics (docs/model.md §9): velocity Verlet on the force kernel with the real lumped
+// masses and rotary inertias of docs/model.md §4, an automatic stable time step, optional
 // mass-proportional damping, time-dependent loads and bond breaking per step.
 //
-// Equations of motion (MODEL.md §4, Eq. 36–37) summed over a point's owners, in global axes:
+// Equations of motion (docs/model.md §4, Eq. 36–37) summed over a point's owners, in global axes:
 //   m ü = f_t,   I r̈ = f_r,   m = Σ ρ A h,
 //   I = Σ ρ A h [ (h²/12) (1 − n nᵀ) + (A/6) n nᵀ ]   (rx, ry: ρ h³/12; rz: ρ h Izz, Izz = A²/6,
 //                                                    the seed's Δx⁴/6 for a square cell)
@@ -30,7 +30,7 @@
 namespace pdshell {
 
 // A prescribed temperature change ΔT(x, t) = factor(t) · dT[point], uniform through the
-// thickness and coupled one way (the kernel's thermal terms, MODEL.md §3). Several add up.
+// thickness and coupled one way (the kernel's thermal terms, docs/model.md §3). Several add up.
 struct TemperatureLoad {
   std::vector<double> dT;                           // per point [K]
   std::vector<std::pair<double, double>> history;   // (time [s], factor); empty: factor 1
@@ -70,7 +70,7 @@ struct ExplicitSettings {
   std::vector<ContactPlane> contact;
 };
 
-// Lumped inertia per point (MODEL.md §4), summed over its owners.
+// Lumped inertia per point (docs/model.md §4), summed over its owners.
 struct ExplicitMasses {
   std::vector<double> mass;                    // [kg], per point
   std::vector<std::array<double, 9>> inertia;  // rotary inertia tensor, global axes [kg m²]

@@ -116,7 +116,7 @@ using ProgressFn = std::function<void(const std::string&)>;
 // constant beyond the ends, 1 for an empty history.
 double history_factor(const std::vector<std::pair<double, double>>& history, double t);
 
-// Quasi-static loading with bond breaking (MODEL.md §8–9): loads and prescribed DOFs follow a
+// Quasi-static loading with bond breaking (docs/model.md §8–9): loads and prescribed DOFs follow a
 // piecewise-linear history factor; at every step the structure is brought to equilibrium, the
 // overstressed bonds break, and equilibrium and breaking repeat until no bond breaks.
 struct QuasiStaticSettings {
