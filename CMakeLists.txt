@@ -74,6 +74,7 @@ target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
 target_compile_options(pdshell_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(pdshell_lib PRIVATE PDSHELL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(pdshell_lib PUBLIC PDSHELL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pdshell_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt ZLIB::ZLIB OpenMP::OpenMP_CXX
                       PkgConfig::MUPARSER ${CHOLMOD_LIB} pdshell_comm)
 # The one translation unit that talks to MPI: here its one-process version. pdshell_mpi compiles

@@ -28,6 +28,10 @@
 #include "solver/implicit_petsc.hpp"
 #endif
 
+#ifndef PDSHELL_VERSION
+#define PDSHELL_VERSION "unknown"
+#endif
+
 namespace fs = std::filesystem;
 using namespace pdshell;
 
@@ -156,8 +160,8 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
     if (g_rank != 0) return;
     Index n_fict = 0;
     for (auto f : global->fictitious) n_fict += f;
-    log(fmt::format("case '{}': {} parts, {} material points (+{} fictitious), {} bonds, {} DOFs",
-                    c.name, global->parts.size(), global->n_points() - n_fict, n_fict,
+    log(fmt::format("case '{}': {} part{}, {} material points (+{} fictitious), {} bonds, {} DOFs",
+                    c.name, global->parts.size(), global->parts.size() == 1 ? "" : "s", global->n_points() - n_fict, n_fict,
                     part->n_global_bonds(), std::int64_t{kDofsPerPoint} * global->n_points()));
     std::string per;
     for (std::size_t r = 0; r < all.size(); ++r)
@@ -171,9 +175,9 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
   for (auto f : cloud.fictitious) n_fict += f;
   for (Index p = 0; p < cloud.n_points(); ++p)
     n_joint += cloud.owner_offset[p + 1] - cloud.owner_offset[p] > 1;
-  log(fmt::format("case '{}': {} parts, {} material points (+{} fictitious, {} joint), {} bonds, "
+  log(fmt::format("case '{}': {} part{}, {} material points (+{} fictitious, {} joint), {} bonds, "
                   "{} DOFs",
-                  c.name, cloud.parts.size(), model.n_points() - n_fict, n_fict, n_joint,
+                  c.name, cloud.parts.size(), cloud.parts.size() == 1 ? "" : "s", model.n_points() - n_fict, n_fict, n_joint,
                   model.bonds().n_bonds(), model.n_dofs()));
 }
 
@@ -521,6 +525,7 @@ int main(int argc, char** argv) {
   const Comm world = Comm::world();
   g_rank = world.rank();
   CLI::App app{"pdshell: peridynamic shell solver (6-DOF ordinary state-based shells)"};
+  app.set_version_flag("--version", "pdshell " PDSHELL_VERSION);
   app.require_subcommand(1);
   std::string file, outdir, restart;
   std::vector<std::string> sets;

@@ -42,8 +42,17 @@ struct EnergyCase {
   double exx, eyy, gxy, kx, ky, kxy, gxz, gyz;
 };
 
+// Energy ratio W_pd / W_ccm at the owner nearest (px, py) of a 21x21 plate for one field.
+double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra, double px,
+                       double py);
+
 // Energy ratio W_pd / W_ccm at the centre of a 21x21 plate for one field.
 double energy_ratio(const EnergyCase& ec, double nu, const std::string& extra = "") {
+  return energy_ratio_at(ec, nu, extra, 0.5, 0.5);
+}
+
+double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra, double px,
+                       double py) {
   const double E = 200e9, h = 0.05;
   auto b = build(plate_yaml(21, 1.0, h, nu, extra));
   // u = exx x + gxy/2 y, v = gxy/2 x + eyy y;  ry = kx x + kxy/2 y, rx = −(ky y + kxy/2 x)
@@ -70,8 +79,51 @@ double energy_ratio(const EnergyCase& ec, double nu, const std::string& extra = 
   const double Ws = 0.5 * (5.0 / 6.0) * G * h * (ec.gxz * ec.gxz + ec.gyz * ec.gyz);
   const double W_ccm = Wm + Wb + Ws;
   const auto W = b.model.energy_density(q.data());
-  const Index k = b.model.cloud().owner_offset[nearest(b.model, 0.5, 0.5)];
+  const Index k = b.model.cloud().owner_offset[nearest(b.model, px, py)];
   return W[k] / W_ccm;
+}
+
+// The surface correction gives an owner on a free edge (half a family) the classical energy of
+// a homogeneous deformation, as the lattice correction does inside. In-plane shear and twist
+// (θ = θb = 0 on the edge family, which is symmetric about the edge normal; k0 = 0: no drilling
+// energy from the shear's bond rotation). Without it the edge owner has about half the energy.
+TEST(SurfaceCorrection, FreeEdgeOwnerHasTheClassicalEnergy) {
+  const std::string sc = "model: {k0: 0, lattice_correction: true, surface_correction: true}\n";
+  const std::string lc = "model: {k0: 0, lattice_correction: true}\n";
+  for (const EnergyCase& ec : {EnergyCase{"shear", 0, 0, 2e-3, 0, 0, 0, 0, 0},
+                               EnergyCase{"twist", 0, 0, 0, 0, 0, 4e-2, 0, 0}}) {
+    const double edge = energy_ratio_at(ec, 0.3, sc, 0.5, 0.0);      // the first row
+    const double corner = energy_ratio_at(ec, 0.3, sc, 0.0, 0.0);    // a quarter family
+    const double inside = energy_ratio_at(ec, 0.3, sc, 0.5, 0.5);
+    const double uncorrected = energy_ratio_at(ec, 0.3, lc, 0.5, 0.0);
+    EXPECT_NEAR(edge, 1.0, 0.005) << ec.name;
+    EXPECT_NEAR(inside, 1.0, 0.005) << ec.name;
+    EXPECT_LT(uncorrected, 0.8) << ec.name;
+    std::printf("[ surface  ] %s: edge %.4f, corner %.4f, inside %.4f; lattice correction alone at "
+                "the edge %.4f\n", ec.name, edge, corner, inside, uncorrected);
+  }
+}
+
+// shear_stabilization α scales the transverse shear energy by h²/(h² + α δ²) (pure transverse
+// shear, lattice-corrected interior owner: exact otherwise).
+TEST(ShearStabilization, ScalesTheShearEnergy) {
+  const EnergyCase ec{"gxz", 0, 0, 0, 0, 0, 0, 1e-3, 0};
+  const double h = 0.05, delta = 3.015 / 21.0, alpha = 1.0;
+  const double r = energy_ratio(ec, 0.3, "model: {lattice_correction: true, shear_stabilization: 1.0}\n");
+  EXPECT_NEAR(r, h * h / (h * h + alpha * delta * delta), 1e-3);
+}
+
+// drilling_factor is a dimensionless kT: a uniform drilling rotation rz (no in-plane motion)
+// carries W = G h kT rz², independent of the thickness (the seed's kT = k0 h²/6 is in m²).
+TEST(Drilling, DimensionlessFactorIsAShearModulusPenalty) {
+  const double E = 200e9, nu = 0.3, h = 0.05, kT = 0.5, rz = 1e-3;
+  auto b = build(plate_yaml(21, 1.0, h, nu, "model: {lattice_correction: true, drilling_factor: 0.5}\n"));
+  std::vector<double> q(b.model.n_dofs(), 0.0);
+  for (Index p = 0; p < b.model.n_points(); ++p) q[6 * p + 5] = rz;
+  const auto W = b.model.energy_density(q.data());
+  const Index k = b.model.cloud().owner_offset[nearest(b.model, 0.5, 0.5)];
+  const double G = E / (2 * (1 + nu));
+  EXPECT_NEAR(W[k] / (G * h * kT * rz * rz), 1.0, 1e-3);
 }
 
 class HomogeneousEnergy : public ::testing::TestWithParam<EnergyCase> {};

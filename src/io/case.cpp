@@ -965,6 +965,16 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.model.k0 = model.get_double("k0", 1.0);
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
   c.model.lattice_correction = model.get_bool("lattice_correction", false);
+  c.model.surface_correction = model.get_bool("surface_correction", false);
+  c.model.shear_stabilization = model.get_double("shear_stabilization", 0.0);
+  if (!(c.model.shear_stabilization >= 0.0))
+    model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
+  c.model.drilling_factor = model.get_double("drilling_factor", 0.0);
+  if (!(c.model.drilling_factor >= 0.0))
+    model.fail("drilling_factor", "must not be negative (0: the seed's k0 h²/6)");
+  if (model.has("drilling_factor") && model.has("k0"))
+    model.fail("drilling_factor", "give k0 (the seed's kT = k0 h²/6) or drilling_factor (a "
+                                  "dimensionless kT), not both");
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   const std::string damage_strain = model.get_string("damage_strain", "mechanical");
   if (damage_strain != "mechanical" && damage_strain != "total")

@@ -41,7 +41,9 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     const double E = m.E, nu = m.nu;
     const double a1 = E * h * (3.0 * nu - 1.0) / (4.0 * (1.0 - nu * nu));
     const double b = 3.0 * E / (pi * delta * delta * delta * (1.0 + nu));
-    const double kT = options_.k0 * h * h / 6.0;
+    // The seed's kT = k0 h²/6 (m²), or a dimensionless drilling factor (drilling_factor > 0).
+    const double kT = options_.drilling_factor > 0.0 ? options_.drilling_factor
+                                                     : options_.k0 * h * h / 6.0;
     c_.d[o] = 2.0 / (pi * h * delta * delta);
     c_.a1[o] = a1;
     c_.a2[o] = 4.0 * m.alpha * a1;
@@ -52,9 +54,12 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c_.A_b[o] = A * b;
     c_.A_bb[o] = A * b * h * h / 12.0;
     c_.A_cs[o] = A * m.ks * b;                    // Cs = 3 ks E / (π δ³ (1+ν)) = ks b
+    // Shear stabilisation (Lyly–Stenberg–Vihinen): Cs h²/(h² + α δ²) keeps thin shells with
+    // δ ≫ h from locking; α = 0 (the default) is the seed's shear.
+    c_.A_cs[o] *= h * h / (h * h + options_.shear_stabilization * delta * delta);
     c_.A_ct[o] = A * b * kT / 2.0;                // Ct = 3 E kT / (2 π δ³ (1+ν)) = b kT / 2
   }
-  if (options_.lattice_correction) apply_lattice_correction();
+  if (options_.lattice_correction || options_.surface_correction) apply_lattice_correction();
   // A mirrored layer point only completes its partners' families: it has volume (it is a
   // neighbour) but no energy of its own — the reduced energy is that of the material points.
   for (const auto& g : cloud_.ghosts)
@@ -173,6 +178,7 @@ void ShellModel::apply_lattice_correction() {
     const Vec3 t2 = cloud_.owner_normal[k].cross(t1);
     return std::atan2(t.dot(t2), t.dot(t1));
   };
+  std::vector<double> target(cloud_.parts.size(), 0.0);  // Σ ω ξ A_j of the fullest family
   for (Index part = 0; part < static_cast<Index>(cloud_.parts.size()); ++part) {
     const double delta = cloud_.parts[part].delta();
     Index best = -1;
@@ -204,6 +210,7 @@ void ShellModel::apply_lattice_correction() {
       m1 += (1 + lc * std::cos(4 * ph) + ls * std::sin(4 * ph)) * bonds_.xi[i] *
             cloud_.owner_area[bonds_.nbr[i]];
     }
+    target[part] = m1;
     const double f0 = pi * delta * delta / best0;
     const double f1 = 2.0 * pi * delta * delta * delta / 3.0 / m1;
     for (Index k = 0; k < n_own; ++k) {
@@ -223,6 +230,129 @@ void ShellModel::apply_lattice_correction() {
       }
     }
   }
+  if (options_.surface_correction) apply_surface_correction(target);
+}
+
+// The surface correction (shell_model.hpp ModelOptions::surface_correction): the smallest change
+// g of the lattice-corrected bond weights ω0 (one value per bond, the same from both ends) for
+// which every material owner's family has the interior's ξ-weighted harmonic moments,
+//   Σ_j ω_kj ξ A_j h_r(φ_kj) = (m1, 0, 0, 0, 0),  h = (1, cos 2φ, sin 2φ, cos 4φ, sin 4φ):
+// min |g|² subject to B (ω0 + g) = t, so g = Bᵀ λ with B Bᵀ λ = t − B ω0, solved matrix-free by
+// Jacobi-preconditioned conjugate gradients (B Bᵀ is symmetric positive definite).
+void ShellModel::apply_surface_correction(const std::vector<double>& target) {
+  const Index n_own = cloud_.n_owners();
+  const BondIndex nb = static_cast<BondIndex>(bonds_.nbr.size());
+  constexpr int R = 5;
+  std::vector<std::uint8_t> material(n_own);
+  for (Index k = 0; k < n_own; ++k) material[k] = !cloud_.fictitious[cloud_.owner_point[k]];
+  // The reverse of each bond (its index in j's family), -1 where j's family lacks k.
+  std::vector<BondIndex> rev(nb, -1);
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < n_own; ++k)
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      const Index j = bonds_.nbr[i];
+      for (BondIndex r = bonds_.offset[j]; r < bonds_.offset[j + 1]; ++r)
+        if (bonds_.nbr[r] == k) {
+          rev[i] = r;
+          break;
+        }
+    }
+  // Row entries of B per directed bond: ξ A_j h_r(φ) in k's frame (0 for non-material owners).
+  std::vector<double> hb(std::size_t(R) * nb, 0.0);
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < n_own; ++k) {
+    if (!material[k]) continue;
+    const Vec3& t1 = cloud_.owner_tangent[k];
+    const Vec3 t2 = cloud_.owner_normal[k].cross(t1);
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      const Vec3 t(&bonds_.t[3 * i]);
+      const double ph = std::atan2(t.dot(t2), t.dot(t1));
+      const double a = bonds_.xi[i] * cloud_.owner_area[bonds_.nbr[i]];
+      const double h[R] = {1.0, std::cos(2 * ph), std::sin(2 * ph), std::cos(4 * ph), std::sin(4 * ph)};
+      for (int r = 0; r < R; ++r) hb[R * i + r] = a * h[r];
+    }
+  }
+  const std::size_t n = std::size_t(R) * n_own;
+  auto apply_bt = [&](const std::vector<double>& lam, std::vector<double>& g) {  // g = Bᵀ λ
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < n_own; ++k)
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+        double v = 0.0;
+        for (int r = 0; r < R; ++r) v += hb[R * i + r] * lam[R * k + r];
+        if (const BondIndex ri = rev[i]; ri >= 0) {
+          const Index j = bonds_.nbr[i];
+          for (int r = 0; r < R; ++r) v += hb[R * ri + r] * lam[R * j + r];
+        }
+        g[i] = v;
+      }
+  };
+  auto apply_b = [&](const std::vector<double>& w, std::vector<double>& y) {  // y = B w
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < n_own; ++k) {
+      double acc[R] = {};
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
+        for (int r = 0; r < R; ++r) acc[r] += hb[R * i + r] * w[i];
+      for (int r = 0; r < R; ++r) y[R * k + r] = acc[r];
+    }
+  };
+  std::vector<double> rhs(n), block_inv(std::size_t(R) * n), lam(n, 0.0), res(n), z(n), p(n),
+      g(nb), ap(n);
+  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0.0;  // in index order: the same bits on any thread count
+    for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
+    return s;
+  };
+  apply_b(bonds_.weight, rhs);
+  for (Index k = 0; k < n_own; ++k) {
+    for (int r = 0; r < R; ++r)
+      rhs[R * k + r] =
+          material[k] ? (r == 0 ? target[cloud_.owner_part[k]] : 0.0) - rhs[R * k + r] : 0.0;
+    // Block Jacobi: the inverse of the owner's own 5 x 5 block Σ_i h_i h_iᵀ.
+    Eigen::Matrix<double, R, R> blk = Eigen::Matrix<double, R, R>::Zero();
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      const Eigen::Map<const Eigen::Matrix<double, R, 1>> h(&hb[R * i]);
+      blk += h * h.transpose();
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, R, R>> ldlt(blk);
+    Eigen::Matrix<double, R, R> inv = Eigen::Matrix<double, R, R>::Zero();
+    if (material[k] && ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+        blk.diagonal().minCoeff() > 0.0)
+      inv = ldlt.solve(Eigen::Matrix<double, R, R>::Identity());
+    for (int r = 0; r < R; ++r)
+      for (int c = 0; c < R; ++c) block_inv[std::size_t(R) * R * k + R * r + c] = inv(r, c);
+  }
+  auto precondition = [&](const std::vector<double>& x, std::vector<double>& y) {
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < n_own; ++k)
+      for (int r = 0; r < R; ++r) {
+        double v = 0.0;
+        for (int c = 0; c < R; ++c) v += block_inv[std::size_t(R) * R * k + R * r + c] * x[R * k + c];
+        y[R * k + r] = v;
+      }
+  };
+  // Conjugate gradients on B Bᵀ λ = rhs (rows of non-material owners are zero: λ stays 0 there).
+  res = rhs;
+  precondition(res, z);
+  p = z;
+  double rz = dot(res, z);
+  const double r0 = std::sqrt(dot(rhs, rhs));
+  for (int it = 0; it < 20000 && r0 > 0.0 && std::sqrt(dot(res, res)) > 1e-9 * r0; ++it) {
+    apply_bt(p, g);
+    apply_b(g, ap);
+    const double pap = dot(p, ap);
+    if (!(pap > 0.0)) break;
+    const double alpha = rz / pap;
+    for (std::size_t i = 0; i < n; ++i) lam[i] += alpha * p[i], res[i] -= alpha * ap[i];
+    precondition(res, z);
+    const double rz_new = dot(res, z);
+    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + (rz_new / rz) * p[i];
+    rz = rz_new;
+  }
+  // Weights that come out negative (a few, in the corners' quarter families) are set to 0 there:
+  // such a family keeps a stiffer share than the classical one.
+  apply_bt(lam, g);
+  for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] += g[i];
+  for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] = std::max(0.0, bonds_.weight[i]);
 }
 
 namespace {

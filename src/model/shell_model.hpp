@@ -32,6 +32,24 @@ struct ModelOptions {
   // that Σ ω ξ V_j = 2π δ³ h / 3. Homogeneous deformations then give the classical energy
   // exactly at interior points, in every direction. Applied uniformly to all owners of the part.
   bool lattice_correction = false;
+  // Not in the seed (off by default; implies the lattice correction): the surface (partial-
+  // family) correction. The bond weights are changed as little as possible (least squares, one
+  // weight per bond, the same from both ends) so that every material owner's family has the
+  // interior's ξ-weighted harmonic moments Σ_j ω ξ A_j (1, cos 2φ, sin 2φ, cos 4φ, sin 4φ) =
+  // (m1, 0, 0, 0, 0): the bond terms then give the classical energy of a homogeneous deformation
+  // also where a free edge (or a hole, or the face of a pre-existing crack, whose bonds count as
+  // present) truncates the family. Fictitious owners are not constrained; weights that would
+  // turn negative are set to 0. The dilatation sums are not re-weighted. Forces stay the exact
+  // gradient of the energy.
+  bool surface_correction = false;
+  // Not in the seed (0 by default): transverse shear stabilisation, Cs → Cs h²/(h² + α δ²)
+  // (Lyly, Stenberg & Vihinen): the bond-averaged rotation makes a linearly varying curvature
+  // carry a spurious shear ∝ ξ², which locks thin shells when δ ≫ h.
+  double shear_stabilization = 0.0;
+  // Not in the seed (0: the seed's kT = k0 h²/6, in m²): a dimensionless drilling stiffness kT,
+  // so that the drilling penalty is G h kT (r_n − ω_n)² per unit area, independent of the
+  // thickness and the unit system.
+  double drilling_factor = 0.0;
   // Parts whose normals differ by less than this [deg] are bonded across (smooth continuation).
   double join_angle = 5.0;
   // Not in the seed (off by default): a bond breaks only while its mechanical membrane stretch
@@ -128,7 +146,8 @@ class ShellModel {
                    bool with_forces = false) const;
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
-  void apply_lattice_correction();
+  void apply_lattice_correction();  // and, with the option, the surface correction
+  void apply_surface_correction(const std::vector<double>& target);
   void detect_flat();
   kernel::Args kernel_args(const double* q) const;
   kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
