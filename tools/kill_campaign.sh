@@ -32,14 +32,14 @@ shell:
   clamped: [left]
 initial_velocity:
   - {box: [[0.06, -1, -1], [1, 1, 1]], velocity: [0, 0, 20.0]}
-solver: {type: explicit, end_time: 1.5e-3, output_every: 100, energy_every: 10,
+solver: {type: explicit, end_time: 5.0e-3, output_every: 100, energy_every: 10,
          checkpoint_every: 40}
 output: {plots: false}
 YAML
 "$exe" run dyn.yaml -o ref > /dev/null 2>&1 || { echo "reference run failed"; exit 1; }
 "$exe" run static.yaml -o sref --set output.plots=false > /dev/null 2>&1 || { echo "static reference failed"; exit 1; }
 sums() { (cd "$1" 2> /dev/null && find . -type f | sort | xargs md5sum); }
-pass=0 failn=0
+pass=0 failn=0 static_mid=0 restarted=0 rerun=0
 for k in $(seq 1 "$n"); do
   rm -rf d d.partial s s.partial
   # A static run into a folder with an earlier complete set, killed at a random moment.
@@ -50,6 +50,7 @@ for k in $(seq 1 "$n"); do
   sleep "0.$((RANDOM % 10))$((RANDOM % 10))"
   kill -9 "$pid" 2> /dev/null; wait "$pid" 2> /dev/null
   after=$(sums s)
+  [ "$after" = "$before" ] && static_mid=$((static_mid + 1))
   ok=1 why=""
   if [ "$after" != "$before" ]; then
     # The run may have completed before the kill: then s is the new complete set.
@@ -63,8 +64,10 @@ for k in $(seq 1 "$n"); do
   if [ -e d ] && [ -e d.partial ]; then ok=0; why="$why explicit: both d/ and d.partial/"; fi
   if [ ! -e d ]; then
     if [ -s d.partial/checkpoint.bin ]; then
+      restarted=$((restarted + 1))
       "$exe" run dyn.yaml -o d --restart d.partial/checkpoint.bin > restart.log 2>&1 || { ok=0; why="$why restart failed: $(tail -1 restart.log)"; }
     else
+      rerun=$((rerun + 1))
       "$exe" run dyn.yaml -o d > /dev/null 2>&1 || { ok=0; why="$why rerun failed"; }
     fi
   fi
@@ -73,5 +76,6 @@ for k in $(seq 1 "$n"); do
   done
   if [ $ok -eq 1 ]; then pass=$((pass + 1)); echo "ok   kill $k"; else failn=$((failn + 1)); echo "FAIL kill $k:$why"; fi
 done
+echo "static runs killed before completing: $static_mid of $n (the old set kept); explicit runs killed: $((restarted + rerun)) of $n, $restarted continued from DIR.partial/checkpoint.bin, $rerun before a first checkpoint (run again)"
 echo "$pass passed, $failn failed"
 [ $failn -eq 0 ]
