@@ -689,9 +689,21 @@ struct Reader {
     }
     const double extent = far.empty() ? 0.0 : std::max(hi[0] - lo[0], hi[1] - lo[1]);
     const double cell = extent > 0.0 ? extent / std::max(1.0, std::sqrt(double(far.size()))) : 1.0;
-    auto cell_of = [&](const std::array<double, 2>& u) {
-      return std::array<std::int64_t, 2>{std::int64_t(std::floor((u[0] - lo[0]) / cell)),
-                                         std::int64_t(std::floor((u[1] - lo[1]) / cell))};
+    const std::string closed_msg =
+        "no selected point lies beyond a loaded point along the acceleration: fluid_inertia "
+        "needs a closed surface with outward normals";
+    if (far.empty()) {  // an open surface (a bowl opening along up), or inward normals
+      bool any_loaded = false;
+      for (const Vec3& nk : normal) any_loaded = any_loaded || nk.dot(up) < 0.0;
+      m.fail("acceleration", any_loaded ? closed_msg
+                                        : "no selected point has its outward normal against "
+                                          "the acceleration (is the normal outward?)");
+    }
+    auto cell_of = [&](const std::array<double, 2>& u) {  // clamped: a far-off point stays in range
+      auto idx = [&](int d) {
+        return std::int64_t(std::clamp(std::floor((u[d] - lo[d]) / cell), -1e15, 1e15));
+      };
+      return std::array<std::int64_t, 2>{idx(0), idx(1)};
     };
     const std::int64_t n_cells = far.empty() ? 0 : cell_of({hi[0], hi[1]})[0] + 1;
     const std::int64_t n_cells_y = far.empty() ? 0 : cell_of({hi[0], hi[1]})[1] + 1;
@@ -737,10 +749,7 @@ struct Reader {
         H = cn > 0.2 ? far_n[best_i].dot(d) / cn : s_along;  // tangent-plane intersection
         if (!(H > 0.0)) H = s_along;
       }
-      if (H < 0.0)
-        m.fail("acceleration", "no selected point lies beyond a loaded point along the "
-                               "acceleration: fluid_inertia needs a closed surface with outward "
-                               "normals");
+      if (H < 0.0) m.fail("acceleration", closed_msg);
       const double p = rho * a.norm() * H;  // [Pa]
       for (Index o = c.cloud.owner_offset[k]; o < c.cloud.owner_offset[k + 1]; ++o)
         add_force(k, p * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());

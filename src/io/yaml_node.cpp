@@ -153,7 +153,16 @@ void YamlMap::finish() const {
 
 namespace {
 
-void check_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+// Aliases (*a) make the document a graph that a walk expands: nested ones grow it
+// exponentially (a 600-byte file can stand for 9⁹ nodes). Every later walk of the case reader
+// visits no more than this first one, so its budget protects them all.
+constexpr long kMaxYamlNodes = 1000000;
+
+void check_unique_keys(const YAML::Node& n, const std::string& file, const std::string& path,
+                       long& visits) {
+  if (++visits > kMaxYamlNodes)
+    throw Error(file, "the document expands to more than 1000000 YAML nodes (nested aliases?): "
+                      "a case file is far smaller");
   if (n.IsMap()) {
     std::map<std::string, int> seen;  // key -> line (1-based)
     for (const auto& kv : n) {
@@ -164,18 +173,19 @@ void check_unique_keys(const YAML::Node& n, const std::string& file, const std::
         throw Error(file + ":" + std::to_string(line) + ": " + where,
                     "duplicate key (first given on line " + std::to_string(it->second) + ")");
       seen[k] = line;
-      check_unique_keys(kv.second, file, where);
+      check_unique_keys(kv.second, file, where, visits);
     }
   } else if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i)
-      check_unique_keys(n[i], file, path + "." + std::to_string(i));
+      check_unique_keys(n[i], file, path + "." + std::to_string(i), visits);
   }
 }
 
 }  // namespace
 
 void check_unique_keys(const YAML::Node& doc, const std::string& file) {
-  check_unique_keys(doc, file, "");
+  long visits = 0;
+  check_unique_keys(doc, file, "", visits);
 }
 
 void apply_override(YAML::Node root, const std::string& assignment, const std::string& file) {

@@ -3,7 +3,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+// GCC only: the SIMD paths use GCC's vector extensions (__builtin_shuffle); clang (the fuzz
+// build) compiles the baseline kernel.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define PDSHELL_KERNEL_X86 1
 #include <immintrin.h>
 #endif
