@@ -7,8 +7,10 @@
 // instead, so such inputs are kept (they deserve a located pdshell::Error). Any other exception
 // escapes and aborts: libFuzzer keeps the input as a crash.
 //
-// The memory limit is small (256 MB) so that a case asking for a huge grid is refused from the
-// estimate instead of allocated. Relative file names in a case (a mesh) resolve against the
+// The memory limit is small (32 MB, about 10⁴ points) so that a case asking for a huge grid is
+// refused from the estimate instead of allocated, and each run stays well under libFuzzer's
+// timeout with the sanitizers (the full-size stiffened panel, 3.5·10⁴ points, took 12 s to
+// read under ASan on a busy machine). Relative file names in a case (a mesh) resolve against the
 // current folder: run the fuzzer from an empty temporary one (tools/fuzz.sh does).
 #include <cstdint>
 #include <cstdio>
@@ -32,7 +34,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  pdshell::set_memory_limit(256e6);
+  pdshell::set_memory_limit(32e6);
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const pdshell::Case c = pdshell::read_case_text(text, "fuzz.yaml", {});
