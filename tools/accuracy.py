@@ -20,9 +20,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NAMES = ["u1", "u2", "un", "r1", "r2", "rn"]
 CASES = [
     dict(key="flat L/h=10", yaml="examples/01_flat_shell/case.yaml", ref="flat_shell_L10_ccx.csv",
-         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         solid="flat_shell_L10_solid_ccx.csv", kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
     dict(key="flat L/h=100", yaml="examples/01_flat_shell/thin.yaml", ref="flat_shell_L100_ccx.csv",
-         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         solid="flat_shell_L100_solid_ccx.csv", kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
     dict(key="panel R=3", yaml="examples/02_curved_panel/case.yaml", ref="curved_panel_R3_ccx.csv",
          kind="curved", clamp="angle_min", n=None),
     dict(key="panel R=1", yaml="examples/02_curved_panel/r1.yaml", ref="curved_panel_R1_ccx.csv",
@@ -134,7 +134,12 @@ def main():
              "CalculiX S8R references in `tests/reference/` (how they were made: "
              "`tools/fea/README.md`; their own uncertainty is not yet measured, see "
              "docs/verification.md). `*`: not judged (norm below 5 % of its group's); rn is the "
-             "drilling rotation against the FEA's ½ curl (never judged); groups (u1, u2), (un), (r1, r2). N = 150 (panels: the "
+             "drilling rotation against the FEA's ½ curl (never judged); groups (u1, u2), (un), (r1, r2). "
+             "Rows 'vs solid' compare the same PD result with a C3D20R solid of the plate (4 layers, "
+             "welded clamp: `tools/fea/flat_shell_solid_ccx.py`, `tests/reference/flat_shell_L*_solid_ccx.csv`); "
+             "the solid and the shell reference differ by 0.9 % (un), 0.6 % (r1) and 0.7 % (r2) at L/h = 10 "
+             "and by about 0.1 % at L/h = 100, mostly the clamp's idealisation (tools/fea/README.md): "
+             "that is the references' own uncertainty. N = 150 (panels: the "
              "examples' grids), δ = 3.015 Δx, implicit solver.", "",
              "Formulations (each adds to the previous row's options where it says +):", ""]
     for tag, desc, _ in FORMULATIONS:
@@ -147,6 +152,10 @@ def main():
             res = errors(pts, read(os.path.join(ROOT, "tests", "reference", case["ref"])), case["kind"])
             lines.append(f"| {case['key']} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
             print(lines[-1], flush=True)
+            if "solid" in case:  # the same PD result against the 3-D solid reference
+                res = errors(pts, read(os.path.join(ROOT, "tests", "reference", case["solid"])), case["kind"])
+                lines.append(f"| {case['key']}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
+                print(lines[-1], flush=True)
     if not a.quick:
         case = CASES[0]
         ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
