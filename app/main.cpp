@@ -257,6 +257,16 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   return 0;
 }
 
+// A plot script's note names the staging folder it wrote into; the user finds the files in the
+// final one.
+std::string staged_note(std::string note, const OutputSet& outset) {
+  const std::string from = outset.stage().string(), to = outset.dir().string();
+  for (std::size_t at = note.find(from); !from.empty() && at != std::string::npos;
+       at = note.find(from, at + to.size()))
+    note.replace(at, from.size(), to);
+  return note;
+}
+
 // Explicit dynamics: a PVD series (one VTU per output under DIR/series/), energy.csv and
 // checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run. `st` is the
 // state to start from (fresh, or read from a checkpoint).
@@ -305,7 +315,7 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
       if (fs::exists(snap_file(i))) csvs.push_back(snap_file(i)), times.push_back(snap_t[i]);
     if (!csvs.empty()) {
       const std::string note = make_damage_maps(csvs, times, dir, c.name, c.output.damage_range);
-      if (!note.empty()) log(note);
+      if (!note.empty()) log(staged_note(note, outset));
     }
   }
   out.checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
@@ -496,7 +506,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
       std::vector<double> times;
       for (const auto& [t, f] : snaps) csvs.push_back(tmp / f), times.push_back(t);
       const std::string note = make_damage_maps(csvs, times, dir, c.name, c.output.damage_range);
-      if (!note.empty()) log(note);
+      if (!note.empty()) log(staged_note(note, *outset));
     }
     for (const auto& [t, f] : snaps) fs::remove(tmp / f);
     fs::remove_all(dir / "series");
@@ -507,7 +517,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
   if (c.output.plots && out.writes()) {
     const std::string note = make_plots(dir / "points.csv", dir, c.name);
-    if (!note.empty()) log(note);
+    if (!note.empty()) log(staged_note(note, *outset));
   }
   out.summary(dir / "summary.json", res, info);
   outset->commit();
