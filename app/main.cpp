@@ -251,7 +251,11 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
                            est.total(solver) / 1e6, memory_limit() / 1e9,
                            physical_memory_bytes() > 0 && memory_limit() == physical_memory_bytes()
                                ? ": this machine's memory"
-                               : ", --max-memory");
+                               : ", --max-memory")
+            << fmt::format("memory estimate per solver: implicit and quasi_static {:.1f} MB, "
+                           "explicit and adr {:.1f} MB (model {:.1f} MB)\n",
+                           est.total("implicit") / 1e6, est.total("explicit") / 1e6,
+                           est.model / 1e6);
   check_memory(file + ": solver.type", est, solver);
   std::cout << "case '" << name << "' is valid (solver: " << solver << ")\n";
   return 0;
