@@ -178,8 +178,10 @@ def main():
               "plate's un error (locking, δ = 2 h at N = 150).",
               "* What is left: r1 on the flat plate, concentrated in the interior near the clamp "
               "and sensitive to the transverse shear stiffness (ks = 5/6 in PD, effectively 1 in "
-              "the expanded-S8R reference; with ks = 1, lc+sc+mirror gives r1 0.87 % at L/h = 10, un 0.41 %), so "
-              "part of it may be the reference's: a C3D20R solid reference is the next step; "
+              "the expanded-S8R reference; with ks = 1, lc+sc+mirror gives r1 0.87 % at L/h = 10, un 0.41 %); "
+              "against the C3D20R solid it is smaller (the 'vs solid' rows), within 1 % plus the "
+              "references' own 0.6 % difference in r1 but not within 1 %; "
+              "a clamp model closer to the welded solid's and the ks question are the next steps; "
               "u2 and r2 on the stubby R = 1 panel (arc 2.6 h), where the seed's uncorrected "
               "lattice is closer than the corrected one, again pointing at the reference's "
               "idealisation as much as at PD."]
