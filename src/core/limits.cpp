@@ -57,6 +57,12 @@ MemoryEstimate estimate_memory(std::int64_t n_points, std::int64_t n_bonds) {
   return e;
 }
 
+std::int64_t estimate_bonds(double n_points, double horizon_factor) {
+  const double per_point = std::max(1.0, 3.14159265358979 * horizon_factor * horizon_factor);
+  const double n = std::min(n_points, 9e18);
+  return static_cast<std::int64_t>(std::min(n * std::min(per_point, std::max(0.0, n - 1.0)), 9e18));
+}
+
 void check_memory(const std::string& where, const MemoryEstimate& est, const std::string& solver) {
   const double need = est.total(solver), limit = memory_limit();
   // Point indices are 32-bit: a model past 2^31 points cannot be numbered, whatever the memory.

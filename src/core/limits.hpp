@@ -25,6 +25,9 @@ struct MemoryEstimate {
   double total(const std::string& solver) const;  // model + the named solver's extra
 };
 MemoryEstimate estimate_memory(std::int64_t n_points, std::int64_t n_bonds);
+// The bonds of n points before the families are built: π m² per point (a regular lattice's
+// family at horizon factor m), at most n − 1, capped in range of an int64.
+std::int64_t estimate_bonds(double n_points, double horizon_factor);
 
 // Throws pdshell::Error(where, "the model needs about N GB (...), the limit is M GB ...") when
 // `bytes` exceeds memory_limit().

@@ -38,11 +38,9 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
   const double ds = (sp.s1 - sp.s0) / sp.ns, dt = (sp.t1 - sp.t0) / sp.nt;
   // Sizes first (a huge grid is refused before its first point is evaluated): the material grid
   // with the family size of a regular lattice, π m² bonds per point.
-  const double bonds_per_point = std::max(1.0, 3.14159265358979 * sp.horizon_factor * sp.horizon_factor);
   auto check_size = [&](double n_points) {
-    const double n = std::min(n_points, 9e18);
-    const double nb = std::min(n * std::min(bonds_per_point, std::max(0.0, n - 1)), 9e18);
-    check_memory("", estimate_memory(static_cast<std::int64_t>(n), static_cast<std::int64_t>(nb)), "");
+    check_memory("", estimate_memory(static_cast<std::int64_t>(std::min(n_points, 9e18)),
+                                     estimate_bonds(n_points, sp.horizon_factor)), "");
   };
   check_size(double(sp.ns) * double(sp.nt));
 

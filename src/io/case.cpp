@@ -104,14 +104,14 @@ struct Reader {
 
   // A grid of a x b points whose count does not fit the point indices is refused here, before
   // the surface is built (which checks its memory with the layers).
-  static void check_grid(YamlMap& g, double a, double b) {
+  void check_grid(YamlMap& g, double a, double b) const {
     if (a * b <= 2147483647.0) return;
-    const double n = std::min(a * b, 9e18);
-    check_memory(g.where(""), estimate_memory(std::int64_t(n), std::int64_t(std::min(9e18, 28.0 * n))), "");
+    check_memory(g.where(""), estimate_memory(std::int64_t(std::min(a * b, 9e18)),
+                                              estimate_bonds(a * b, default_m)), "");
   }
 
   // Counts along two directions: `na`, `nb` keys or a `spacing` (m) over lengths la, lb.
-  static std::pair<int, int> counts(YamlMap& g, const char* na, const char* nb, double la,
+  std::pair<int, int> counts(YamlMap& g, const char* na, const char* nb, double la,
                                     double lb) {
     if (g.has("spacing")) {
       const double sp = g.require_double("spacing");
@@ -529,23 +529,27 @@ struct Reader {
 
   // The part a load entry is restricted to: its `part` key, or the part whose set it selects
   // (`set: panel` or `set: panel.<name>`); -1 for a selection across parts.
+  Index part_index(const std::string& name) const {  // -1: no such part
+    for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
+      if (c.cloud.parts[i].name == name) return static_cast<Index>(i);
+    return -1;
+  }
+  // The `part` key of an entry (-1 when absent), refused when it names no part.
+  Index part_key(YamlMap& m) const {
+    if (!m.has("part")) return -1;
+    const std::string name = m.require_string("part");
+    const Index k = part_index(name);
+    if (k < 0) m.fail("part", "no part named '" + name + "'");
+    return k;
+  }
+
   Index part_of_selection(YamlMap& m) {
-    auto find = [&](const std::string& name) {
-      for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
-        if (c.cloud.parts[i].name == name) return static_cast<Index>(i);
-      return Index{-1};
-    };
-    if (m.has("part")) {
-      const std::string name = m.require_string("part");
-      const Index k = find(name);
-      if (k < 0) m.fail("part", "no part named '" + name + "'");
-      return k;
-    }
+    if (m.has("part")) return part_key(m);
     if (!m.has("set")) return -1;
     const std::string set = resolved_set_name(m.require_string("set"));
-    if (const Index k = find(set); k >= 0) return k;
+    if (const Index k = part_index(set); k >= 0) return k;
     const auto dot = set.find('.');
-    return dot == std::string::npos ? Index{-1} : find(set.substr(0, dot));
+    return dot == std::string::npos ? Index{-1} : part_index(set.substr(0, dot));
   }
 
   std::string resolved_set_name(const std::string& name) {
@@ -841,13 +845,7 @@ struct Reader {
       if (!material_ids.count(name)) m.fail("material", "no material named '" + name + "'");
       mat = material_ids.at(name);
     }
-    Index part = -1;
-    if (m.has("part")) {
-      const std::string name = m.require_string("part");
-      for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
-        if (c.cloud.parts[i].name == name) part = static_cast<Index>(i);
-      if (part < 0) m.fail("part", "no part named '" + name + "'");
-    }
+    const Index part = part_key(m);
     const bool no_fail = !m.get_bool("breakable", true);
     if (!has_h && !has_f && mat < 0 && !no_fail)
       m.fail("", "give thickness, thickness_factor, material or breakable: false");
@@ -1035,12 +1033,10 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   {  // The families' size before they are built: π m² bonds per point, at most the part's points.
     std::vector<double> n_part(c.cloud.parts.size(), 0.0);
     for (Index o = 0; o < c.cloud.n_owners(); ++o) n_part[c.cloud.owner_part[o]] += 1.0;
-    double nb = 0.0;
-    for (std::size_t k = 0; k < n_part.size(); ++k) {
-      const double m = c.cloud.parts[k].horizon_factor;
-      nb += n_part[k] * std::min(std::max(0.0, n_part[k] - 1.0), 3.14159265358979 * m * m);
-    }
-    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), std::int64_t(std::min(nb, 9e18))), "");
+    std::int64_t nb = 0;
+    for (std::size_t k = 0; k < n_part.size(); ++k)
+      nb += estimate_bonds(n_part[k], c.cloud.parts[k].horizon_factor);
+    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), nb), "");
   }
   auto& real = c.cloud.sets["all"];
   for (Index p = 0; p < c.cloud.n_points(); ++p)
