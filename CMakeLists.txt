@@ -52,10 +52,12 @@ add_library(pdshell_lib STATIC
   src/geometry/gmsh.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp
+  src/model/resultants.cpp
   src/model/force_kernel.cpp
   src/model/stiffness.cpp
   src/model/damage.cpp
   src/solver/static_problem.cpp
+  src/solver/reactions.cpp
   src/solver/adr.cpp
   src/solver/implicit.cpp
   src/solver/quasi_static.cpp

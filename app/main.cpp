@@ -10,9 +10,13 @@
 #include <memory>
 #include <optional>
 #include <type_traits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "core/progress.hpp"
 #include "io/case.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv.hpp"
@@ -52,51 +56,77 @@ struct Results {
   const Partition* part = nullptr;
   PointCloud* global = nullptr;  // distributed: the whole cloud (temperatures refreshed here)
   Fingerprint fingerprint;       // of the global case: checkpoints carry it
+  const StaticProblem* pb = nullptr;  // for the mirrored layers, halo exchange and reactions
 
   bool writes() const { return !part || part->comm.rank() == 0; }
-  // Global q and φ on rank 0 (and the global cloud's temperatures).
-  void gather(const std::vector<double>& q, std::vector<double>& gq, std::vector<double>& phi) const {
+  // q with its mirrored layers expanded and (distributed) its halo refreshed.
+  std::vector<double> expanded(const std::vector<double>& q) const {
+    std::vector<double> qe = q;
+    pb->expand(qe.data());
+    pb->exchange(qe.data());
+    return qe;
+  }
+  // Support reactions at q under load_factor · f_ext (collective).
+  std::vector<Reaction> reactions(const std::vector<double>& q, double load_factor = 1.0) const {
+    const std::vector<double> qe = expanded(q);
+    std::vector<Reaction> r = compute_reactions(*pb, qe.data(), load_factor);
+    r.push_back(applied_loads(*pb, load_factor));
+    return r;
+  }
+  // Global q, φ and resultants on rank 0 (and the global cloud's temperatures).
+  void gather(const std::vector<double>& q, std::vector<double>& gq, std::vector<double>& phi,
+              Resultants* res = nullptr) const {
     const auto& cl = model.cloud();
     const std::vector<double> d = model.damage();
-    constexpr int w = kDofsPerPoint + 2;
+    constexpr int F = Resultants::kFields;
+    constexpr int w = kDofsPerPoint + 2 + F;
+    const std::vector<double> qe = expanded(q);
+    const Resultants local = compute_resultants(model, qe.data());
     std::vector<double> mine(std::size_t(w) * part->n_owned);
     for (Index P = 0; P < part->n_owned; ++P) {
       for (int a = 0; a < kDofsPerPoint; ++a) mine[w * P + a] = q[kDofsPerPoint * P + a];
       mine[w * P + 6] = d[P];
       mine[w * P + 7] = cl.temperature[P];
+      for (int f = 0; f < F; ++f) mine[w * P + 8 + f] = local.values[std::size_t(F) * P + f];
     }
     const std::vector<double> all = part->gather_points(mine.data(), w);
     if (!writes()) return;
     const Index n = part->n_global_points();
     gq.resize(std::size_t(kDofsPerPoint) * n);
     phi.resize(n);
+    if (res) res->values.resize(std::size_t(F) * n);
     for (Index p = 0; p < n; ++p) {
       for (int a = 0; a < kDofsPerPoint; ++a) gq[kDofsPerPoint * p + a] = all[w * p + a];
       phi[p] = all[w * p + 6];
       global->temperature[p] = all[w * p + 7];
+      if (res)
+        for (int f = 0; f < F; ++f) res->values[std::size_t(F) * p + f] = all[w * p + 8 + f];
     }
   }
   void points_csv(const fs::path& path, const std::vector<double>& q) const {
     if (!part) return write_points_csv(path, model, q);
     std::vector<double> gq, phi;
-    gather(q, gq, phi);
-    if (writes()) write_points_csv(path, *global, gq, phi);
+    Resultants res;
+    gather(q, gq, phi, &res);
+    if (writes()) write_points_csv(path, *global, gq, phi, res);
   }
   void vtu(const fs::path& path, const std::vector<double>& q) const {
     if (!part) return write_result_vtu(path, model, q);
     std::vector<double> gq, phi;
-    gather(q, gq, phi);
-    if (writes()) write_result_vtu(path, *global, gq, phi);
+    Resultants res;
+    gather(q, gq, phi, &res);
+    if (writes()) write_result_vtu(path, *global, gq, phi, res);
   }
-  void summary(const fs::path& path, const SolveResult& res, const RunInfo& info) const {
-    if (!part) return write_summary(path, model, res, info);
+  void summary(const fs::path& path, const SolveResult& res, const RunInfo& info,
+               const std::vector<Reaction>& reactions) const {
+    if (!part) return write_summary(path, model, res, info, reactions);
     std::int64_t broken = 0;
     for (auto s : model.bonds().intact) broken += s == 0;
     broken = part->comm.sum(broken);
     SolveResult g = res;
     std::vector<double> phi;
     gather(res.q, g.q, phi);
-    if (writes()) write_summary(path, *global, part->n_global_bonds(), broken, g, info);
+    if (writes()) write_summary(path, *global, part->n_global_bonds(), broken, g, info, reactions);
   }
   // Checkpoints hold the global state (any process count can continue them).
   void checkpoint(const fs::path& path, const ExplicitState& s) const {
@@ -118,6 +148,58 @@ struct Results {
   }
 };
 
+// Probes (output.probes): the mean DOFs of each probe's points, sampled as a run goes and
+// written to probes.csv (step, time, factor, <probe>.ux … <probe>.rz). Distributed: each process
+// adds its owned points' values; one sum gives them all (collective).
+struct ProbeSampler {
+  struct Entry {
+    Index local;  // point of this process's cloud
+    int probe;
+  };
+  std::vector<std::string> names;
+  std::vector<double> inv_count;  // 1 / points per probe
+  std::vector<Entry> entries;
+  const Partition* part = nullptr;
+  std::vector<std::vector<double>> rows;
+
+  ProbeSampler(const std::vector<OutputSettings::Probe>& probes, const Partition* p) : part(p) {
+    std::vector<std::vector<int>> of;  // global point -> probes
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      names.push_back(probes[k].name);
+      inv_count.push_back(1.0 / double(probes[k].points.size()));
+      for (Index g : probes[k].points) {
+        if (std::size_t(g) >= of.size()) of.resize(std::size_t(g) + 1);
+        of[g].push_back(int(k));
+      }
+    }
+    const Index n_local = part ? part->n_owned : Index(of.size());
+    for (Index P = 0; P < n_local; ++P) {
+      const Index g = part ? part->global_point[P] : P;
+      if (std::size_t(g) < of.size())
+        for (int k : of[g]) entries.push_back({P, k});
+    }
+  }
+  bool empty() const { return names.empty(); }
+  void sample(long step, double time, double factor, const std::vector<double>& q) {
+    if (empty()) return;
+    std::vector<double> v(kDofsPerPoint * names.size(), 0.0);
+    for (const auto& e : entries)
+      for (int a = 0; a < kDofsPerPoint; ++a)
+        v[kDofsPerPoint * e.probe + a] += q[std::size_t(kDofsPerPoint) * e.local + a];
+    if (part) part->comm.sum(v.data(), int(v.size()));
+    std::vector<double> row = {double(step), time, factor};
+    for (std::size_t i = 0; i < v.size(); ++i) row.push_back(v[i] * inv_count[i / kDofsPerPoint]);
+    rows.push_back(std::move(row));
+  }
+  void write(const fs::path& path) const {
+    if (empty()) return;
+    std::vector<std::string> cols = {"step", "time", "factor"};
+    for (const auto& n : names)
+      for (const char* d : kDofNames) cols.push_back(n + "." + d);
+    write_csv_rows(path, cols, rows);
+  }
+};
+
 StaticProblem make_problem(const ShellModel& model, Case& c) {
   StaticProblem pb;
   pb.model = &model;
@@ -125,6 +207,8 @@ StaticProblem make_problem(const ShellModel& model, Case& c) {
   pb.fixed = std::move(c.fixed);
   pb.prescribed = std::move(c.prescribed);
   pb.channels = std::move(c.channels);
+  pb.support_names = c.support_names;
+  pb.support_of = c.support_of;
   return pb;
 }
 
@@ -144,6 +228,7 @@ std::unique_ptr<Partition> distribute_case(Case& c, const Comm& comm, PointCloud
   take(c.fixed, kDofsPerPoint);
   take(c.prescribed, kDofsPerPoint);
   take(c.initial_velocity, kDofsPerPoint);
+  take(c.support_of, 1);
   for (auto& l : c.explicit_dynamics.temperature) take(l.dT, 1);
   c.channels.clear();  // quasi-static only
   return part;
@@ -257,6 +342,29 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
                            est.total("implicit") / 1e6, est.total("explicit") / 1e6,
                            est.model / 1e6);
   check_memory(file + ": solver.type", est, solver);
+  if (solver == "explicit") {  // the step the run will take, its count and a wall-time estimate
+    const ExplicitSettings& xs = c.explicit_dynamics;
+    StaticProblem pb = make_problem(model, c);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<double> q(model.n_dofs(), 0.0), f(model.n_dofs());
+    model.internal_forces(q.data(), f.data());
+    const double t_force =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ExplicitMasses M = explicit_masses(pb);
+    const StableStep st = stable_time_steps(pb, M, 1000, 1e-5, xs.dt);
+    const double dt = xs.dt > 0.0 ? xs.dt : xs.safety * st.dt;
+    const double steps = std::ceil(xs.end_time / dt - 1e-9);
+    std::cout << fmt::format("explicit: stable step {:.4g} s ({}), dt {:.4g} s ({}), {:.0f} steps "
+                             "to t = {:.4g} s; about {} of force evaluations ({:.3g} s each, "
+                             "one thread here){}\n",
+                             st.dt, st.method, dt,
+                             xs.dt > 0.0 ? "user" : fmt::format("safety {}", xs.safety), steps,
+                             xs.end_time, format_duration(steps * t_force), t_force,
+                             xs.contact.empty() ? "" : "; contact springs may lower the step");
+    if (xs.dt > 0.0 && xs.dt > st.dt && !xs.allow_unstable_dt)
+      std::cout << fmt::format("warning: solver.dt {:.4g} s exceeds the stable estimate {:.4g} s: "
+                               "the run will refuse it\n", xs.dt, st.dt);
+  }
   std::cout << "case '" << name << "' is valid (solver: " << solver << ")\n";
   return 0;
 }
@@ -275,7 +383,8 @@ std::string staged_note(std::string note, const OutputSet& outset) {
 // checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run. `st` is the
 // state to start from (fresh, or read from a checkpoint).
 SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& model,
-                         const Results& out, OutputSet& outset, ExplicitState& st) {
+                         const Results& out, OutputSet& outset, ExplicitState& st,
+                         ProbeSampler& probes) {
   const fs::path dir = outset.stage();
   if (out.writes()) fs::create_directories(dir / "series");
   auto frame_name = [](long step) { return fmt::format("series/step_{:08d}.vtu", step); };
@@ -304,8 +413,12 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   auto snapshot_due = [&](double time) {
     return next_snap < snap_t.size() && time >= snap_t[next_snap] * (1 - 1e-12);
   };
-  cb.reads_step = [&](long, double time) { return snapshot_due(time); };
+  const long probe_every = c.output.probe_every;
+  auto probe_due = [&](long step) { return !probes.empty() && step % probe_every == 0; };
+  cb.reads_step = [&](long step, double time) { return snapshot_due(time) || probe_due(step); };
   cb.step = [&](const ExplicitState& s) {
+    if (probe_due(s.step))
+      probes.sample(s.step, s.time, history_factor(c.explicit_dynamics.history, s.time), s.q);
     if (snapshot_due(s.time)) {
       while (snapshot_due(s.time)) ++next_snap;
       out.points_csv(snap_file(next_snap - 1), s.q);
@@ -398,7 +511,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   if (part && part->comm.rank() != 0) global = PointCloud{};  // only rank 0 writes
   StaticProblem pb = make_problem(model, c);
   pb.partition = part.get();
-  const Results out{model, part.get(), &global, fingerprint};
+  const Results out{model, part.get(), &global, fingerprint, &pb};
   const fs::path dir = outset->stage();  // results go here, and become final_dir at the end
   ExplicitState start;
   if (c.solver.type == "explicit") {
@@ -424,6 +537,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
       start = initial_explicit_state(pb, {}, c.initial_velocity);
     }
   }
+  ProbeSampler probes(c.output.probes, part.get());
   log(fmt::format("solving with {} ...", c.solver.type));
   std::vector<HistoryRow> history;
   // Quasi-static series: written into series.tmp/ as the run goes, renamed to series/ (with
@@ -439,6 +553,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                                                  : std::max(1, c.quasi_static.steps / 50);
     on_step = [&, every, next_snap = std::size_t{0}](const HistoryRow& row,
                                                      const std::vector<double>& q) mutable {
+      probes.sample(row.step, row.time, row.factor, q);
       if (c.output.vtu && (row.step % every == 0 || row.step == c.quasi_static.steps)) {
         const std::string name = fmt::format("step_{:06d}.vtu", row.step);
         write_result_vtu(tmp / name, model, q);
@@ -456,7 +571,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   SolveResult res;
   try {
     if (c.solver.type == "explicit") {
-      res = run_explicit(c, pb, model, out, *outset, start);
+      res = run_explicit(c, pb, model, out, *outset, start, probes);
       log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
     } else {
       if (c.solver.type == "quasi_static")
@@ -480,20 +595,37 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
 
   out.points_csv(dir / "points.csv", res.q);
+  if (c.solver.type == "implicit" || c.solver.type == "adr") probes.sample(1, 1.0, 1.0, res.q);
+  if (out.writes()) probes.write(dir / "probes.csv");
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
                                      "max_damage", "applied_x", "applied_y", "applied_z",
                                      "reaction_x", "reaction_y", "reaction_z", "crack_extension",
                                      "crack_length", "tip_x", "tip_y", "tip_z", "equilibrium"};
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    std::vector<std::vector<double>> rows;
+    // Every support's force and moment: <support>.Fx … <support>.Mz (NaN without equilibrium).
+    std::vector<std::string> support_names;
     for (const auto& r : history)
+      if (!r.supports.empty()) {
+        for (const auto& s : r.supports) support_names.push_back(s.name);
+        break;
+      }
+    for (const auto& name : support_names)
+      for (const char* comp : {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}) cols.push_back(name + "." + comp);
+    std::vector<std::vector<double>> rows;
+    for (const auto& r : history) {
       rows.push_back({double(r.step), r.time, r.factor, double(r.broken), double(r.new_broken),
                       r.max_damage, r.applied[0], r.applied[1], r.applied[2],
                       r.equilibrium ? r.reaction[0] : nan, r.equilibrium ? r.reaction[1] : nan,
                       r.equilibrium ? r.reaction[2] : nan, r.crack_extension, r.crack_length,
                       r.has_tip ? r.tip[0] : nan, r.has_tip ? r.tip[1] : nan,
                       r.has_tip ? r.tip[2] : nan, r.equilibrium ? 1.0 : 0.0});
+      for (std::size_t k = 0; k < support_names.size(); ++k)
+        for (int a = 0; a < 6; ++a)
+          rows.back().push_back(k < r.supports.size()
+                                    ? (a < 3 ? r.supports[k].force[a] : r.supports[k].moment[a - 3])
+                                    : nan);
+    }
     write_csv_rows(dir / "history.csv", cols, rows);
   }
   if (c.output.vtu) out.vtu(dir / "result.vtu", res.q);
@@ -519,12 +651,62 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   RunInfo info{c.name, c.file,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+  if (c.solver.type == "explicit") {
+    info.dynamic = true;
+    info.dt = start.dt;
+    info.end_time = start.time;
+    if (!start.energy.empty()) {
+      const EnergyRow& e = start.energy.back();
+      info.kinetic = e.kinetic, info.strain = e.strain, info.contact = e.contact;
+      info.external_work = e.external_work;
+    }
+  }
   if (c.output.plots && out.writes()) {
     const std::string note = make_plots(dir / "points.csv", dir, c.name);
     if (!note.empty()) log(staged_note(note, *outset));
   }
-  out.summary(dir / "summary.json", res, info);
+  // The reactions of the final state: under the solver's loads (static), the last step's
+  // (quasi-static: computed with its equilibrium), or the end time's load factor (explicit).
+  std::vector<Reaction> reactions;
+  if (c.solver.type == "quasi_static") {
+    if (!history.empty()) reactions = history.back().supports;
+  } else {
+    const double lam = c.solver.type == "explicit"
+                           ? history_factor(c.explicit_dynamics.history, start.time)
+                           : 1.0;
+    reactions = out.reactions(res.q, lam);
+  }
+  if (!reactions.empty() && out.writes()) {
+    std::string line;
+    for (const auto& r : reactions)
+      line += fmt::format("{}{} [{:.4g}, {:.4g}, {:.4g}] N", line.empty() ? "" : "; ", r.name,
+                          r.force[0], r.force[1], r.force[2]);
+    log("reactions: " + line);
+  }
+  out.summary(dir / "summary.json", res, info, reactions);
+  // The run on one screen: the largest displacement and rotation (owned material points, all
+  // processes), the stop reason, the energy balance of a dynamic run, the wall times.
+  double umax = 0.0, rmax = 0.0;
+  for (Index p = 0; p < pb.n_owned_points(); ++p) {
+    if (model.cloud().fictitious[p]) continue;
+    const double* v = &res.q[std::size_t(kDofsPerPoint) * p];
+    umax = std::max(umax, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    rmax = std::max(rmax, std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]));
+  }
+  umax = pb.max(umax), rmax = pb.max(rmax);
   outset->commit();
+  log(fmt::format("summary: max |u| {:.4g} m, max |r| {:.4g} rad{}{}", umax, rmax,
+                  res.stop_reason.empty() ? "" : "; " + res.stop_reason,
+                  info.dynamic ? fmt::format("; energy: kinetic {:.4g} J + strain {:.4g} J + "
+                                             "contact {:.4g} J - external work {:.4g} J = {:.4g} J",
+                                             info.kinetic, info.strain, info.contact,
+                                             info.external_work,
+                                             info.kinetic + info.strain + info.contact -
+                                                 info.external_work)
+                               : std::string()));
+  log(fmt::format("wall time: solve {:.2f} s (of which solver set-up {:.2f} s), total {:.2f} s",
+                  res.wall_s, res.setup_s,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
   log(fmt::format("results in {}", final_dir.string()));
   return 0;
 }
@@ -554,7 +736,11 @@ int main(int argc, char** argv) {
   const char* mem_help = "refuse models that need more memory than this (GB; default: this "
                          "machine's memory)";
   run->add_option("--max-memory", max_memory_gb, mem_help)->check(CLI::PositiveNumber);
+  int threads = 0;
+  const char* threads_help = "OpenMP threads (default: OMP_NUM_THREADS, else one per core)";
+  run->add_option("--threads", threads, threads_help)->check(CLI::Range(1, 4096));
   auto* check = app.add_subcommand("check", "validate a case and print the model size");
+  check->add_option("--threads", threads, threads_help)->check(CLI::Range(1, 4096));
   check->add_option("case", file, "case file (YAML)")->required();
   check->add_option("--set", sets, "override a case key")->expected(1, 1000);
   check->add_option("--max-memory", max_memory_gb, mem_help)->check(CLI::PositiveNumber);
@@ -584,6 +770,9 @@ int main(int argc, char** argv) {
     return code;
   };
   if (max_memory_gb > 0.0) set_memory_limit(max_memory_gb * 1e9);
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#endif
   try {
     if (run->parsed()) return cmd_run(file, outdir, sets, restart);
     if (check->parsed()) return g_rank == 0 ? cmd_check(file, sets) : 0;

@@ -36,6 +36,8 @@ struct Built {
     pb.fixed = c.fixed;
     pb.prescribed = c.prescribed;
     pb.channels = c.channels;
+    pb.support_names = c.support_names;
+    pb.support_of = c.support_of;
     return pb;
   }
 };

@@ -123,6 +123,8 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       if (!real) {
         fict.push_back(p);
         const int es = i < 0 ? 0 : (i >= sp.ns ? 1 : -1), et = j < 0 ? 2 : (j >= sp.nt ? 3 : -1);
+        // The support it belongs to (for reactions): beyond two edges, the s edge's.
+        cloud.sets[sp.name + "." + sp.edge_names[es >= 0 ? es : et] + ".layers"].push_back(p);
         const bool any_fixed = (es >= 0 && !support[es]->mirror) || (et >= 0 && !support[et]->mirror);
         if (!any_fixed) {  // every edge it lies beyond is mirrored: resolve the partner later
           mirrored.push_back({p, i, j});

@@ -49,7 +49,8 @@ struct SurfaceSpec {
 };
 
 // Adds the patch as a new part. Sets: "<name>" (material points), "<name>.<edge>" (the edge row,
-// with its edge length per point), "<name>.fictitious". Returns the part index.
+// with its edge length per point), "<name>.fictitious", "<name>.<edge>.layers" (the layer points
+// beyond a supported edge; a corner's go with its s edge). Returns the part index.
 // Fills `fixed_dofs` (fixed layer points and their fixed DOFs) and `ghosts` (mirrored layers).
 Index add_surface(PointCloud& cloud, const SurfaceSpec& spec,
                   std::vector<std::pair<Index, std::vector<int>>>* fixed_dofs,

@@ -84,6 +84,7 @@ struct Reader {
 
   std::vector<std::pair<Index, std::vector<int>>> layer_dofs;  // fictitious point -> fixed DOFs
   std::filesystem::path base_dir;  // relative file names in the case are relative to its folder
+  std::vector<std::pair<std::string, std::string>> support_sets;  // (support name, its set)
 
   static std::vector<int> parse_dofs(YamlMap& m, const std::string& key) {
     std::vector<int> ids;
@@ -259,6 +260,7 @@ struct Reader {
       ms.scale = scale;
       ms.orientation_point = orientation;
       ms.fictitious_groups = clamped;
+      for (const auto& G : clamped) support_sets.push_back({sp.name + "." + G, sp.name + "." + G});
       try {
         added.push_back(add_gmsh_part(c.cloud, ms));
       } catch (const Error& e) {
@@ -326,6 +328,10 @@ struct Reader {
         }
     for (std::size_t i = 0; i < added.size(); ++i)
       if (spacing_of[i] > 0.0) c.cloud.parts[added[i]].spacing = spacing_of[i];
+    if (points == "nodes" && !clamped.empty())
+      for (Index k : added)
+        support_sets.push_back({c.cloud.parts[k].name + ".clamped",
+                                c.cloud.parts[k].name + ".fictitious"});
     part.finish();
   }
 
@@ -497,6 +503,8 @@ struct Reader {
       for (std::size_t k = 0; k < i; ++k)
         if (sp.supports[i].edge == sp.supports[k].edge)
           part.fail("supports", "edge '" + sp.supports[i].edge + "' has two supports");
+    for (const auto& es : sp.supports)
+      support_sets.push_back({sp.name + "." + es.edge, sp.name + "." + es.edge + ".layers"});
     try {
       add_surface(c.cloud, sp, &layer_dofs, &c.cloud.ghosts);
     } catch (const Error& e) {
@@ -815,6 +823,10 @@ struct Reader {
 
   void read_constraint(YamlMap m) {
     const std::vector<Index> pts = select(m, "");  // first: its keys are then known to fail()
+    const int group = static_cast<int>(c.support_names.size());
+    c.support_names.push_back(m.path());
+    for (Index p : pts)
+      if (c.support_of[p] < 0) c.support_of[p] = group;
     const std::vector<int> ids = parse_dofs(m, "dofs");
     const double value = m.get_double("value", 0.0);
     LoadChannel* ch = open_channel(m);
@@ -955,7 +967,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   for (const auto& o : overrides) apply_override(doc, o, file);
   Case c;
   c.file = path;
-  Reader r{c, file, {}, 3.015, {}, path.has_parent_path() ? path.parent_path() : "."};
+  Reader r{c, file, {}, 3.015, {}, path.has_parent_path() ? path.parent_path() : ".", {}};
   YamlMap root(doc, file, "");
 
   std::string default_name = path.stem().string();
@@ -1050,6 +1062,15 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     for (int a : dofs) c.fixed[kDofsPerPoint * p + a] = 1;
   for (const auto& g : c.cloud.ghosts)  // dependent DOFs: not unknowns of the solvers
     for (int a = 0; a < kDofsPerPoint; ++a) c.fixed[kDofsPerPoint * g.point + a] = 1;
+  c.support_of.assign(c.cloud.n_points(), -1);
+  for (const auto& [name, set] : r.support_sets) {
+    const auto it = c.cloud.sets.find(set);
+    if (it == c.cloud.sets.end()) continue;
+    const int group = static_cast<int>(c.support_names.size());
+    c.support_names.push_back(name);
+    for (Index p : it->second)
+      if (c.support_of[p] < 0) c.support_of[p] = group;
+  }
 
   if (YAML::Node rg = root.raw("regions"); rg && !rg.IsNull()) {
     if (!rg.IsSequence()) root.fail("regions", "expected a list of {set|at|box|where, thickness}");
@@ -1219,6 +1240,25 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     if (!std::is_sorted(c.output.snapshots.begin(), c.output.snapshots.end()))
       out.fail("snapshots", "times must increase");
   }
+  if (YAML::Node pr = out.raw("probes"); pr && !pr.IsNull()) {
+    if (!pr.IsSequence()) out.fail("probes", "expected a list of {name, at|set|box|where}");
+    for (std::size_t i = 0; i < pr.size(); ++i) {
+      YamlMap m(pr[i], file, "output.probes." + std::to_string(i));
+      OutputSettings::Probe probe;
+      probe.name = m.require_string("name");
+      if (probe.name.empty() || probe.name.find_first_of(",\"\n") != std::string::npos)
+        m.fail("name", "must be a non-empty name without commas or quotes (a CSV column prefix)");
+      for (const auto& q : c.output.probes)
+        if (q.name == probe.name) m.fail("name", "duplicate probe name '" + probe.name + "'");
+      for (Index p : r.select(m, ""))
+        if (!c.cloud.fictitious[p]) probe.points.push_back(p);
+      if (probe.points.empty()) m.fail("", "the probe selects no material points");
+      m.finish();
+      c.output.probes.push_back(std::move(probe));
+    }
+  }
+  c.output.probe_every = out.get_int("probe_every", 1);
+  if (c.output.probe_every < 1) out.fail("probe_every", "must be at least 1 (steps)");
   out.finish();
   if (c.output.dir.empty()) c.output.dir = std::filesystem::path("out") / c.name;
 

@@ -20,6 +20,14 @@ struct OutputSettings {
   int series_every = 0;
   std::vector<double> snapshots;
   double damage_range = 0.37;
+  // Probes (probes.csv): the mean DOFs of each probe's points over the steps; explicit runs
+  // sample every `probe_every` steps.
+  struct Probe {
+    std::string name;
+    std::vector<Index> points;  // material points, global indices
+  };
+  std::vector<Probe> probes;
+  long probe_every = 1;
 };
 
 struct Case {
@@ -37,6 +45,11 @@ struct Case {
   std::vector<std::uint8_t> fixed;
   std::vector<double> prescribed;
   std::vector<LoadChannel> channels;  // loads / constraints with their own `history`
+  // Supports, for their reactions: "<part>.<edge>" (fixed or mirrored layers), "<part>.<group>"
+  // (a mesh's clamped groups), "constraints.<i>"; per point the first support it belongs to
+  // (−1: none).
+  std::vector<std::string> support_names;
+  std::vector<int> support_of;
 };
 
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).

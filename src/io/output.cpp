@@ -32,16 +32,29 @@ std::vector<Index> real_points(const PointCloud& cloud) {
 
 }  // namespace
 
+Resultants model_resultants(const ShellModel& model, const std::vector<double>& q) {
+  std::vector<double> qe = q;
+  for (const auto& g : model.cloud().ghosts)
+    for (int a = 0; a < kDofsPerPoint; ++a)
+      qe[kDofsPerPoint * g.point + a] = g.sign[a] * qe[kDofsPerPoint * g.partner + a];
+  return compute_resultants(model, qe.data());
+}
+
 void write_points_csv(const std::filesystem::path& path, const ShellModel& model,
                       const std::vector<double>& q) {
-  write_points_csv(path, model.cloud(), q, model.damage());
+  write_points_csv(path, model.cloud(), q, model.damage(), model_resultants(model, q));
 }
 
 void write_points_csv(const std::filesystem::path& path, const PointCloud& cloud,
-                      const std::vector<double>& q, const std::vector<double>& phi) {
+                      const std::vector<double>& q, const std::vector<double>& phi,
+                      const Resultants& res) {
   const auto pts = real_points(cloud);
   std::vector<std::string> names = {"x", "y", "z", "ux", "uy", "uz", "rx", "ry", "rz",
                                     "damage", "part", "joint", "thickness", "temperature"};
+  const std::size_t n_base = names.size();
+  const bool has_res = !res.values.empty();
+  if (has_res)
+    for (const char* f : Resultants::kNames) names.push_back(f);
   std::vector<std::vector<double>> cols(names.size(), std::vector<double>(pts.size()));
   for (std::size_t m = 0; m < pts.size(); ++m) {
     const Index p = pts[m];
@@ -53,6 +66,9 @@ void write_points_csv(const std::filesystem::path& path, const PointCloud& cloud
     cols[11][m] = cloud.owner_offset[p + 1] - cloud.owner_offset[p] > 1 ? 1.0 : 0.0;
     cols[12][m] = cloud.owner_thickness[o];
     cols[13][m] = cloud.temperature[p];
+    if (has_res)
+      for (int f = 0; f < Resultants::kFields; ++f)
+        cols[n_base + f][m] = res.values[std::size_t(Resultants::kFields) * p + f];
   }
   std::vector<const std::vector<double>*> data;
   for (auto& c : cols) data.push_back(&c);
@@ -61,11 +77,12 @@ void write_points_csv(const std::filesystem::path& path, const PointCloud& cloud
 
 void write_result_vtu(const std::filesystem::path& path, const ShellModel& model,
                       const std::vector<double>& q) {
-  write_result_vtu(path, model.cloud(), q, model.damage());
+  write_result_vtu(path, model.cloud(), q, model.damage(), model_resultants(model, q));
 }
 
 void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud,
-                      const std::vector<double>& q, const std::vector<double>& phi) {
+                      const std::vector<double>& q, const std::vector<double>& phi,
+                      const Resultants& res) {
   const auto pts = real_points(cloud);
   std::vector<std::array<double, 3>> x(pts.size());
   PointField disp{"displacement", 3, std::vector<double>(3 * pts.size())};
@@ -91,19 +108,40 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
     part.values[m] = cloud.owner_part[o];
     joint.values[m] = cloud.owner_offset[p + 1] - cloud.owner_offset[p] > 1 ? 1 : 0;
   }
-  write_vtu(path, x, {disp, rot, dmg, thk, tmp, nrm}, {part, joint});
+  // Resultants in the local frame (tangent = axis 1): N, M as (11, 22, 12), Q as (1, 2).
+  PointField tan{"tangent", 3, std::vector<double>(3 * pts.size())};
+  for (std::size_t m = 0; m < pts.size(); ++m)
+    for (int a = 0; a < 3; ++a) tan.values[3 * m + a] = cloud.owner_tangent[cloud.owner_offset[pts[m]]][a];
+  std::vector<PointField> fields = {disp, rot, dmg, thk, tmp, nrm, tan};
+  if (!res.values.empty()) {
+    constexpr int F = Resultants::kFields;
+    PointField N{"membrane_force", 3, std::vector<double>(3 * pts.size())};
+    PointField M{"bending_moment", 3, std::vector<double>(3 * pts.size())};
+    PointField Q{"shear_force", 2, std::vector<double>(2 * pts.size())};
+    PointField vt{"von_mises_top", 1, std::vector<double>(pts.size())};
+    PointField vb{"von_mises_bottom", 1, std::vector<double>(pts.size())};
+    for (std::size_t m = 0; m < pts.size(); ++m) {
+      const double* v = &res.values[std::size_t(F) * pts[m]];
+      for (int a = 0; a < 3; ++a) N.values[3 * m + a] = v[a], M.values[3 * m + a] = v[3 + a];
+      Q.values[2 * m] = v[6], Q.values[2 * m + 1] = v[7];
+      vt.values[m] = v[8], vb.values[m] = v[9];
+    }
+    for (auto* f : {&N, &M, &Q, &vt, &vb}) fields.push_back(std::move(*f));
+  }
+  write_vtu(path, x, fields, {part, joint});
 }
 
 void write_summary(const std::filesystem::path& path, const ShellModel& model,
-                   const SolveResult& result, const RunInfo& info) {
+                   const SolveResult& result, const RunInfo& info,
+                   const std::vector<Reaction>& reactions) {
   std::int64_t broken = 0;
   for (auto s : model.bonds().intact) broken += s == 0;
-  write_summary(path, model.cloud(), model.bonds().n_bonds(), broken, result, info);
+  write_summary(path, model.cloud(), model.bonds().n_bonds(), broken, result, info, reactions);
 }
 
 void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
                    std::int64_t n_bonds, std::int64_t n_broken, const SolveResult& result,
-                   const RunInfo& info) {
+                   const RunInfo& info, const std::vector<Reaction>& reactions) {
   const auto pts = real_points(cloud);
   std::vector<double> maxabs(kDofsPerPoint, 0.0);
   for (Index p : pts)
@@ -113,9 +151,9 @@ void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
   j.add("case", info.case_name)
       .add("case_file", info.case_file.string())
       .add("solver", result.solver)
-      .add("iterations", static_cast<std::int64_t>(result.iterations))
-      .add("final_residual", result.residual)
-      .add("solve_wall_s", result.wall_s)
+      .add(info.dynamic ? "steps" : "iterations", static_cast<std::int64_t>(result.iterations));
+  if (!info.dynamic) j.add("final_residual", result.residual);
+  j.add("solve_wall_s", result.wall_s)
       .add("setup_wall_s", result.setup_s)
       .add("total_wall_s", info.total_wall_s)
       .add("stop_reason", result.stop_reason)
@@ -124,9 +162,31 @@ void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
       .add("bonds", n_bonds)
       .add("broken_bonds", n_broken)
       .add("dofs", std::int64_t{kDofsPerPoint} * cloud.n_points());
+  if (info.dynamic) {
+    j.add("dt", info.dt).add("end_time", info.end_time);
+    j.begin_object("energy")
+        .add("kinetic", info.kinetic)
+        .add("strain", info.strain)
+        .add("contact", info.contact)
+        .add("external_work", info.external_work)
+        .add("balance", info.kinetic + info.strain + info.contact - info.external_work)
+        .end_object();
+  }
   j.begin_object("max_abs");
   for (int a = 0; a < kDofsPerPoint; ++a) j.add(kDofNames[a], maxabs[a]);
   j.end_object();
+  if (!reactions.empty()) {
+    // Support reactions (force [N], moment about the origin [N m], global axes) and the
+    // applied loads: Σ reactions + applied = 0 at equilibrium.
+    j.begin_object("reactions");
+    for (const auto& r : reactions) {
+      j.begin_object(r.name);
+      j.add("force", std::vector<double>{r.force[0], r.force[1], r.force[2]});
+      j.add("moment", std::vector<double>{r.moment[0], r.moment[1], r.moment[2]});
+      j.end_object();
+    }
+    j.end_object();
+  }
   const std::string text = j.str() + "\n";
   write_file_atomic(path, [&](std::ostream& os) { os << text; });
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
 
@@ -104,8 +105,12 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_report).count() >= settings.progress_interval_s) {
         const double el = std::chrono::duration<double>(now - t0).count();
-        progress(fmt::format("ADR  iteration {:>9}  residual {:.3e}  {:.0f} it/s", it, rel,
-                             it / std::max(el, 1e-9)));
+        // The share done on a log scale of the residual (1 → tol), the usual linear rate.
+        const double frac = std::clamp(std::log(rel) / std::log(tol), 1e-6, 1.0);
+        progress(fmt::format("ADR  iteration {:>9}  residual {:.3e} (tolerance {:.1e})  {:.0f} "
+                             "it/s, ETA {} (at the rate so far)",
+                             it, rel, tol, it / std::max(el, 1e-9),
+                             format_duration(el * (1.0 - frac) / frac)));
         last_report = now;
       }
     }

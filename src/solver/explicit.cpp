@@ -1,6 +1,8 @@
 // Explicit dynamics: velocity Verlet with lumped masses (see explicit.hpp for the equations).
 #include "solver/explicit.hpp"
 
+#include "core/progress.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
@@ -607,6 +609,8 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   }
 
   auto last_report = Clock::now();
+  const auto t_loop = last_report;  // the steps' rate, for the progress lines' ETA
+  const long first_step = st.step;
   double broken_total = 0;  // directed bonds, all processes
   for (auto s : model.bonds().intact) broken_total += s == 0;
   broken_total = problem.sum(broken_total);
@@ -666,8 +670,12 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
       const auto now = Clock::now();
       if (std::chrono::duration<double>(now - last_report).count() >= settings.progress_interval_s) {
         last_report = now;
-        cb.progress(fmt::format("explicit: step {}/{}  t = {:.4g} s  broken bonds {}", step,
-                                n_steps, t_new, broken_total));
+        cb.progress(fmt::format("explicit: step {}/{}  t = {:.4g} s  broken bonds {}  ({})", step,
+                                n_steps, t_new, broken_total,
+                                progress_text(double(step), double(n_steps),
+                                              double(step - first_step),
+                                              std::chrono::duration<double>(now - t_loop).count(),
+                                              "steps")));
       }
     }
   }

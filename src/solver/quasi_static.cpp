@@ -7,8 +7,10 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "model/damage.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/reactions.hpp"
 
 namespace pdshell {
 namespace {
@@ -226,6 +228,13 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       if (driven[i]) row.reaction[i % kDofsPerPoint] -= f[i];
       row.applied[i % kDofsPerPoint] += pb.f_ext[i];
     }
+    if (row.equilibrium) {
+      std::vector<double> qe = res.q;
+      pb.expand(qe.data());
+      pb.exchange(qe.data());
+      row.supports = compute_reactions(pb, qe.data());
+      row.supports.push_back(applied_loads(pb));
+    }
     tracker.update(intact0, row);
     if (rows) rows->push_back(row);
     if (on_step) on_step(row, res.q);
@@ -238,9 +247,12 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                      std::chrono::duration<double>(now - last_report).count() >= 2.0)) {
       last_report = now;
       progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  broken bonds {} (+{})  "
-                           "max damage {:.3f}  crack +{:.4g} m  {} iterations, {} rounds",
+                           "max damage {:.3f}  crack +{:.4g} m  {} iterations, {} rounds  ({})",
                            step, qs.steps, lam, broken, new_broken, row.max_damage,
-                           row.crack_extension, iterations, rounds));
+                           row.crack_extension, iterations, rounds,
+                           progress_text(step, qs.steps, step,
+                                         std::chrono::duration<double>(now - t0).count(),
+                                         "steps")));
     }
   }
   res.solver = "quasi_static/" + qs.inner;

@@ -1,6 +1,7 @@
 // What a solver sees: internal forces f_int(q) (the kernel), external nodal loads, constraints.
 // ADR, implicit and (later) explicit solvers share this one interface.
 #pragma once
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -25,6 +26,10 @@ struct StaticProblem {
   std::vector<std::uint8_t> fixed;      // 1: DOF prescribed
   std::vector<double> prescribed;       // value of fixed DOFs (others ignored)
   std::vector<LoadChannel> channels;    // entries with their own history (quasi-static only)
+  // Supports, for their reactions (solver/reactions.hpp): names, and per point the index of the
+  // support it belongs to (−1: none; empty: no groups).
+  std::vector<std::string> support_names;
+  std::vector<int> support_of;
   // Mirrored layer points (model->cloud().ghosts): q_ghost = sign ∘ q_partner. Their DOFs are
   // marked fixed (not unknowns); the residual folds their forces onto the partners
   // (f_p += sign ∘ f_g), so the reduced problem is the energy minimum over the material DOFs.
@@ -128,6 +133,13 @@ struct QuasiStaticSettings {
   int max_rounds = 200;            // equilibrium/breaking rounds per step
 };
 
+// A support's reaction (solver/reactions.hpp): the force and moment it exerts on the structure.
+struct Reaction {
+  std::string name;
+  std::array<double, 3> force{};   // [N], global axes
+  std::array<double, 3> moment{};  // about the global origin [N m]
+};
+
 struct HistoryRow {
   int step = 0;
   double time = 0.0, factor = 0.0;
@@ -135,6 +147,8 @@ struct HistoryRow {
   double max_damage = 0.0;
   double reaction[3] = {0, 0, 0};  // Σ −f_int on the driven DOFs (prescribed ≠ 0) [N]
   double applied[3] = {0, 0, 0};   // Σ of the applied nodal forces [N]
+  std::vector<Reaction> supports;  // every support's reaction, then "applied" (empty without
+                                   // equilibrium)
   // Crack growth from the bonds broken during the run (not the pre-existing ones): a straight
   // crack of length Δx cuts Nc directed bonds, so extension ≈ (new broken) Δx / Nc. The length
   // adds the pre-existing segments; the tip is the broken bond (midpoint) farthest from the
