@@ -1,4 +1,5 @@
-// Output files: atomic writes, VTU/PVD structure and exact binary payloads, CSV round trips.
+// Output files: atomic writes, VTU/PVD structure, compressed payloads and surface cells read
+// back exactly, CSV round trips.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -15,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <zlib.h>
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -60,64 +63,110 @@ void spit(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-// Independent of the writer's encoder on purpose: a test decoder (RFC 4648, padded).
-std::vector<unsigned char> base64_decode(const std::string& text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::vector<unsigned char> out;
-  uint32_t acc = 0;
-  int bits = 0;
-  for (char c : text) {
-    if (c == '=') break;
-    if (std::isspace(static_cast<unsigned char>(c))) continue;
-    const int v = value(c);
-    if (v < 0) throw std::runtime_error(std::string("bad base64 character '") + c + "'");
-    acc = (acc << 6) | static_cast<uint32_t>(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<unsigned char>((acc >> bits) & 0xFF));
-    }
+// A reader of the VTU layout (raw appended data, zlib blocks, UInt64 headers), written from the
+// VTK file-format spec and independent of the writer: every array's header is checked, its
+// blocks are inflated to exactly the sizes the header gives, and the arrays must tile the
+// appended section with nothing left over.
+struct VtuArray {
+  std::string section;  // PointData, Points or Cells
+  std::string type, name;
+  int n_components = 0;
+  std::string bytes;  // the inflated values
+  std::uint64_t n_blocks = 0, block_size = 0, last_size = 0;
+};
+
+struct Vtu {
+  std::string head;  // the XML before the appended data
+  std::vector<VtuArray> arrays;
+
+  std::string attribute(const std::string& key) const { return attribute_of(head, key); }
+  const VtuArray* find(const std::string& section, const std::string& name) const {
+    for (const auto& a : arrays)
+      if (a.section == section && a.name == name) return &a;
+    ADD_FAILURE() << "no array " << section << "/" << name;
+    return nullptr;
   }
-  return out;
+  template <typename T>
+  std::vector<T> values(const std::string& section, const std::string& name) const {
+    const VtuArray* a = find(section, name);
+    if (!a) return {};
+    EXPECT_EQ(a->bytes.size() % sizeof(T), 0u) << name;
+    std::vector<T> v(a->bytes.size() / sizeof(T));
+    if (!v.empty()) std::memcpy(v.data(), a->bytes.data(), v.size() * sizeof(T));
+    return v;
+  }
+
+  // The value of ` key="..."` in the first tag of `text` that has it.
+  static std::string attribute_of(const std::string& text, const std::string& key) {
+    const std::string k = " " + key + "=\"";
+    const size_t at = text.find(k);
+    if (at == std::string::npos) return "";
+    const size_t b = at + k.size();
+    return text.substr(b, text.find('"', b) - b);
+  }
+};
+
+std::uint64_t word_at(const std::string& s, size_t at) {
+  std::uint64_t w = 0;
+  if (at + sizeof w > s.size()) throw std::runtime_error("header past the end of the data");
+  std::memcpy(&w, s.data() + at, sizeof w);
+  return w;
 }
 
-// The text content of the first <DataArray ...> whose opening tag contains `marker`.
-std::string data_array_text(const std::string& xml, const std::string& marker) {
-  size_t pos = 0;
-  while ((pos = xml.find("<DataArray", pos)) != std::string::npos) {
-    const size_t tag_end = xml.find('>', pos);
-    if (tag_end == std::string::npos) break;
-    if (xml.substr(pos, tag_end - pos).find(marker) != std::string::npos) {
-      const size_t close = xml.find("</DataArray>", tag_end);
-      return xml.substr(tag_end + 1, close - tag_end - 1);
+Vtu read_vtu(const fs::path& path) {
+  const std::string raw = slurp(path);
+  Vtu v;
+  const std::string open = "<AppendedData encoding=\"raw\">";
+  const size_t app = raw.find(open);
+  if (app == std::string::npos) throw std::runtime_error("no raw AppendedData");
+  const size_t underscore = raw.find('_', app + open.size());
+  if (underscore == std::string::npos) throw std::runtime_error("no '_' opening the data");
+  const std::string tail = "\n  </AppendedData>\n</VTKFile>\n";
+  if (raw.size() < tail.size() || raw.compare(raw.size() - tail.size(), tail.size(), tail) != 0)
+    throw std::runtime_error("the file does not end with the appended data's close");
+  v.head = raw.substr(0, app);
+  const std::string data = raw.substr(underscore + 1, raw.size() - tail.size() - underscore - 1);
+  size_t pos = 0, expected_offset = 0;
+  while ((pos = v.head.find("<DataArray", pos)) != std::string::npos) {
+    const std::string tag = v.head.substr(pos, v.head.find('>', pos) - pos + 1);
+    VtuArray a;
+    size_t best = 0;
+    for (const char* s : {"<PointData>", "<Points>", "<Cells>"}) {
+      const size_t at = v.head.rfind(s, pos);
+      if (at != std::string::npos && at >= best) best = at, a.section = std::string(s + 1, std::strlen(s) - 2);
     }
-    pos = tag_end;
+    a.type = Vtu::attribute_of(tag, "type");
+    a.name = Vtu::attribute_of(tag, "Name");
+    a.n_components = std::stoi(Vtu::attribute_of(tag, "NumberOfComponents"));
+    EXPECT_EQ(Vtu::attribute_of(tag, "format"), "appended") << tag;
+    const size_t offset = std::stoull(Vtu::attribute_of(tag, "offset"));
+    EXPECT_EQ(offset, expected_offset) << tag;  // the arrays follow each other, no gaps
+    // Header: [blocks, block size, last block's size if partial (0: full), compressed sizes].
+    a.n_blocks = word_at(data, offset);
+    a.block_size = word_at(data, offset + 8);
+    a.last_size = word_at(data, offset + 16);
+    EXPECT_LT(a.last_size, a.block_size) << tag;
+    size_t at = offset + 8 * (3 + a.n_blocks);
+    for (std::uint64_t b = 0; b < a.n_blocks; ++b) {
+      const std::uint64_t csize = word_at(data, offset + 8 * (3 + b));
+      const std::uint64_t usize =
+          b + 1 == a.n_blocks && a.last_size != 0 ? a.last_size : a.block_size;
+      if (at + csize > data.size()) throw std::runtime_error("a block past the end of the data");
+      std::string block(usize, '\0');
+      uLongf got = static_cast<uLongf>(usize);
+      const int rc = uncompress(reinterpret_cast<Bytef*>(block.data()), &got,
+                                reinterpret_cast<const Bytef*>(data.data() + at), csize);
+      EXPECT_EQ(rc, Z_OK) << tag << " block " << b;
+      EXPECT_EQ(got, usize) << tag << " block " << b;
+      a.bytes += block;
+      at += csize;
+    }
+    expected_offset = at;
+    v.arrays.push_back(std::move(a));
+    pos += tag.size();
   }
-  ADD_FAILURE() << "no DataArray with " << marker;
-  return {};
-}
-
-// Decodes one inline binary array: UInt64 byte count, then the values.
-template <typename T>
-std::vector<T> decode_array(const std::string& xml, const std::string& marker) {
-  const auto bytes = base64_decode(data_array_text(xml, marker));
-  EXPECT_GE(bytes.size(), sizeof(uint64_t));
-  if (bytes.size() < sizeof(uint64_t)) return {};
-  uint64_t n_bytes = 0;
-  std::memcpy(&n_bytes, bytes.data(), sizeof n_bytes);
-  EXPECT_EQ(n_bytes, bytes.size() - sizeof n_bytes);
-  EXPECT_EQ(n_bytes % sizeof(T), 0u);
-  std::vector<T> values(n_bytes / sizeof(T));
-  if (!values.empty())
-    std::memcpy(values.data(), bytes.data() + sizeof n_bytes, values.size() * sizeof(T));
-  return values;
+  EXPECT_EQ(expected_offset, data.size()) << "the arrays do not fill the appended data";
+  return v;
 }
 
 bool tmp_files_in(const fs::path& dir) {
@@ -144,29 +193,101 @@ TEST(Io, VtuWritesExactBinaryArrays) {
   EXPECT_FALSE(fs::exists(dir.path() / "step_0001.vtu.tmp"));
   EXPECT_FALSE(tmp_files_in(dir.path()));
 
-  const std::string xml = slurp(file);
-  EXPECT_NE(xml.find("type=\"UnstructuredGrid\""), std::string::npos);
-  EXPECT_NE(xml.find("header_type=\"UInt64\""), std::string::npos);
-  EXPECT_NE(xml.find("NumberOfPoints=\"3\""), std::string::npos);
-  EXPECT_NE(xml.find("NumberOfCells=\"3\""), std::string::npos);
-  EXPECT_NE(xml.find("</VTKFile>"), std::string::npos);
+  const Vtu v = read_vtu(file);
+  EXPECT_NE(v.head.find("type=\"UnstructuredGrid\""), std::string::npos);
+  EXPECT_EQ(v.attribute("header_type"), "UInt64");
+  EXPECT_EQ(v.attribute("compressor"), "vtkZLibDataCompressor");
+  EXPECT_EQ(v.attribute("NumberOfPoints"), "3");
+  EXPECT_EQ(v.attribute("NumberOfCells"), "3");
+  ASSERT_EQ(v.arrays.size(), 7u);  // damage, u, id, points, connectivity, offsets, types
 
-  const auto u_read = decode_array<double>(xml, "Name=\"u\"");
+  const auto u_read = v.values<double>("PointData", "u");
   ASSERT_EQ(u_read.size(), u.size());
   for (size_t i = 0; i < u.size(); ++i) {
     EXPECT_EQ(std::memcmp(&u_read[i], &u[i], sizeof(double)), 0) << "u[" << i << "]";
   }
-  EXPECT_EQ(decode_array<double>(xml, "Name=\"damage\""), damage);
-  EXPECT_EQ(decode_array<int32_t>(xml, "Name=\"id\""), (std::vector<int32_t>{7, -8, 9}));
+  EXPECT_EQ(v.find("PointData", "u")->n_components, 3);
+  EXPECT_EQ(v.find("PointData", "u")->type, "Float64");
+  EXPECT_EQ(v.values<double>("PointData", "damage"), damage);
+  EXPECT_EQ(v.find("PointData", "id")->type, "Int32");
+  EXPECT_EQ(v.values<int32_t>("PointData", "id"), (std::vector<int32_t>{7, -8, 9}));
 
-  const auto pts = decode_array<double>(xml, "type=\"Float64\" NumberOfComponents=\"3\"");
+  const auto pts = v.values<double>("Points", "Points");
   ASSERT_EQ(pts.size(), 9u);
   for (size_t i = 0; i < 3; ++i) {
     for (size_t c = 0; c < 3; ++c) EXPECT_EQ(pts[3 * i + c], x[i][c]);
   }
-  EXPECT_EQ(decode_array<int64_t>(xml, "Name=\"connectivity\""), (std::vector<int64_t>{0, 1, 2}));
-  EXPECT_EQ(decode_array<int64_t>(xml, "Name=\"offsets\""), (std::vector<int64_t>{1, 2, 3}));
-  EXPECT_EQ(decode_array<uint8_t>(xml, "Name=\"types\""), (std::vector<uint8_t>{1, 1, 1}));
+  // No cells given: one vertex per point.
+  EXPECT_EQ(v.values<int64_t>("Cells", "connectivity"), (std::vector<int64_t>{0, 1, 2}));
+  EXPECT_EQ(v.values<int64_t>("Cells", "offsets"), (std::vector<int64_t>{1, 2, 3}));
+  EXPECT_EQ(v.values<uint8_t>("Cells", "types"), (std::vector<uint8_t>{1, 1, 1}));
+}
+
+// The compression header of the VTK spec: blocks of 32 KiB, the last one's size when partial
+// (0 when full), one compressed size per block; arrays of several blocks round-trip exactly.
+TEST(Io, VtuCompressedBlocksFollowTheSpec) {
+  TempDir dir;
+  const fs::path file = dir.path() / "blocks.vtu";
+  const size_t n = 5000;
+  std::vector<std::array<double, 3>> x(n);
+  std::vector<double> a(4096), u(3 * n);
+  std::vector<int32_t> id(n);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> dist(-1.0, 1.0);
+  for (auto& p : x) p = {dist(rng), dist(rng), dist(rng)};
+  for (auto& w : u) w = dist(rng);
+  for (size_t i = 0; i < n; ++i) id[i] = static_cast<int32_t>(i * 2654435761u);
+  pdshell::write_vtu(file, x, {{"u", 3, u}}, {{"id", id}});
+  const Vtu v = read_vtu(file);
+  const VtuArray* ua = v.find("PointData", "u");
+  ASSERT_NE(ua, nullptr);
+  EXPECT_EQ(ua->block_size, 32768u);
+  EXPECT_EQ(ua->n_blocks, 4u);                      // 120 000 bytes
+  EXPECT_EQ(ua->last_size, 120000u - 3 * 32768u);  // partial
+  EXPECT_EQ(v.values<double>("PointData", "u"), u);
+  EXPECT_EQ(v.values<int32_t>("PointData", "id"), id);
+  const auto pts = v.values<double>("Points", "Points");
+  ASSERT_EQ(pts.size(), 3 * n);
+  EXPECT_EQ(std::memcmp(pts.data(), x.data(), pts.size() * sizeof(double)), 0);
+
+  // 4096 doubles fill one block exactly: the last size is 0.
+  for (auto& w : a) w = dist(rng);
+  pdshell::write_vtu(file, std::vector<std::array<double, 3>>(x.begin(), x.begin() + 4096),
+                     {{"a", 1, a}});
+  const Vtu w = read_vtu(file);
+  EXPECT_EQ(w.find("PointData", "a")->n_blocks, 1u);
+  EXPECT_EQ(w.find("PointData", "a")->last_size, 0u);
+  EXPECT_EQ(w.values<double>("PointData", "a"), a);
+}
+
+TEST(Io, VtuWritesGivenCellsAndRejectsMalformedOnes) {
+  TempDir dir;
+  const fs::path file = dir.path() / "cells.vtu";
+  const std::vector<std::array<double, 3>> x = {
+      {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}, {3, 3, 3}};
+  pdshell::VtuCells cells{{9, 5, 1}, {0, 1, 2, 3, 1, 4, 2, 5}, {4, 7, 8}};
+  pdshell::write_vtu(file, x, {}, {}, cells);
+  const Vtu v = read_vtu(file);
+  EXPECT_EQ(v.attribute("NumberOfCells"), "3");
+  EXPECT_EQ(v.values<uint8_t>("Cells", "types"), cells.types);
+  EXPECT_EQ(v.values<int64_t>("Cells", "connectivity"), cells.connectivity);
+  EXPECT_EQ(v.values<int64_t>("Cells", "offsets"), cells.offsets);
+
+  const fs::path bad = dir.path() / "bad.vtu";
+  auto refused = [&](pdshell::VtuCells c, const std::string& what) {
+    try {
+      pdshell::write_vtu(bad, x, {}, {}, c);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused({{7}, {0, 1, 2}, {3}}, "unknown VTK cell type 7");
+  refused({{9}, {0, 1, 2}, {3}}, "does not end its 4 points");
+  refused({{5}, {0, 1, 6}, {3}}, "point id 6 out of range");
+  refused({{5}, {0, 1, 2, 3}, {3}}, "the connectivity has 4");
+  refused({{5, 5}, {0, 1, 2}, {3}}, "2 cell types but 1 cell offsets");
+  EXPECT_FALSE(fs::exists(bad));
 }
 
 TEST(Io, VtuRejectsSizeMismatchAndWritesNothing) {
@@ -191,9 +312,11 @@ TEST(Io, VtuWithNoPointsIsValid) {
   TempDir dir;
   const fs::path file = dir.path() / "empty.vtu";
   pdshell::write_vtu(file, {}, {{"u", 3, {}}});
-  const std::string xml = slurp(file);
-  EXPECT_NE(xml.find("NumberOfPoints=\"0\""), std::string::npos);
-  EXPECT_TRUE(decode_array<double>(xml, "Name=\"u\"").empty());
+  const Vtu v = read_vtu(file);
+  EXPECT_EQ(v.attribute("NumberOfPoints"), "0");
+  EXPECT_EQ(v.attribute("NumberOfCells"), "0");
+  EXPECT_EQ(v.find("PointData", "u")->n_blocks, 0u);
+  EXPECT_TRUE(v.values<double>("PointData", "u").empty());
 }
 
 TEST(Io, PvdListsSteps) {

@@ -1,5 +1,6 @@
 #include "io/vtu.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -8,55 +9,14 @@
 #include <set>
 #include <string_view>
 
+#include <zlib.h>
+
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 
 namespace pdshell {
 
 namespace {
-
-// Streams bytes as base64 (RFC 4648, with padding) without building the whole text in memory.
-class Base64Writer {
- public:
-  explicit Base64Writer(std::ostream& out) : out_(out) {}
-
-  void write(const void* data, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i) {
-      group_[fill_++] = p[i];
-      if (fill_ == 3) emit(3);
-    }
-  }
-
-  void finish() {
-    if (fill_ > 0) emit(fill_);
-    out_.write(buf_.data(), static_cast<std::streamsize>(used_));
-    used_ = 0;
-  }
-
- private:
-  void emit(size_t n) {
-    static constexpr char kAlphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    if (n < 3) std::memset(group_ + n, 0, 3 - n);
-    const uint32_t v = (uint32_t{group_[0]} << 16) | (uint32_t{group_[1]} << 8) | group_[2];
-    buf_[used_++] = kAlphabet[(v >> 18) & 63];
-    buf_[used_++] = kAlphabet[(v >> 12) & 63];
-    buf_[used_++] = n > 1 ? kAlphabet[(v >> 6) & 63] : '=';
-    buf_[used_++] = n > 2 ? kAlphabet[v & 63] : '=';
-    fill_ = 0;
-    if (used_ == buf_.size()) {  // write in blocks: per-character ostream calls are slow
-      out_.write(buf_.data(), static_cast<std::streamsize>(used_));
-      used_ = 0;
-    }
-  }
-
-  std::ostream& out_;
-  unsigned char group_[3] = {0, 0, 0};
-  size_t fill_ = 0;
-  std::array<char, 4096> buf_{};  // a multiple of 4, so a group never straddles a flush
-  size_t used_ = 0;
-};
 
 constexpr const char* kByteOrder =
     std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
@@ -94,21 +54,53 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);  // to_chars: locale-independent, unlike printf
 }
 
-// One inline binary DataArray: a UInt64 byte count followed by the raw values, encoded together
-// (what VTK itself writes for uncompressed data). `name` may be empty (the Points array).
-template <typename T>
-void write_array(std::ostream& out, const char* type, const std::string& name, int n_components,
-                 const T* data, size_t n_values) {
-  out << "        <DataArray type=\"" << type << "\"";
-  if (!name.empty()) out << " Name=\"" << xml_escape(name) << "\"";
-  out << " NumberOfComponents=\"" << n_components << "\" format=\"binary\">";
-  const uint64_t n_bytes = static_cast<uint64_t>(n_values) * sizeof(T);
-  Base64Writer b64(out);
-  b64.write(&n_bytes, sizeof n_bytes);
-  if (n_values > 0) b64.write(data, n_values * sizeof(T));
-  b64.finish();
-  out << "\n        </DataArray>\n";
-}
+// The appended section: each array is appended compressed, and its DataArray tag names its
+// offset there (bytes after the '_' that opens the section).
+class Appended {
+ public:
+  explicit Appended(std::string where) : where_(std::move(where)) {}
+
+  // vtkZLibDataCompressor's layout: the UInt64 header [blocks, block size, last block's size if
+  // partial (0: full), compressed size of each block], then the blocks, each a zlib stream.
+  template <typename T>
+  void array(std::string& xml, const char* type, const std::string& name, int n_components,
+             const T* data, size_t n_values) {
+    xml += "        <DataArray type=\"";
+    xml += type;
+    xml += "\" Name=\"" + xml_escape(name) + "\" NumberOfComponents=\"" +
+           std::to_string(n_components) + "\" format=\"appended\" offset=\"" +
+           std::to_string(data_.size()) + "\"/>\n";
+    const size_t n_bytes = n_values * sizeof(T);
+    const size_t n_blocks = (n_bytes + kBlock - 1) / kBlock;
+    std::vector<uint64_t> header(3 + n_blocks);
+    header[0] = n_blocks;
+    header[1] = kBlock;
+    header[2] = n_bytes % kBlock;
+    const size_t head = data_.size();
+    data_.resize(head + header.size() * sizeof(uint64_t));
+    const auto* src = reinterpret_cast<const Bytef*>(data);
+    for (size_t b = 0; b < n_blocks; ++b) {
+      const size_t len = std::min(kBlock, n_bytes - b * kBlock);
+      uLongf clen = compressBound(static_cast<uLong>(len));
+      const size_t at = data_.size();
+      data_.resize(at + clen);
+      const int rc = compress2(reinterpret_cast<Bytef*>(data_.data() + at), &clen,
+                               src + b * kBlock, static_cast<uLong>(len), kLevel);
+      if (rc != Z_OK) throw Error(where_, "zlib compression failed (code " + std::to_string(rc) + ")");
+      data_.resize(at + clen);
+      header[3 + b] = clen;
+    }
+    std::memcpy(data_.data() + head, header.data(), header.size() * sizeof(uint64_t));
+  }
+
+  const std::string& data() const { return data_; }
+
+ private:
+  static constexpr size_t kBlock = 32768;  // VTK's block size
+  static constexpr int kLevel = Z_BEST_SPEED;  // level 6 saves 1% on doubles, at twice the time
+  std::string where_;
+  std::string data_;
+};
 
 void check_name(const std::string& where, const std::string& name, std::set<std::string>& seen) {
   if (name.empty()) throw Error(where, "a point field has an empty name");
@@ -119,7 +111,7 @@ void check_name(const std::string& where, const std::string& name, std::set<std:
 
 void write_vtu(const std::filesystem::path& path, const std::vector<std::array<double, 3>>& x,
                const std::vector<PointField>& fields,
-               const std::vector<IntPointField>& int_fields) {
+               const std::vector<IntPointField>& int_fields, const VtuCells& cells) {
   const std::string where = path.string();
   const size_t n = x.size();
   std::set<std::string> names;
@@ -145,38 +137,69 @@ void write_vtu(const std::filesystem::path& path, const std::vector<std::array<d
                              " values, expected one per point (" + std::to_string(n) + ")");
     }
   }
+  const bool given = !cells.types.empty() || !cells.connectivity.empty() || !cells.offsets.empty();
+  VtuCells vertices;  // no cells given: vertex i is point i
+  if (!given) {
+    vertices.types.assign(n, 1);
+    vertices.connectivity.resize(n);
+    vertices.offsets.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      vertices.connectivity[i] = static_cast<int64_t>(i);
+      vertices.offsets[i] = static_cast<int64_t>(i + 1);
+    }
+  }
+  const VtuCells& cl = given ? cells : vertices;
+  if (cl.offsets.size() != cl.types.size())
+    throw Error(where, std::to_string(cl.types.size()) + " cell types but " +
+                           std::to_string(cl.offsets.size()) + " cell offsets");
+  for (size_t c = 0, begin = 0; c < cl.types.size(); ++c) {
+    const int want = cl.types[c] == 1 ? 1 : cl.types[c] == 5 ? 3 : cl.types[c] == 9 ? 4 : 0;
+    const std::string cell = "cell " + std::to_string(c);
+    if (want == 0)
+      throw Error(where, cell + ": unknown VTK cell type " + std::to_string(cl.types[c]) +
+                             " (known: 1 vertex, 5 triangle, 9 quad)");
+    if (cl.offsets[c] != static_cast<int64_t>(begin + want) ||
+        cl.offsets[c] > static_cast<int64_t>(cl.connectivity.size()))
+      throw Error(where, cell + ": its offset " + std::to_string(cl.offsets[c]) +
+                             " does not end its " + std::to_string(want) + " points");
+    for (size_t k = begin; k < begin + want; ++k)
+      if (cl.connectivity[k] < 0 || cl.connectivity[k] >= static_cast<int64_t>(n))
+        throw Error(where, cell + ": point id " + std::to_string(cl.connectivity[k]) +
+                               " out of range (" + std::to_string(n) + " points)");
+    begin += want;
+  }
+  if (!cl.offsets.empty() ? cl.offsets.back() != static_cast<int64_t>(cl.connectivity.size())
+                          : !cl.connectivity.empty())
+    throw Error(where, "the cells use " + std::to_string(cl.offsets.empty() ? 0 : cl.offsets.back()) +
+                           " point ids, the connectivity has " +
+                           std::to_string(cl.connectivity.size()));
 
+  // The XML part names every array's place in the appended data, so the data goes first.
+  Appended app(where);
+  std::string xml;
+  xml += std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+                     "byte_order=\"") + kByteOrder +
+         "\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n"
+         "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" + std::to_string(n) +
+         "\" NumberOfCells=\"" + std::to_string(cl.types.size()) + "\">\n      <PointData>\n";
+  for (const auto& f : fields)
+    app.array(xml, "Float64", f.name, f.n_components, f.values.data(), f.values.size());
+  for (const auto& f : int_fields) app.array(xml, "Int32", f.name, 1, f.values.data(), f.values.size());
+  xml += "      </PointData>\n      <Points>\n";
+  static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));  // contiguous xyz
+  app.array(xml, "Float64", "Points", 3, n > 0 ? x[0].data() : nullptr, 3 * n);
+  xml += "      </Points>\n      <Cells>\n";
+  // Int64 ids so large clouds cannot overflow.
+  app.array(xml, "Int64", "connectivity", 1, cl.connectivity.data(), cl.connectivity.size());
+  app.array(xml, "Int64", "offsets", 1, cl.offsets.data(), cl.offsets.size());
+  app.array(xml, "UInt8", "types", 1, cl.types.data(), cl.types.size());
+  xml += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
+         "  <AppendedData encoding=\"raw\">\n   _";
   write_file_atomic(path, [&](std::ostream& out) {
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"" << kByteOrder
-        << "\" header_type=\"UInt64\">\n"
-        << "  <UnstructuredGrid>\n"
-        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n";
-    out << "      <PointData>\n";
-    for (const auto& f : fields) {
-      write_array(out, "Float64", f.name, f.n_components, f.values.data(), f.values.size());
-    }
-    for (const auto& f : int_fields) {
-      write_array(out, "Int32", f.name, 1, f.values.data(), f.values.size());
-    }
-    out << "      </PointData>\n";
-    out << "      <Points>\n";
-    static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));  // contiguous xyz
-    write_array(out, "Float64", "", 3, n > 0 ? x[0].data() : nullptr, 3 * n);
-    out << "      </Points>\n";
-    // Cells: vertex i is point i. Int64 ids so large clouds cannot overflow.
-    std::vector<int64_t> ids(n);
-    for (size_t i = 0; i < n; ++i) ids[i] = static_cast<int64_t>(i);
-    out << "      <Cells>\n";
-    write_array(out, "Int64", "connectivity", 1, ids.data(), n);
-    for (size_t i = 0; i < n; ++i) ids[i] = static_cast<int64_t>(i + 1);
-    write_array(out, "Int64", "offsets", 1, ids.data(), n);
-    const std::vector<uint8_t> types(n, 1);  // VTK_VERTEX
-    write_array(out, "UInt8", "types", 1, types.data(), n);
-    out << "      </Cells>\n"
-        << "    </Piece>\n"
-        << "  </UnstructuredGrid>\n"
-        << "</VTKFile>\n";
+    out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
+    out.write(app.data().data(), static_cast<std::streamsize>(app.data().size()));
+    // The newline ends the raw data (readers such as meshio cut it there).
+    out << "\n  </AppendedData>\n</VTKFile>\n";
   });
 }
 

@@ -1,4 +1,10 @@
-// VTK XML output for ParaView: point clouds as .vtu, time series as .pvd.
+// VTK XML output for ParaView: point clouds with surface cells as .vtu, time series as .pvd.
+//
+// A .vtu is an UnstructuredGrid whose arrays are zlib-compressed binary in one raw appended
+// section, as VTK itself writes (header_type UInt64, compressor vtkZLibDataCompressor): per
+// array a header of UInt64 words [number of blocks, uncompressed block size (32 KiB), size of
+// the last block if partial (0: full), the compressed size of each block], then the blocks, each
+// one zlib stream. Values are Float64 / Int32 as given, cell ids Int64: exact, and compact.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -22,13 +28,21 @@ struct IntPointField {
   std::vector<int32_t> values;  // size == n_points
 };
 
-// Writes an UnstructuredGrid with one VTK_VERTEX cell per point (so ParaView renders the points)
-// and inline base64 binary arrays (header_type UInt64, Float64/Int32/Int64): compact and exact.
-// Throws pdshell::Error(path, ...) on size mismatches, empty or duplicate names, or I/O failure.
-// Written atomically (see write_file_atomic).
+// The grid's cells in VTK's layout: types (VTK_VERTEX 1, VTK_TRIANGLE 5, VTK_QUAD 9), the point
+// ids of all cells one after another, and each cell's end in `connectivity`.
+struct VtuCells {
+  std::vector<std::uint8_t> types;
+  std::vector<std::int64_t> connectivity;
+  std::vector<std::int64_t> offsets;
+};
+
+// Writes the grid: the points, their fields and `cells` (none given: one VTK_VERTEX per point,
+// so ParaView renders the points). Throws pdshell::Error(path, ...) on size mismatches, empty or
+// duplicate names, malformed cells (unknown type, wrong point count, id out of range) or I/O
+// failure; validates before writing. Written atomically (see write_file_atomic).
 void write_vtu(const std::filesystem::path& path, const std::vector<std::array<double, 3>>& x,
                const std::vector<PointField>& fields,
-               const std::vector<IntPointField>& int_fields = {});
+               const std::vector<IntPointField>& int_fields = {}, const VtuCells& cells = {});
 
 // Writes a ParaView collection: steps are (time, vtu file name relative to the .pvd's folder).
 void write_pvd(const std::filesystem::path& path,
