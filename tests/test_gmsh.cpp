@@ -727,6 +727,16 @@ TEST(GmshNodes, RectangleOnePointPerNode) {
   EXPECT_EQ(c.sets.at("left_bottom").size(), 8u);  // the corner once
   EXPECT_NEAR(sum_of(c.edge_lengths.at("left_bottom")), 1.75, 1e-15);
   c.finalize();
+  // Output cells: the 4 x 3 quads on the nodes, counter-clockwise about the normal +z.
+  ASSERT_EQ(c.n_cells(), 12);
+  for (Index k = 0; k < c.n_cells(); ++k) {
+    EXPECT_EQ(c.cell_type[k], 9);
+    EXPECT_EQ(c.cell_part[k], 0);
+    ASSERT_EQ(c.cell_offset[k + 1] - c.cell_offset[k], 4);
+    const Index* q = &c.cell_points[c.cell_offset[k]];
+    const Vec3 n = (c.x[q[2]] - c.x[q[0]]).cross(c.x[q[3]] - c.x[q[1]]);
+    EXPECT_NEAR(n.z(), 2 * 0.0625, 1e-15) << k;  // |d1 x d2| = 2 x the square's area
+  }
 }
 
 TEST(GmshNodes, CylinderPanelAreasNormalsAndClampedNodes) {
@@ -761,6 +771,16 @@ TEST(GmshNodes, CylinderPanelAreasNormalsAndClampedNodes) {
   for (Index p : c.sets.at("cyl.fictitious")) {
     EXPECT_EQ(c.fictitious[p], 1);
     EXPECT_NEAR(std::atan2(c.x[p].z(), c.x[p].y()), (75.0 - 1.5) * kPi / 180.0, 1e-12);
+  }
+  // Cells: every element but the clamp column's (a fictitious corner each), normals outward.
+  EXPECT_EQ(c.n_cells(), static_cast<Index>(m.elements.size()) - 10);
+  for (Index k = 0; k < c.n_cells(); ++k) {
+    const Index* q = &c.cell_points[c.cell_offset[k]];
+    for (Index i = c.cell_offset[k]; i < c.cell_offset[k + 1]; ++i)
+      EXPECT_EQ(c.fictitious[c.cell_points[i]], 0);
+    const Vec3 n = c.cell_type[k] == 9 ? (c.x[q[2]] - c.x[q[0]]).cross(c.x[q[3]] - c.x[q[1]])
+                                       : (c.x[q[1]] - c.x[q[0]]).cross(c.x[q[2]] - c.x[q[0]]);
+    EXPECT_GT(n.dot(Vec3(0.0, c.x[q[0]].y(), c.x[q[0]].z())), 0.0) << k;
   }
   // The free edge: 11 nodes along x, total length L.
   ASSERT_EQ(c.sets.at("free_edge").size(), 11u);

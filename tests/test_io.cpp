@@ -20,10 +20,13 @@
 #include <zlib.h>
 
 #include "core/error.hpp"
+#include "geometry/surface.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/json.hpp"
+#include "io/output.hpp"
 #include "io/vtu.hpp"
+#include "points/point_cloud.hpp"
 
 namespace fs = std::filesystem;
 using pdshell::Error;
@@ -317,6 +320,116 @@ TEST(Io, VtuWithNoPointsIsValid) {
   EXPECT_EQ(v.attribute("NumberOfCells"), "0");
   EXPECT_EQ(v.find("PointData", "u")->n_blocks, 0u);
   EXPECT_TRUE(v.values<double>("PointData", "u").empty());
+}
+
+// result.vtu of a plate: the real points only, the (nx-1)(ny-1) quads joining them (renumbered
+// to the written points, the fictitious layer left out) and every array exact.
+TEST(Io, ResultVtuOfPlateHasQuadsAndExactArrays) {
+  TempDir dir;
+  pdshell::PointCloud cloud;
+  cloud.materials.push_back({"steel", 200e9, 0.3, 0, 7850});
+  pdshell::SurfaceSpec sp;
+  sp.name = "plate";
+  sp.r = [](double s, double t) { return pdshell::Vec3(s, t, 0.1 * s * t); };
+  sp.s1 = 0.4, sp.t1 = 0.3, sp.ns = 4, sp.nt = 3, sp.thickness = 0.01;
+  sp.supports = {{"s_min", {0, 1, 2, 3, 4, 5}, false}};  // fictitious layers before point 0
+  std::vector<std::pair<pdshell::Index, std::vector<int>>> fixed;
+  pdshell::add_surface(cloud, sp, &fixed, nullptr);
+  cloud.finalize();
+  std::vector<pdshell::Index> real;
+  for (pdshell::Index p = 0; p < cloud.n_points(); ++p)
+    if (!cloud.fictitious[p]) real.push_back(p);
+  ASSERT_EQ(real.size(), 12u);
+  ASSERT_GT(cloud.n_points(), 12);
+  std::vector<double> q(6 * cloud.n_points()), phi(cloud.n_points());
+  for (size_t i = 0; i < q.size(); ++i) q[i] = std::sin(1.0 + double(i)) * 1e-3;
+  for (size_t p = 0; p < phi.size(); ++p) phi[p] = double(p) / 7.0;
+  const fs::path file = dir.path() / "result.vtu";
+  pdshell::write_result_vtu(file, cloud, q, phi);
+
+  const Vtu v = read_vtu(file);
+  EXPECT_EQ(v.attribute("NumberOfPoints"), "12");
+  EXPECT_EQ(v.attribute("NumberOfCells"), "6");
+  EXPECT_EQ(v.values<uint8_t>("Cells", "types"), std::vector<uint8_t>(6, 9));  // VTK_QUAD
+  const auto conn = v.values<int64_t>("Cells", "connectivity");
+  ASSERT_EQ(conn.size(), 24u);
+  EXPECT_EQ(v.values<int64_t>("Cells", "offsets"), (std::vector<int64_t>{4, 8, 12, 16, 20, 24}));
+  // Written points are the real ones in order, row by row: quad (i, j) joins i + 4 j and its
+  // neighbours, counter-clockwise about the normal.
+  for (int j = 0, c = 0; j < 2; ++j)
+    for (int i = 0; i < 3; ++i, ++c) {
+      const std::vector<int64_t> want = {i + 4 * j, i + 1 + 4 * j, i + 1 + 4 * (j + 1),
+                                         i + 4 * (j + 1)};
+      EXPECT_EQ(std::vector<int64_t>(conn.begin() + 4 * c, conn.begin() + 4 * c + 4), want) << c;
+    }
+  std::vector<std::string> names;
+  for (const auto& a : v.arrays)
+    if (a.section == "PointData") names.push_back(a.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"displacement", "rotation", "damage", "thickness",
+                                             "temperature", "normal", "area", "part", "joint"}));
+  const auto pts = v.values<double>("Points", "Points");
+  const auto disp = v.values<double>("PointData", "displacement");
+  const auto rot = v.values<double>("PointData", "rotation");
+  const auto area = v.values<double>("PointData", "area");
+  const auto dmg = v.values<double>("PointData", "damage");
+  ASSERT_EQ(pts.size(), 36u);
+  ASSERT_EQ(disp.size(), 36u);
+  ASSERT_EQ(rot.size(), 36u);
+  ASSERT_EQ(area.size(), 12u);
+  ASSERT_EQ(dmg.size(), 12u);
+  double total = 0.0;
+  for (size_t m = 0; m < 12; ++m) {
+    const pdshell::Index p = real[m];
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(pts[3 * m + a], cloud.x[p][a]);
+      EXPECT_EQ(disp[3 * m + a], q[6 * p + a]);
+      EXPECT_EQ(rot[3 * m + a], q[6 * p + 3 + a]);
+    }
+    EXPECT_EQ(area[m], cloud.owner_area[cloud.owner_offset[p]]);
+    EXPECT_EQ(dmg[m], phi[p]);
+    total += area[m];
+  }
+  EXPECT_NEAR(total, 0.4 * 0.3, 1e-3 * 0.12);  // the patch's area (slightly curved)
+  EXPECT_EQ(v.values<int32_t>("PointData", "part"), std::vector<int32_t>(12, 0));
+}
+
+// A closed direction wraps its quads around the seam; a part without cells is written as
+// vertices; a lone row of points (no quads) too.
+TEST(Io, ResultVtuCellsWrapAndFallBackToVertices) {
+  TempDir dir;
+  pdshell::PointCloud cloud;
+  cloud.materials.push_back({"steel", 200e9, 0.3, 0, 7850});
+  pdshell::SurfaceSpec cyl;
+  cyl.name = "tube";
+  cyl.r = [](double s, double t) { return pdshell::Vec3(t, std::cos(s), std::sin(s)); };
+  cyl.s1 = 2 * std::numbers::pi, cyl.ns = 8, cyl.t1 = 1.0, cyl.nt = 3, cyl.closed_s = true;
+  cyl.thickness = 0.01;
+  pdshell::add_surface(cloud, cyl, nullptr, nullptr);
+  pdshell::SurfaceSpec row;
+  row.name = "row";
+  row.r = [](double s, double t) { return pdshell::Vec3(s, t, 5.0); };
+  row.ns = 5, row.nt = 1, row.thickness = 0.01;
+  pdshell::add_surface(cloud, row, nullptr, nullptr);
+  cloud.add_point(pdshell::Vec3(9, 9, 9), 1, 0, 1e-4, 0.01, pdshell::Vec3::UnitZ(),
+                  pdshell::Vec3::UnitX(), false);  // a user point: no cell
+  cloud.finalize();
+  EXPECT_EQ(cloud.n_cells(), 16);  // 8 around x 2 along
+  const fs::path file = dir.path() / "result.vtu";
+  pdshell::write_result_vtu(file, cloud, std::vector<double>(6 * cloud.n_points(), 0.0),
+                            std::vector<double>(cloud.n_points(), 0.0));
+  const Vtu v = read_vtu(file);
+  EXPECT_EQ(v.attribute("NumberOfPoints"), "30");
+  EXPECT_EQ(v.attribute("NumberOfCells"), std::to_string(16 + 5 + 1));
+  std::vector<uint8_t> types(16, 9);
+  types.resize(22, 1);
+  EXPECT_EQ(v.values<uint8_t>("Cells", "types"), types);
+  const auto conn = v.values<int64_t>("Cells", "connectivity");
+  ASSERT_EQ(conn.size(), 16u * 4 + 6);
+  // The seam quad of the first ring joins point 7 to point 0.
+  EXPECT_EQ(std::vector<int64_t>(conn.begin() + 28, conn.begin() + 32),
+            (std::vector<int64_t>{7, 0, 8, 15}));
+  EXPECT_EQ(std::vector<int64_t>(conn.begin() + 64, conn.end()),
+            (std::vector<int64_t>{24, 25, 26, 27, 28, 29}));
 }
 
 TEST(Io, PvdListsSteps) {

@@ -1,6 +1,7 @@
 // Stiffened and joined structures (docs/model.md §7): parts, joint points, smooth continuation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_util.hpp"
@@ -71,6 +72,26 @@ TEST(Joints, TJointHasSharedRow) {
     joints += b.model.cloud().owner_offset[p + 1] - b.model.cloud().owner_offset[p] > 1;
   EXPECT_EQ(joints, 20);  // one row of the web merged into the flange's middle row
   EXPECT_EQ(b.model.n_points(), 20 * 21 + 20 * 6 - 20);
+}
+
+// The output cells follow the merge: the web's bottom quads end on the flange's middle row, and
+// every cell's points belong to its part.
+TEST(Joints, TJointCellsFollowTheMerge) {
+  auto b = test::build(t_joint_yaml(""));
+  const auto& c = b.model.cloud();
+  ASSERT_EQ(c.n_cells(), 19 * 20 + 19 * 5);
+  std::vector<int> joint_corners(c.n_cells(), 0);
+  for (Index k = 0; k < c.n_cells(); ++k)
+    for (Index i = c.cell_offset[k]; i < c.cell_offset[k + 1]; ++i) {
+      const Index p = c.cell_points[i];
+      bool in_part = false;
+      for (Index o = c.owner_offset[p]; o < c.owner_offset[p + 1]; ++o)
+        in_part = in_part || c.owner_part[o] == c.cell_part[k];
+      EXPECT_TRUE(in_part) << "cell " << k << " point " << p;
+      joint_corners[k] += c.owner_offset[p + 1] - c.owner_offset[p] > 1;
+    }
+  // 19 web quads stand on the joint row (2 corners each); 2 x 19 flange quads touch it.
+  EXPECT_EQ(std::count(joint_corners.begin(), joint_corners.end(), 2), 3 * 19);
 }
 
 // (b) Rigid translation and infinitesimal rigid rotation of a T-joint: no forces.

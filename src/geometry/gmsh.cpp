@@ -848,6 +848,26 @@ std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshNodeMeshSpec& spe
     cloud.sets[parts[k].name];
     cloud.sets[parts[k].name + ".fictitious"];
   }
+  // Output cells: each element of a part, between its corner points (a collapsed corner makes a
+  // quad a triangle), ordered so that its normal is the element's oriented normal; an element
+  // with a fictitious corner is left out.
+  for (int k = 0; k < n_parts; ++k)
+    for (int e : part_els[k]) {
+      const auto& el = mesh.elements[e];
+      std::vector<Index> pts;
+      bool real = true;
+      for (int c = 0; c < gmsh_corner_count(el.type); ++c) {
+        const Index p = node_point[el.nodes[c]];
+        real = real && !cloud.fictitious[p];
+        if (std::find(pts.begin(), pts.end(), p) == pts.end()) pts.push_back(p);
+      }
+      if (!real || pts.size() < 3) continue;
+      const auto& y = cloud.x;
+      const Vec3 n = pts.size() == 4 ? (y[pts[2]] - y[pts[0]]).cross(y[pts[3]] - y[pts[1]])
+                                     : (y[pts[1]] - y[pts[0]]).cross(y[pts[2]] - y[pts[0]]);
+      if (n.dot(geo.normal[e]) < 0.0) std::reverse(pts.begin() + 1, pts.end());
+      cloud.add_cell(added[k], pts);
+    }
   auto in_part = [&](int nd, int k) {
     for (int i = node_acc[nd]; i < node_acc[nd + 1]; ++i)
       if (accs[i].part == k) return true;

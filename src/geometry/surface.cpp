@@ -146,6 +146,22 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       if (j == sp.nt - 1 && edge[3]) edge[3]->push_back(p), elen[3]->push_back(ls);
     }
   }
+  // Output cells: the dual quads joining the centres of neighbouring material cells, (i, j),
+  // (i+1, j), (i+1, j+1), (i, j+1), counter-clockwise about the normal; across the seam of a
+  // closed direction (of 3 or more points: with 2 the seam quad would repeat the other one).
+  auto at = [&](int i, int j) {
+    return grid[std::size_t(j - j0) * std::size_t(i1 - i0) + std::size_t(i - i0)];
+  };
+  const int qs = sp.closed_s && sp.ns >= 3 ? sp.ns : sp.ns - 1;
+  const int qt = sp.closed_t && sp.nt >= 3 ? sp.nt : sp.nt - 1;
+  for (int j = 0; j < qt; ++j)
+    for (int i = 0; i < qs; ++i) {
+      const int i2 = (i + 1) % sp.ns, j2 = (j + 1) % sp.nt;
+      if (sp.flip_normal)
+        cloud.add_cell(part, {at(i, j), at(i, j2), at(i2, j2), at(i2, j)});
+      else
+        cloud.add_cell(part, {at(i, j), at(i2, j), at(i2, j2), at(i, j2)});
+    }
   // Mirrored layers: the partner is the material point at the mirrored grid position.
   for (const auto& g : mirrored) {
     Ghost gh;
@@ -163,7 +179,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       throw Error("geometry", "a mirrored edge needs at least as many rows as layers (" +
                                   std::to_string(std::max({layers[0], layers[1], layers[2],
                                                            layers[3]})) + ")");
-    gh.partner = grid[std::size_t(j - j0) * std::size_t(i1 - i0) + std::size_t(i - i0)];
+    gh.partner = at(i, j);
     if (ghosts) ghosts->push_back(gh);
   }
   return part;

@@ -74,11 +74,14 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
   PointField thk{"thickness", 1, std::vector<double>(pts.size())};
   PointField tmp{"temperature", 1, std::vector<double>(pts.size())};
   PointField nrm{"normal", 3, std::vector<double>(3 * pts.size())};
+  PointField area{"area", 1, std::vector<double>(pts.size())};
   IntPointField part{"part", std::vector<int32_t>(pts.size())};
   IntPointField joint{"joint", std::vector<int32_t>(pts.size())};
+  std::vector<std::int64_t> out_of(cloud.n_points(), -1);  // cloud point -> output point
   for (std::size_t m = 0; m < pts.size(); ++m) {
     const Index p = pts[m];
     const Index o = cloud.owner_offset[p];
+    out_of[p] = static_cast<std::int64_t>(m);
     for (int a = 0; a < 3; ++a) {
       x[m][a] = cloud.x[p][a];
       disp.values[3 * m + a] = q[kDofsPerPoint * p + a];
@@ -88,10 +91,33 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
     dmg.values[m] = phi[p];
     thk.values[m] = cloud.owner_thickness[o];
     tmp.values[m] = cloud.temperature[p];
+    area.values[m] = cloud.owner_area[o];
     part.values[m] = cloud.owner_part[o];
     joint.values[m] = cloud.owner_offset[p + 1] - cloud.owner_offset[p] > 1 ? 1 : 0;
   }
-  write_vtu(path, x, {disp, rot, dmg, thk, tmp, nrm}, {part, joint});
+  // The parts' surface cells (those between real points), then a vertex for every real point in
+  // none of them (parts without cells, a single row), so that every point renders.
+  VtuCells cells;
+  std::vector<std::uint8_t> in_cell(pts.size(), 0);
+  for (Index c = 0; c < cloud.n_cells(); ++c) {
+    const Index b = cloud.cell_offset[c], e = cloud.cell_offset[c + 1];
+    bool real = true;
+    for (Index k = b; k < e; ++k) real = real && out_of[cloud.cell_points[k]] >= 0;
+    if (!real) continue;
+    for (Index k = b; k < e; ++k) {
+      cells.connectivity.push_back(out_of[cloud.cell_points[k]]);
+      in_cell[out_of[cloud.cell_points[k]]] = 1;
+    }
+    cells.types.push_back(cloud.cell_type[c]);
+    cells.offsets.push_back(static_cast<std::int64_t>(cells.connectivity.size()));
+  }
+  for (std::size_t m = 0; m < pts.size(); ++m) {
+    if (in_cell[m]) continue;
+    cells.connectivity.push_back(static_cast<std::int64_t>(m));
+    cells.types.push_back(1);  // VTK_VERTEX
+    cells.offsets.push_back(static_cast<std::int64_t>(cells.connectivity.size()));
+  }
+  write_vtu(path, x, {disp, rot, dmg, thk, tmp, nrm, area}, {part, joint}, cells);
 }
 
 void write_summary(const std::filesystem::path& path, const ShellModel& model,

@@ -71,6 +71,11 @@ Index join_parts(PointCloud& cloud, double tol,
   cloud.fictitious = std::move(fict);
   cloud.temperature = std::move(temp);
   for (auto& op : cloud.owner_point) op = map(op);
+  {
+    std::vector<Index> new_point(n);
+    for (Index p = 0; p < n; ++p) new_point[p] = map(p);
+    cloud.map_cells(new_point);
+  }
   for (auto& [name, pts] : cloud.sets) {
     const bool has_len = cloud.edge_lengths.count(name) > 0;
     std::vector<double>* len = has_len ? &cloud.edge_lengths[name] : nullptr;

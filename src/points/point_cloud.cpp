@@ -1,6 +1,8 @@
 #include "points/point_cloud.hpp"
 
+#include <algorithm>
 #include <numeric>
+#include <string>
 
 #include "core/error.hpp"
 
@@ -21,6 +23,34 @@ Index PointCloud::add_point(const Vec3& pos, Index part, Index material, double 
   owner_normal.push_back(normal.normalized());
   owner_tangent.push_back(tangent.normalized());
   return p;
+}
+
+void PointCloud::add_cell(Index part, const std::vector<Index>& pts) {
+  if (pts.size() != 3 && pts.size() != 4)
+    throw Error("", "internal: a cell has 3 or 4 points, not " + std::to_string(pts.size()));
+  cell_type.push_back(pts.size() == 3 ? 5 : 9);
+  cell_part.push_back(part);
+  cell_points.insert(cell_points.end(), pts.begin(), pts.end());
+  cell_offset.push_back(static_cast<Index>(cell_points.size()));
+}
+
+void PointCloud::map_cells(const std::vector<Index>& new_point) {
+  PointCloud kept;  // only its cell arrays are used
+  std::vector<Index> pts;
+  for (Index c = 0; c < n_cells(); ++c) {
+    pts.clear();
+    for (Index k = cell_offset[c]; k < cell_offset[c + 1]; ++k) {
+      const Index p = new_point[cell_points[k]];
+      if (std::find(pts.begin(), pts.end(), p) != pts.end()) break;
+      pts.push_back(p);
+    }
+    if (static_cast<Index>(pts.size()) == cell_offset[c + 1] - cell_offset[c])
+      kept.add_cell(cell_part[c], pts);
+  }
+  cell_type = std::move(kept.cell_type);
+  cell_part = std::move(kept.cell_part);
+  cell_offset = std::move(kept.cell_offset);
+  cell_points = std::move(kept.cell_points);
 }
 
 void PointCloud::finalize() {
@@ -46,6 +76,11 @@ void PointCloud::finalize() {
     if (owner_offset[p + 1] == 0) throw Error("", "internal: point without a part");
     owner_offset[p + 1] += owner_offset[p];
   }
+  if (cell_offset.size() != cell_type.size() + 1 || cell_part.size() != cell_type.size() ||
+      cell_offset.back() != static_cast<Index>(cell_points.size()))
+    throw Error("", "internal: inconsistent output cells");
+  for (Index p : cell_points)
+    if (p < 0 || p >= n_points()) throw Error("", "internal: a cell's point is out of range");
 }
 
 }  // namespace pdshell

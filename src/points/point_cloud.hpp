@@ -4,9 +4,12 @@
 // to several. Each (point, part) membership is an *owner*: it carries the area, thickness, material
 // and frame the point has in that part, and owns a family of bonds and a dilatation (docs/model.md §7).
 // Owners are stored sorted by point, so the owners of point p are owner_offset[p]..[p+1].
+// Parts made from a grid or a mesh also carry surface cells between their material points, for
+// output only (result.vtu renders them as a surface); the model does not use them.
 #pragma once
 #include <array>
 #include <map>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,6 +62,14 @@ struct PointCloud {
   std::vector<Part> parts;
   std::vector<Material> materials;
 
+  // Output cells: VTK triangles (5) and quads (9) joining material points of one part. Cell c is
+  // cell_points[cell_offset[c]..cell_offset[c+1]) in part cell_part[c]. Parts without cells
+  // (element-centred meshes) have none; their points are written as vertices.
+  std::vector<std::uint8_t> cell_type;
+  std::vector<Index> cell_part;
+  std::vector<Index> cell_offset{0};  // size n_cells + 1
+  std::vector<Index> cell_points;
+
   // Named point sets (edges, physical groups, user selections). Keys like "right" or "plate.right".
   std::map<std::string, std::vector<Index>> sets;
   // For edge sets: the edge length each point stands for [m] (line loads), aligned with sets.
@@ -66,10 +77,18 @@ struct PointCloud {
 
   Index n_points() const { return static_cast<Index>(x.size()); }
   Index n_owners() const { return static_cast<Index>(owner_point.size()); }
+  Index n_cells() const { return static_cast<Index>(cell_type.size()); }
 
   // Adds a point with one owner; returns the point index.
   Index add_point(const Vec3& pos, Index part, Index material, double area, double thickness,
                   const Vec3& normal, const Vec3& tangent, bool is_fictitious);
+
+  // Adds an output cell of 3 (triangle) or 4 (quad) points.
+  void add_cell(Index part, const std::vector<Index>& pts);
+
+  // Renumbers the cells' points (old point -> new point); drops a cell two of whose points
+  // became one (a merge).
+  void map_cells(const std::vector<Index>& new_point);
 
   // Sorts owners by point and builds owner_offset. Call after all points are added.
   void finalize();
