@@ -440,9 +440,9 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     on_step = [&, every, next_snap = std::size_t{0}](const HistoryRow& row,
                                                      const std::vector<double>& q) mutable {
       if (c.output.vtu && (row.step % every == 0 || row.step == c.quasi_static.steps)) {
-        const std::string name = fmt::format("step_{:06d}.vtu", row.step);
+        const std::string name = fmt::format("step_{:08d}.vtu", row.step);
         write_result_vtu(tmp / name, model, q);
-        series.push_back({row.time, "series/" + name});
+        series.push_back({row.factor, "series/" + name});  // the frame value: the load factor
       }
       const auto& st = c.output.snapshots;
       if (next_snap < st.size() && row.time >= st[next_snap] * (1 - 1e-12)) {
