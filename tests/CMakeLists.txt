@@ -23,6 +23,10 @@ gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:pdshell>)
+# result.vtu and a quasi-static series read by meshio (Debian python3-meshio); skipped without it.
+add_test(NAME vtu_meshio COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtu_meshio.py
+         $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/vtu_meshio)
+set_tests_properties(vtu_meshio PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

@@ -58,6 +58,26 @@ for np in 2 3; do  # 3: a process with two neighbours, a bisection into unequal 
   if [ "$b1" = "$bn" ]; then echo "ok   broken bonds $b1 on 1 and $np processes"
   else echo "FAIL: broken bonds $b1 (1 process) vs $bn ($np)"; fail=1; fi
 done
+# The merged result.vtu keeps the serial surface: its cell arrays (inflated) are the same.
+cells() { python3 - "$1" <<'PY'
+import re, struct, sys, zlib
+head, data = open(sys.argv[1], "rb").read().split(b'<AppendedData encoding="raw">', 1)
+data = data[data.index(b"_") + 1:]
+for off in re.findall(rb'Name="(?:connectivity|offsets|types)"[^>]*offset="(\d+)"', head):
+    o = int(off)
+    n = struct.unpack_from("=Q", data, o)[0]
+    at = o + 8 * (3 + n)
+    for size in struct.unpack_from(f"={n}Q", data, o + 24):
+        sys.stdout.buffer.write(zlib.decompress(data[at:at + size]))
+        at += size
+PY
+}
+c1=$(cells "$tmp/e1/result.vtu" | md5sum)
+for np in 2 3; do
+  if [ "$c1" != "$(: | md5sum)" ] && [ "$(cells "$tmp/e$np/result.vtu" | md5sum)" = "$c1" ]; then
+    echo "ok   result.vtu cells identical on 1 and $np processes"
+  else echo "FAIL: result.vtu cells differ between 1 and $np processes"; fail=1; fi
+done
 grep -q "distributed over 2 processes" "$tmp/e2.log" || { echo "FAIL: no distribution line"; fail=1; }
 # Restart across process counts: half on 2 processes, the rest on 1.
 run 2 "$tmp/explicit.yaml" -o "$tmp/r" --set solver.end_time=3.44e-4 2>/dev/null || { echo "FAIL: first half"; fail=1; }

@@ -6,7 +6,7 @@
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
       libsuitesparse-dev libmuparser-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-      python3-matplotlib libopenblas0-pthread)
+      python3-matplotlib python3-meshio libopenblas0-pthread)
 extra=()
 if [ "${1:-}" = "mpi" ]; then extra=(libopenmpi-dev openmpi-bin libpetsc-real-dev); fi
 if [ "${1:-}" = "fuzz" ]; then pkgs+=(clang libclang-rt-14-dev libomp-14-dev); fi
