@@ -136,7 +136,8 @@ Vtu read_vtu(const fs::path& path) {
     size_t best = 0;
     for (const char* s : {"<PointData>", "<Points>", "<Cells>"}) {
       const size_t at = v.head.rfind(s, pos);
-      if (at != std::string::npos && at >= best) best = at, a.section = std::string(s + 1, std::strlen(s) - 2);
+      if (at != std::string::npos && at >= best)
+        best = at, a.section = std::string(s + 1, std::strlen(s) - 2);  // the tag's name
     }
     a.type = Vtu::attribute_of(tag, "type");
     a.name = Vtu::attribute_of(tag, "Name");

@@ -86,7 +86,8 @@ class Appended {
       data_.resize(at + clen);
       const int rc = compress2(reinterpret_cast<Bytef*>(data_.data() + at), &clen,
                                src + b * kBlock, static_cast<uLong>(len), kLevel);
-      if (rc != Z_OK) throw Error(where_, "zlib compression failed (code " + std::to_string(rc) + ")");
+      if (rc != Z_OK)
+        throw Error(where_, "zlib compression failed (code " + std::to_string(rc) + ")");
       data_.resize(at + clen);
       header[3 + b] = clen;
     }
@@ -170,7 +171,8 @@ void write_vtu(const std::filesystem::path& path, const std::vector<std::array<d
   }
   if (!cl.offsets.empty() ? cl.offsets.back() != static_cast<int64_t>(cl.connectivity.size())
                           : !cl.connectivity.empty())
-    throw Error(where, "the cells use " + std::to_string(cl.offsets.empty() ? 0 : cl.offsets.back()) +
+    throw Error(where, "the cells use " +
+                           std::to_string(cl.offsets.empty() ? 0 : cl.offsets.back()) +
                            " point ids, the connectivity has " +
                            std::to_string(cl.connectivity.size()));
 
@@ -184,7 +186,8 @@ void write_vtu(const std::filesystem::path& path, const std::vector<std::array<d
          "\" NumberOfCells=\"" + std::to_string(cl.types.size()) + "\">\n      <PointData>\n";
   for (const auto& f : fields)
     app.array(xml, "Float64", f.name, f.n_components, f.values.data(), f.values.size());
-  for (const auto& f : int_fields) app.array(xml, "Int32", f.name, 1, f.values.data(), f.values.size());
+  for (const auto& f : int_fields)
+    app.array(xml, "Int32", f.name, 1, f.values.data(), f.values.size());
   xml += "      </PointData>\n      <Points>\n";
   static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));  // contiguous xyz
   app.array(xml, "Float64", "Points", 3, n > 0 ? x[0].data() : nullptr, 3 * n);
