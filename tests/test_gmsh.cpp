@@ -481,20 +481,158 @@ TEST(Gmsh, CurveWithoutLineElementsUsesItsNodes) {
   EXPECT_EQ(c.edge_lengths.at("s.left"), (std::vector<double>{1.0}));
 }
 
-TEST(Gmsh, RejectsVersion2AndBinary) {
-  const std::string v2 = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n";
-  const auto f2 = write_temp("v2", v2);
-  const Error e2 = error_of([&] { read_gmsh(f2); });
-  EXPECT_EQ(e2.where(), f2.string() + ":2");
-  EXPECT_NE(e2.reason().find("version 2.2 is not supported"), std::string::npos) << e2.what();
-  EXPECT_NE(e2.reason().find("4.1"), std::string::npos) << e2.what();
+TEST(Gmsh, RejectsOtherVersionsAndBinary) {
+  const std::string v3 = "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n";
+  const auto f3 = write_temp("v3", v3);
+  const Error e3 = error_of([&] { read_gmsh(f3); });
+  EXPECT_EQ(e3.where(), f3.string() + ":2");
+  EXPECT_NE(e3.reason().find("version 3.0 is not supported"), std::string::npos) << e3.what();
+  EXPECT_NE(e3.reason().find("4.1"), std::string::npos) << e3.what();
 
-  static const char kBin[] = "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n";
-  const std::string bin(kBin, sizeof kBin - 1);
-  const auto fb = write_temp("bin", bin);
-  const Error eb = error_of([&] { read_gmsh(fb); });
-  EXPECT_EQ(eb.where(), fb.string() + ":2");
-  EXPECT_NE(eb.reason().find("binary"), std::string::npos) << eb.what();
+  for (const char* version : {"4.1", "2.2"}) {
+    const std::string bin =
+        std::string("$MeshFormat\n") + version + " 1 8\n" + std::string("\x01\x00\x00\x00", 4) +
+        "\n$EndMeshFormat\n";
+    const auto fb = write_temp(std::string("bin") + version, bin);
+    const Error eb = error_of([&] { read_gmsh(fb); });
+    EXPECT_EQ(eb.where(), fb.string() + ":2") << version;
+    EXPECT_NE(eb.reason().find("binary"), std::string::npos) << eb.what();
+  }
+}
+
+void expect_same_mesh(const GmshMesh& a, const GmshMesh& b) {
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.node_tags, b.node_tags);
+  ASSERT_EQ(a.elements.size(), b.elements.size());
+  for (std::size_t e = 0; e < a.elements.size(); ++e) {
+    EXPECT_EQ(a.elements[e].type, b.elements[e].type) << e;
+    EXPECT_EQ(a.elements[e].tag, b.elements[e].tag) << e;
+    EXPECT_EQ(a.elements[e].nodes, b.elements[e].nodes) << e;
+    EXPECT_EQ(a.elements[e].entity_dim, b.elements[e].entity_dim) << e;
+    EXPECT_EQ(a.elements[e].entity_tag, b.elements[e].entity_tag) << e;
+  }
+  EXPECT_EQ(a.physical_elements, b.physical_elements);
+  EXPECT_EQ(a.physical_nodes, b.physical_nodes);
+  EXPECT_EQ(a.physical_edges, b.physical_edges);
+  EXPECT_EQ(a.physical_dim, b.physical_dim);
+}
+
+void expect_same_points(const PointCloud& a, const PointCloud& b) {
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.fictitious, b.fictitious);
+  EXPECT_EQ(a.owner_point, b.owner_point);
+  EXPECT_EQ(a.owner_part, b.owner_part);
+  EXPECT_EQ(a.owner_area, b.owner_area);
+  EXPECT_EQ(a.owner_normal, b.owner_normal);
+  EXPECT_EQ(a.owner_tangent, b.owner_tangent);
+  EXPECT_EQ(a.sets, b.sets);
+  EXPECT_EQ(a.edge_lengths, b.edge_lengths);
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (std::size_t k = 0; k < a.parts.size(); ++k) EXPECT_EQ(a.parts[k].spacing, b.parts[k].spacing);
+}
+
+// The rectangle as Gmsh writes it in MSH 2.2 (its line elements twice: once per group).
+TEST(Gmsh, Version22MatchesVersion41) {
+  const auto f41 = kData / "rect_4x3_quads.msh", f22 = kData / "rect_4x3_quads_v22.msh";
+  const GmshMesh a = read_gmsh(f41), b = read_gmsh(f22);
+  expect_same_mesh(a, b);
+  EXPECT_EQ(b.node_tags.front(), 101);
+  EXPECT_EQ(b.node_tags.back(), 135);
+  EXPECT_EQ(b.physical_edges.at("left_bottom").size(), 7u);
+
+  PointCloud ca, cb;
+  GmshPartSpec sa = spec_for(f41, "rect"), sb = spec_for(f22, "rect");
+  add_gmsh_part(ca, sa);
+  add_gmsh_part(cb, sb);
+  ASSERT_EQ(cb.n_points(), 12);
+  expect_same_points(ca, cb);
+
+  PointCloud na, nb;
+  GmshNodeMeshSpec ns;
+  ns.default_part.thickness = 0.01;
+  ns.file = f41;
+  add_gmsh_nodes(na, ns);
+  ns.file = f22;
+  add_gmsh_nodes(nb, ns);
+  ASSERT_EQ(nb.n_points(), 20);
+  expect_same_points(na, nb);
+}
+
+// MSH 2.2 details: an element in two groups is written twice (here with its own tag each, as
+// older Gmsh numbers them), a group without a name is "<tag>", partition tags are skipped.
+const char* kVersion22 = R"($MeshFormat
+2.2 0 8
+$EndMeshFormat
+$PhysicalNames
+2
+1 1 "edge"
+2 2 "sheet"
+$EndPhysicalNames
+$Nodes
+4
+1 0 0 0
+2 1 0 0
+3 1 1 0
+4 0 1 0
+$EndNodes
+$Elements
+5
+1 1 2 1 1 1 2
+2 2 2 2 6 1 2 3
+3 2 2 7 6 1 2 3
+4 2 4 2 6 1 -2 1 3 4
+5 2 2 0 6 3 4 1
+$EndElements
+)";
+
+TEST(Gmsh, Version22GroupsPerElement) {
+  const auto file = write_temp("v22", kVersion22);
+  const GmshMesh m = read_gmsh(file);
+  ASSERT_EQ(m.elements.size(), 3u);  // element 3 is element 2 again (group 7)
+  EXPECT_EQ(m.elements[0].tag, 2);
+  EXPECT_EQ(m.elements[1].tag, 4);
+  EXPECT_EQ(m.elements[2].tag, 5);
+  EXPECT_EQ(m.elements[1].nodes, (std::vector<int>{0, 2, 3}));
+  EXPECT_EQ(m.elements[0].entity_tag, 6);
+  EXPECT_EQ(m.physical_elements.at("sheet"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(m.physical_elements.at("7"), (std::vector<int>{0}));
+  EXPECT_EQ(m.physical_dim.at("edge"), 1);
+  EXPECT_EQ(m.physical_nodes.at("edge"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(m.node_tags, (std::vector<long long>{1, 2, 3, 4}));
+}
+
+TEST(Gmsh, MalformedVersion22NamesFileAndLine) {
+  struct Case {
+    const char* label;
+    std::string from, to, marker, reason;
+  };
+  const std::string good = kVersion22;
+  const std::vector<Case> cases = {
+      {"coord", "3 1 1 0\n", "3 1 x 0\n", "3 1 x 0", "expected a finite number"},
+      {"node_tag", "5 2 2 0 6 3 4 1", "5 2 2 0 6 3 4 9", "5 2 2 0 6 3 4 9", "refers to node 9"},
+      {"dup_node", "4 0 1 0", "3 0 1 0", "3 0 1 0", "duplicate node tag 3"},
+      {"bad_tag", "4 0 1 0", "0 0 1 0", "0 0 1 0", "invalid node tag 0"},
+      {"count", "$Nodes\n4", "$Nodes\n5", "$EndNodes", "expected an integer (node tag)"},
+      {"el_count", "$Elements\n5", "$Elements\n4", "5 2 2 0 6", "expected $EndElements"},
+      {"type", "5 2 2 0 6", "5 21 2 0 6", "5 21 2 0 6", "element type 21 is not supported"},
+      {"volume", "5 2 2 0 6 3 4 1", "5 4 2 0 6 3 4 1 2", "5 4 2 0 6", "volume elements"},
+      {"ntags", "5 2 2 0 6", "5 2 x 0 6", "5 2 x 0 6", "expected an integer"},
+      {"entities", "$Nodes\n", "$Entities\n0 0 0 0\n$EndEntities\n$Nodes\n", "$Entities",
+       "MSH 2 file"},
+      {"end", "$EndNodes", "$EndNode", "$EndNode", "expected $EndNodes"},
+      {"quote", "2 2 \"sheet\"", "2 2 sheet", "2 2 sheet", "expected a quoted"},
+  };
+  for (const Case& k : cases) {
+    std::string text = good;
+    const auto pos = text.find(k.from);
+    ASSERT_NE(pos, std::string::npos) << k.label;
+    text.replace(pos, k.from.size(), k.to);
+    const auto file = write_temp(k.label, text);
+    const Error e = error_of([&] { read_gmsh(file); });
+    EXPECT_EQ(e.where(), file.string() + ":" + std::to_string(line_of(text, k.marker)))
+        << k.label << ": " << e.what();
+    EXPECT_NE(e.reason().find(k.reason), std::string::npos) << k.label << ": " << e.what();
+  }
 }
 
 // Each case: a file made from kNoLineElements with one edit, the marker of the line the

@@ -140,7 +140,7 @@ using EntityKey = std::pair<int, int>;  // (dim, tag): tags are unique per dimen
 
 // What the sections hold before physical groups are resolved (sections may come in any order).
 struct Raw {
-  bool v41 = true;
+  bool v41 = true, v2 = false;
   std::map<EntityKey, std::string> names;             // (dim, physical tag) -> name
   std::map<EntityKey, std::vector<int>> entity_phys;  // entity -> physical tags
   std::map<int, std::vector<int>> curve_points;       // curve tag -> bounding point tags
@@ -148,6 +148,7 @@ struct Raw {
   std::vector<EntityKey> node_entity;                 // dense index -> entity it lies on
   std::map<EntityKey, std::vector<int>> low_nodes;    // 0D/1D entity -> nodes of its elements
   std::map<int, std::vector<std::array<int, 2>>> curve_edges;  // curve -> line element corners
+  std::vector<std::vector<int>> element_phys;  // MSH 2: 2D element -> its physical tags
 };
 
 void read_physical_names(Reader& r, Raw& raw) {
@@ -194,6 +195,7 @@ void read_nodes(Reader& r, Raw& raw, GmshMesh& m) {
     r.integer("maximum node tag");
   }
   m.nodes.reserve(n_nodes);
+  m.node_tags.reserve(n_nodes);
   raw.node_entity.reserve(n_nodes);
   raw.node_index.reserve(n_nodes);
   auto add_tag = [&](long long tag, const EntityKey& ent) {
@@ -201,6 +203,7 @@ void read_nodes(Reader& r, Raw& raw, GmshMesh& m) {
     if (!raw.node_index.emplace(tag, static_cast<int>(raw.node_entity.size())).second)
       r.fail("duplicate node tag " + std::to_string(tag));
     raw.node_entity.push_back(ent);
+    m.node_tags.push_back(tag);
   };
   auto read_xyz = [&](int n_param) {
     Vec3 p;
@@ -299,6 +302,85 @@ void read_elements(Reader& r, Raw& raw, GmshMesh& m) {
   r.expect("$EndElements");
 }
 
+// MSH 2: no entities; "$Nodes" is a count, then "tag x y z" per node. A node lies on no entity
+// here (dimension 3 stands for none): curve groups get the nodes of their line elements.
+void read_nodes_v2(Reader& r, Raw& raw, GmshMesh& m) {
+  const long long n = r.count("number of nodes");
+  m.nodes.reserve(n);
+  m.node_tags.reserve(n);
+  raw.node_entity.reserve(n);
+  raw.node_index.reserve(n);
+  for (long long i = 0; i < n; ++i) {
+    const long long tag = r.integer("node tag");
+    if (tag <= 0) r.fail("invalid node tag " + std::to_string(tag));
+    if (!raw.node_index.emplace(tag, static_cast<int>(m.nodes.size())).second)
+      r.fail("duplicate node tag " + std::to_string(tag));
+    Vec3 p;
+    for (int c = 0; c < 3; ++c) p[c] = r.real("node coordinate");
+    m.nodes.push_back(p);
+    m.node_tags.push_back(tag);
+    raw.node_entity.push_back({3, 0});
+  }
+  r.expect("$EndNodes");
+}
+
+// MSH 2 elements: "tag type ntags physical elementary [partitions...] nodes...". Each element
+// carries its physical group; Gmsh writes an element in several groups once per group, so a 2D
+// element with the type, elementary tag and nodes of an earlier one is that element again. The
+// 2D groups go to raw.element_phys; a 1D/0D element goes to the entity (dim, physical tag), of
+// which that physical tag is the only group.
+void read_elements_v2(Reader& r, Raw& raw, GmshMesh& m) {
+  const long long n = r.count("number of elements");
+  std::map<std::vector<int>, int> seen;  // nodes (then type, elementary tag) -> 2D element index
+  std::vector<int> nodes;
+  for (long long e = 0; e < n; ++e) {
+    const long long etag = r.integer("element tag");
+    const int type = r.int32("element type");
+    const TypeInfo* ti = type_info(type);
+    if (!ti)
+      r.fail("element type " + std::to_string(type) +
+             " is not supported (surface types: 2 triangle, 3 quadrangle, 9 tri6, 10 quad9, "
+             "16 quad8)");
+    if (ti->dim == 3)
+      r.fail("volume elements (type " + std::to_string(type) + ", " + ti->name +
+             ") are not supported: a shell needs a surface mesh");
+    const long long n_tags = r.count("number of element tags");
+    int phys = 0, elementary = 0;
+    for (long long k = 0; k < n_tags; ++k) {
+      const int t = r.int32("element tag value");
+      if (k == 0) phys = std::abs(t);
+      if (k == 1) elementary = std::abs(t);
+    }
+    nodes.clear();
+    for (int k = 0; k < ti->n_nodes; ++k) {
+      const long long nt = r.integer("node tag");
+      const auto it = raw.node_index.find(nt);
+      if (it == raw.node_index.end())
+        r.fail("element " + std::to_string(etag) + " refers to node " + std::to_string(nt) +
+               ", which is not in $Nodes");
+      nodes.push_back(it->second);
+    }
+    if (ti->dim == 2) {
+      std::vector<int> key = nodes;
+      key.push_back(type);
+      key.push_back(elementary);
+      const auto [it, added] = seen.emplace(std::move(key), static_cast<int>(m.elements.size()));
+      if (added) {
+        m.elements.push_back(GmshMesh::Element{type, etag, nodes, 2, elementary});
+        raw.element_phys.emplace_back();
+      }
+      if (phys != 0) raw.element_phys[it->second].push_back(phys);
+    } else {
+      const EntityKey ent{ti->dim, phys};
+      auto& low = raw.low_nodes[ent];
+      low.insert(low.end(), nodes.begin(), nodes.end());
+      if (ti->dim == 1) raw.curve_edges[phys].push_back({nodes[0], nodes[1]});
+      if (phys != 0) raw.entity_phys[ent] = {phys};
+    }
+  }
+  r.expect("$EndElements");
+}
+
 void sort_unique(std::vector<int>& v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -325,14 +407,18 @@ void resolve_groups(const std::string& file, const Raw& raw, GmshMesh& m) {
   for (const auto& [ent, phys] : raw.entity_phys)
     if (ent.first <= 2)
       for (int p : phys) declare(name_of(ent.first, p), ent.first);
+  for (const auto& phys : raw.element_phys)
+    for (int p : phys) declare(name_of(2, p), 2);
 
   auto groups_of = [&](const EntityKey& ent) -> const std::vector<int>* {
     const auto it = raw.entity_phys.find(ent);
     return it == raw.entity_phys.end() ? nullptr : &it->second;
   };
-  for (int e = 0; e < static_cast<int>(m.elements.size()); ++e)
-    if (const auto* phys = groups_of({2, m.elements[e].entity_tag}))
+  for (int e = 0; e < static_cast<int>(m.elements.size()); ++e) {
+    const auto* phys = raw.v2 ? &raw.element_phys[e] : groups_of({2, m.elements[e].entity_tag});
+    if (phys)
       for (int p : *phys) m.physical_elements[name_of(2, p)].push_back(e);
+  }
 
   // Nodes of a curve or point group: those on its entities (a curve's end nodes lie on its
   // bounding points) and those of its line and point elements.
@@ -414,10 +500,13 @@ GmshMesh read_gmsh(const std::filesystem::path& file) {
     raw.v41 = true;
   } else if (version == "4" || version == "4.0") {
     raw.v41 = false;
+  } else if (version == "2" || version == "2.0" || version == "2.1" || version == "2.2") {
+    raw.v41 = false;
+    raw.v2 = true;
   } else {
     r.fail("MSH version " + version +
-           " is not supported; save the mesh as MSH 4.1 ASCII (gmsh -format msh41, or "
-           "Mesh.MshFileVersion = 4.1 and Mesh.Binary = 0)");
+           " is not supported (4.1, 4.0 and 2.2 are); save the mesh as MSH 4.1 ASCII (gmsh "
+           "-format msh41, or Mesh.MshFileVersion = 4.1 and Mesh.Binary = 0)");
   }
   const long long file_type = r.integer("file type");
   if (file_type == 1)
@@ -438,17 +527,18 @@ GmshMesh read_gmsh(const std::filesystem::path& file) {
       once(have_names, section);
       read_physical_names(r, raw);
     } else if (section == "$Entities") {
+      if (raw.v2) r.fail("an $Entities section in an MSH 2 file (only MSH 4 has one)");
       once(have_entities, section);
       read_entities(r, raw);
     } else if (section == "$PartitionedEntities") {
       r.fail("partitioned meshes are not supported; save the mesh without partitions");
     } else if (section == "$Nodes") {
       once(have_nodes, section);
-      read_nodes(r, raw, m);
+      raw.v2 ? read_nodes_v2(r, raw, m) : read_nodes(r, raw, m);
     } else if (section == "$Elements") {
       if (!have_nodes) r.fail("$Elements comes before $Nodes");
       once(have_elements, section);
-      read_elements(r, raw, m);
+      raw.v2 ? read_elements_v2(r, raw, m) : read_elements(r, raw, m);
     } else if (section.size() > 1 && section[0] == '$' && section.rfind("$End", 0) != 0) {
       // Sections pdshell does not use ($Comments, $Periodic, $NodeData, ...).
       const std::string end = "$End" + section.substr(1);

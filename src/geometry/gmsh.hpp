@@ -35,6 +35,7 @@ struct GmshMesh {
     int entity_dim = 2, entity_tag = 0;
   };
   std::vector<Vec3> nodes;        // coordinates as in the file
+  std::vector<long long> node_tags;  // the file's tag of each node
   std::vector<Element> elements;  // 2D elements only, in file order
   // Physical groups by name ("<tag>" for a group without a $PhysicalNames entry). A name is used
   // by one dimension only.
@@ -48,9 +49,14 @@ struct GmshMesh {
 // Number of corner nodes (3 or 4) of a supported 2D element type; 0 for any other type.
 int gmsh_corner_count(int type);
 
-// Reads an ASCII MSH 4.1 / 4.0 file. Throws Error("<file>:<line>", reason) on anything malformed
-// or unsupported (binary files, versions other than 4.x, partitioned meshes, volume elements,
-// higher-order types beyond those above); Error("<file>", reason) for missing sections.
+// Reads an ASCII MSH 4.1 / 4.0 / 2.2 file. Throws Error("<file>:<line>", reason) on anything
+// malformed or unsupported (binary files, other versions, partitioned MSH 4 meshes, volume
+// elements, higher-order types beyond those above); Error("<file>", reason) for missing sections.
+// MSH 2 (2.0-2.2) has no entities: each element names its physical group (an element written
+// once per group it is in is one element), a 1D/0D group has the nodes of its line/point
+// elements, and entity_tag is the element's elementary tag. A 2.2 file and the 4.1 file Gmsh
+// writes of the same model give the same GmshMesh when every node of a curve or point group is
+// a node of its line or point elements (always so in Gmsh's output).
 GmshMesh read_gmsh(const std::filesystem::path& file);
 
 struct GmshPartSpec {
