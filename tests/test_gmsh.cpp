@@ -1092,3 +1092,91 @@ TEST(GmshNodes, YamlForms) {
 
 }  // namespace
 }  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// Selections by the mesh file's node and element tags (rect_4x3_quads: nodes 101 + i + 10 j,
+// elements 9..20 in rows).
+TEST(GmshCase, SelectionsByNodeAndElementIds) {
+  const std::string rect = (kData / "rect_4x3_quads.msh").string();
+  auto mesh_case = [&](const std::string& points, const std::string& rest) {
+    return "material: {E: 200.0e9, nu: 0.3}\nshell:\n  name: rect\n  thickness: 0.01\n"
+           "  geometry: {type: mesh, points: " + points + ", file: " + rect + "}\n" + rest;
+  };
+  auto fixed_points = [](const Case& c) {
+    std::vector<Index> pts;
+    for (Index p = 0; p < c.cloud.n_points(); ++p)
+      if (c.fixed[6 * p]) pts.push_back(p);
+    return pts;
+  };
+  const Case ce = read_case_text(
+      mesh_case("elements", "constraints:\n  - {elements: [20, 9, 9], dofs: [ux]}\n"
+                            "loads:\n  - {type: point_force, part: rect, elements: 12, "
+                            "force: [0, 0, 2.0]}\n"),
+      "test.yaml");
+  EXPECT_EQ(fixed_points(ce), (std::vector<Index>{0, 11}));
+  EXPECT_EQ(ce.f_ext[6 * 3 + 2], 2.0);  // element 12: the 4th element
+
+  const Case cn = read_case_text(
+      mesh_case("nodes", "constraints:\n  - {nodes: [101, 135, 112], dofs: [ux]}\n"), "test.yaml");
+  EXPECT_EQ(fixed_points(cn), (std::vector<Index>{0, 6, 19}));
+  EXPECT_EQ(cn.cloud.x[6], Vec3(0.25, 0.25, 0.0));
+
+  // Unknown ids and the wrong kind name the key, the id and the mesh file.
+  const Error e1 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101, 999], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e1.where().find("test.yaml: constraints.0.nodes"), std::string::npos) << e1.what();
+  EXPECT_NE(e1.reason().find("no node 999 in the mesh " + rect), std::string::npos) << e1.what();
+  const Error e2 = error_of([&] {
+    read_case_text(mesh_case("elements", "constraints:\n  - {elements: [8], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e2.reason().find("no element 8"), std::string::npos) << e2.what();  // a line element
+  const Error e3 = error_of([&] {
+    read_case_text(mesh_case("elements", "constraints:\n  - {nodes: [101], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e3.reason().find("select by elements"), std::string::npos) << e3.what();
+  const Error e4 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101.5], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e4.reason().find("expected integer node ids, found '101.5'"), std::string::npos)
+      << e4.what();
+  const Error e5 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101], set: all, dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e5.reason().find("give only one of"), std::string::npos) << e5.what();
+
+  // A mesh part whose points are joined into a plate's (the same centroids) keeps its ids.
+  const std::string joined =
+      "material: {E: 200.0e9, nu: 0.3}\nparts:\n"
+      "  - {name: a, thickness: 0.01, geometry: {type: plate, length: 1, width: 0.75, nx: 4, "
+      "ny: 3}}\n"
+      "  - {name: b, thickness: 0.01, geometry: {type: mesh, file: " + rect + "}}\n"
+      "constraints:\n  - {part: b, elements: [20], dofs: [ux]}\n";
+  const Case c2 = read_case_text(joined, "test.yaml");
+  ASSERT_EQ(c2.cloud.n_points(), 12);  // b's points are joint points of a
+  const std::vector<Index> f2 = fixed_points(c2);
+  ASSERT_EQ(f2.size(), 1u);
+  EXPECT_NEAR((c2.cloud.x[f2[0]] - Vec3(0.875, 0.625, 0.0)).norm(), 0.0, 1e-15);
+  // Two meshes: `part` says which.
+  const std::string two =
+      "material: {E: 200.0e9, nu: 0.3}\nparts:\n"
+      "  - {name: a, thickness: 0.01, geometry: {type: mesh, file: " + rect + "}}\n"
+      "  - {name: b, thickness: 0.01, geometry: {type: mesh, file: " + rect + ", scale: 2}}\n";
+  const Case c3 = read_case_text(two + "constraints:\n  - {part: b, elements: [9], dofs: [ux]}\n",
+                                 "test.yaml");
+  EXPECT_EQ(fixed_points(c3), (std::vector<Index>{12}));
+  const Error e6 = error_of([&] {
+    read_case_text(two + "constraints:\n  - {elements: [9], dofs: [ux]}\n", "test.yaml");
+  });
+  EXPECT_NE(e6.reason().find("several meshes"), std::string::npos) << e6.what();
+}
+
+}  // namespace
+}  // namespace pdshell

@@ -554,6 +554,42 @@ GmshMesh read_gmsh(const std::filesystem::path& file) {
   return m;
 }
 
+std::unordered_map<long long, Index> gmsh_tag_points(const GmshMesh& mesh, bool per_node,
+                                                     const std::vector<std::string>& groups,
+                                                     const PointCloud& cloud, Index first,
+                                                     Index end, double scale,
+                                                     const std::string& where) {
+  std::unordered_map<long long, Index> out;
+  const auto mismatch = [&] {
+    throw Error(where, "internal: the points of the mesh part do not match the mesh file");
+  };
+  if (!per_node) {
+    if (end - first != static_cast<Index>(mesh.elements.size())) mismatch();
+    for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+      out.emplace(mesh.elements[e].tag, first + static_cast<Index>(e));
+    return out;
+  }
+  std::vector<char> used_el(mesh.elements.size(), groups.empty());
+  for (const std::string& g : groups) {
+    const auto it = mesh.physical_elements.find(g);
+    if (it != mesh.physical_elements.end())
+      for (int e : it->second) used_el[e] = 1;
+  }
+  std::vector<char> used(mesh.nodes.size(), 0);
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+    if (used_el[e])
+      for (int k = 0; k < gmsh_corner_count(mesh.elements[e].type); ++k)
+        used[mesh.elements[e].nodes[k]] = 1;
+  Index p = first;
+  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+    if (!used[n]) continue;
+    if (p >= end || !(cloud.x[p] == scale * mesh.nodes[n])) mismatch();
+    out.emplace(mesh.node_tags[n], p++);
+  }
+  if (p != end) mismatch();
+  return out;
+}
+
 namespace {
 
 // Centre, area, unit normal (as the corners order it) and unit tangent of each 2D element.

@@ -20,6 +20,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "points/point_cloud.hpp"
@@ -58,6 +59,18 @@ int gmsh_corner_count(int type);
 // writes of the same model give the same GmshMesh when every node of a curve or point group is
 // a node of its line or point elements (always so in Gmsh's output).
 GmshMesh read_gmsh(const std::filesystem::path& file);
+
+// Selections by id: file tag -> point index of the points add_gmsh_part (`per_node` false:
+// element tags) or add_gmsh_nodes (true: node tags) made of `mesh`, the points first..end-1 of
+// `cloud` in the order the builders add them (elements in file order; the nodes of the parts'
+// elements in file order). `groups`: the 2D groups of add_gmsh_nodes' parts (empty: all
+// elements). A node of no such element has no point. Throws Error(where) if the points do not
+// match the mesh (not made from it with this `scale`).
+std::unordered_map<long long, Index> gmsh_tag_points(const GmshMesh& mesh, bool per_node,
+                                                     const std::vector<std::string>& groups,
+                                                     const PointCloud& cloud, Index first,
+                                                     Index end, double scale,
+                                                     const std::string& where);
 
 struct GmshPartSpec {
   std::string name = "mesh";

@@ -85,6 +85,17 @@ struct Reader {
   std::vector<std::pair<Index, std::vector<int>>> layer_dofs;  // fictitious point -> fixed DOFs
   std::filesystem::path base_dir;  // relative file names in the case are relative to its folder
 
+  // Mesh parts, for selections by node or element id: the file's tags -> points. The maps are
+  // made (a second read of the file) only when the case selects by id (`want_ids`).
+  struct MeshIds {
+    std::string file;                // as the case gives it, for messages
+    bool per_node = false;           // points: nodes
+    std::vector<Index> parts;        // the parts made of the mesh
+    std::unordered_map<long long, Index> points;
+  };
+  std::vector<MeshIds> meshes;
+  bool want_ids = false;
+
   static std::vector<int> parse_dofs(YamlMap& m, const std::string& key) {
     std::vector<int> ids;
     for (const auto& d : m.get_string_list(key)) {
@@ -243,6 +254,8 @@ struct Reader {
       part.fail("clamped", "a mesh part is clamped by geometry.clamped_groups (2D physical "
                            "groups of fictitious elements or nodes)");
     const double hs_all = part.get_double("horizon_spacing", 0.0);
+    const Index first_point = c.cloud.n_points();
+    std::vector<std::string> id_groups;  // the parts' groups, for gmsh_tag_points
 
     std::vector<Index> added;
     std::vector<double> spacing_of;  // per added part: horizon_spacing override (0: automatic)
@@ -305,6 +318,7 @@ struct Reader {
           if (hs < 0.0) m.fail("horizon_spacing", "must be positive");
           spacing_of.push_back(hs);
           m.finish();
+          id_groups.insert(id_groups.end(), ps.groups.begin(), ps.groups.end());
           ns.parts.push_back(std::move(ps));
         }
       } else {
@@ -317,6 +331,16 @@ struct Reader {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
       }
     }
+    MeshIds ids{g.get_string("file", ""), points == "nodes", added, {}};
+    if (want_ids) {
+      try {
+        ids.points = gmsh_tag_points(read_gmsh(f), ids.per_node, id_groups, c.cloud, first_point,
+                                     c.cloud.n_points(), scale, f.string());
+      } catch (const Error& e) {
+        throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
+      }
+    }
+    meshes.push_back(std::move(ids));
     std::vector<char> fixed(c.cloud.n_points(), 0);
     for (Index k : added)
       for (Index p : c.cloud.sets[c.cloud.parts[k].name + ".fictitious"])
@@ -582,11 +606,67 @@ struct Reader {
     return out;
   }
 
-  // Points selected by `set`, `at` (nearest real point), `box` ([min, max] corners) or `where`
-  // (a muParser expression of x, y, z, non-zero where selected).
+  // Points selected by the ids of a mesh part's nodes (`points: nodes`) or elements (`points:
+  // elements`): `key` is "nodes" or "elements"; `part` names the part when there are several
+  // meshes (and, for a mesh of several parts, restricts the nodes to that part's).
+  std::vector<Index> select_ids(YamlMap& m, const std::string& key) {
+    const bool nodes = key == "nodes";
+    const char* what = nodes ? "node" : "element";
+    const Index part = part_key(m);
+    const MeshIds* mesh = nullptr;
+    for (const MeshIds& r : meshes)
+      if (part < 0 ? meshes.size() == 1
+                   : std::find(r.parts.begin(), r.parts.end(), part) != r.parts.end())
+        mesh = &r;
+    if (!mesh)
+      m.fail(part < 0 ? key : "part",
+             meshes.empty() ? std::string("selects mesh ") + what +
+                                  " ids, but no part is a mesh (geometry: {type: mesh})"
+             : part < 0     ? "the structure has several meshes: name the part (part: ...)"
+                            : "part '" + c.cloud.parts[part].name + "' is not made of a mesh");
+    if (mesh->per_node != nodes)
+      m.fail(key, "the mesh " + mesh->file + " has one point per " +
+                      (nodes ? "element (points: elements): select by elements"
+                             : "node (points: nodes): select by nodes"));
+    const YAML::Node list = m.raw(key);
+    std::vector<YAML::Node> items;
+    if (list.IsScalar()) items.push_back(list);
+    if (list.IsSequence())
+      for (const auto& n : list) items.push_back(n);
+    if (items.empty())
+      m.fail(key, std::string("expected a list of ") + what + " ids (the mesh file's tags)");
+    std::vector<Index> out;
+    for (const YAML::Node& n : items) {
+      long long id = 0;
+      if (!n.IsScalar() || !YAML::convert<long long>::decode(n, id))
+        m.fail(key, std::string("expected integer ") + what + " ids, found '" +
+                        (n.IsScalar() ? n.Scalar() : std::string("a list or map")) + "'");
+      const auto it = mesh->points.find(id);
+      if (it == mesh->points.end())
+        m.fail(key, std::string("no ") + what + " " + std::to_string(id) + " in the mesh " +
+                        mesh->file + (nodes ? " (or it is a node of no element of the parts)" : ""));
+      const Index p = it->second;
+      if (part >= 0 && nodes) {
+        bool in = false;
+        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
+          in = in || c.cloud.owner_part[o] == part;
+        if (!in)
+          m.fail(key, "node " + std::to_string(id) + " is not in part '" +
+                          c.cloud.parts[part].name + "'");
+      }
+      if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+    }
+    return out;
+  }
+
+  // Points selected by `set`, `at` (nearest real point), `box` ([min, max] corners), `where`
+  // (a muParser expression of x, y, z, non-zero where selected), or mesh `nodes` / `elements`.
   std::vector<Index> select(YamlMap& m, const std::string& default_set) {
-    const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where");
-    if (given > 1) m.fail("", "give only one of set, at, box, where");
+    const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where") +
+                      m.has("nodes") + m.has("elements");
+    if (given > 1) m.fail("", "give only one of set, at, box, where, nodes, elements");
+    for (const char* key : {"nodes", "elements"})
+      if (m.has(key)) return select_ids(m, key);
     if (m.has("where")) {
       std::vector<Index> all(c.cloud.n_points()), out;
       for (Index p = 0; p < c.cloud.n_points(); ++p) all[p] = p;
@@ -893,7 +973,8 @@ struct Reader {
       l.dT.assign(np, 0.0);
       if (m.has("value") == m.has("expression"))
         m.fail("", "give exactly one of value (K) or expression (of x, y, z in m)");
-      const bool selected = m.has("set") || m.has("at") || m.has("box") || m.has("where");
+      const bool selected = m.has("set") || m.has("at") || m.has("box") || m.has("where") ||
+                            m.has("nodes") || m.has("elements");
       std::vector<Index> pts;
       if (selected) {
         pts = select(m, "");
@@ -949,13 +1030,29 @@ void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h_out
   }
 }
 
+// Whether any map in the case has a key `nodes` or `elements` with a list (or number) as value:
+// a selection by mesh ids, for which the mesh parts keep their tag maps.
+bool selects_ids(const YAML::Node& n) {
+  if (n.IsSequence())
+    for (const auto& v : n)
+      if (selects_ids(v)) return true;
+  if (!n.IsMap()) return false;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
+    if ((k == "nodes" || k == "elements") && !kv.second.IsMap()) return true;
+    if (selects_ids(kv.second)) return true;
+  }
+  return false;
+}
+
 Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::path& path,
                 const std::vector<std::string>& overrides) {
   if (!doc || !doc.IsMap()) throw Error(file, "expected a YAML map of sections at the top level");
   for (const auto& o : overrides) apply_override(doc, o, file);
   Case c;
   c.file = path;
-  Reader r{c, file, {}, 3.015, {}, path.has_parent_path() ? path.parent_path() : "."};
+  Reader r{c, file, {}, 3.015, {}, path.has_parent_path() ? path.parent_path() : ".", {}, false};
+  r.want_ids = selects_ids(doc);
   YamlMap root(doc, file, "");
 
   std::string default_name = path.stem().string();
@@ -1027,7 +1124,10 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (c.cloud.parts.size() > 1) {
     double smin = c.cloud.parts[0].spacing;
     for (const auto& p : c.cloud.parts) smin = std::min(smin, p.spacing);
-    join_parts(c.cloud, join_tol * smin, &r.layer_dofs, &c.cloud.ghosts);
+    std::vector<Index> joined;
+    join_parts(c.cloud, join_tol * smin, &r.layer_dofs, &c.cloud.ghosts, &joined);
+    for (auto& mesh : r.meshes)
+      for (auto& [tag, p] : mesh.points) p = joined[p];
   }
   c.cloud.finalize();
   {  // The families' size before they are built: π m² bonds per point, at most the part's points.

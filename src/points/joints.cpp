@@ -10,8 +10,12 @@ namespace pdshell {
 
 Index join_parts(PointCloud& cloud, double tol,
                  std::vector<std::pair<Index, std::vector<int>>>* layer_dofs,
-                 std::vector<Ghost>* ghosts) {
+                 std::vector<Ghost>* ghosts, std::vector<Index>* old_to_new) {
   const Index n = cloud.n_points();
+  if (old_to_new) {
+    old_to_new->resize(n);
+    for (Index p = 0; p < n; ++p) (*old_to_new)[p] = p;
+  }
   if (cloud.parts.size() < 2 || n == 0) return 0;
   // Part of each point (before joining every point has exactly one owner).
   // Points that already have several owners (joint points of an imported mesh) are left alone.
@@ -61,6 +65,8 @@ Index join_parts(PointCloud& cloud, double tol,
   for (Index p = 0; p < n; ++p)
     if (target[p] == p) new_index[p] = m++;
   auto map = [&](Index p) { return new_index[target[p]]; };
+  if (old_to_new)
+    for (Index p = 0; p < n; ++p) (*old_to_new)[p] = map(p);
   std::vector<Vec3> x(m);
   std::vector<std::uint8_t> fict(m);
   std::vector<double> temp(m);

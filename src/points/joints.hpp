@@ -9,9 +9,10 @@ namespace pdshell {
 
 // Merges points of different parts closer than `tol` [m] into the earlier point. Remaps owners,
 // named sets (duplicates removed), `layer_dofs` and `ghosts`. Returns the number of joint points.
-// Call before PointCloud::finalize().
+// `old_to_new`, if given, gets the new index of every old point. Call before
+// PointCloud::finalize().
 Index join_parts(PointCloud& cloud, double tol,
                  std::vector<std::pair<Index, std::vector<int>>>* layer_dofs,
-                 std::vector<Ghost>* ghosts);
+                 std::vector<Ghost>* ghosts, std::vector<Index>* old_to_new = nullptr);
 
 }  // namespace pdshell
