@@ -23,6 +23,10 @@ gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:pdshell>)
+# tools/convert_mesh.py (Abaqus .inp -> MSH 4.1) and pdshell on its output; skipped without meshio.
+add_test(NAME convert_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/convert_mesh.sh
+         $<TARGET_FILE:pdshell> ${PROJECT_SOURCE_DIR})
+set_tests_properties(convert_mesh PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

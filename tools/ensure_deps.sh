@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Install the Debian packages pdshell needs, if any are missing (Debian 12, run as root).
+# python3-meshio is for tools/convert_mesh.py (Abaqus / Exodus meshes to MSH 4.1).
 # `ensure_deps.sh mpi` adds OpenMPI and PETSc for the distributed build (PDSHELL_ENABLE_MPI=ON,
 # ./test). `ensure_deps.sh fuzz` adds clang 14 with its sanitizer and libFuzzer runtimes and its
 # OpenMP (libomp) for the fuzz targets (tools/fuzz.sh); these must install.
 set -euo pipefail
 pkgs=(cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
       libsuitesparse-dev libmuparser-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-      python3-matplotlib libopenblas0-pthread)
+      python3-matplotlib libopenblas0-pthread python3-meshio)
 extra=()
 if [ "${1:-}" = "mpi" ]; then extra=(libopenmpi-dev openmpi-bin libpetsc-real-dev); fi
 if [ "${1:-}" = "fuzz" ]; then pkgs+=(clang libclang-rt-14-dev libomp-14-dev); fi
