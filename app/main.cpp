@@ -151,6 +151,7 @@ std::unique_ptr<Partition> distribute_case(Case& c, const Comm& comm, PointCloud
 
 void describe(const Case& c, const ShellModel& model, const Partition* part = nullptr,
               const PointCloud* global = nullptr) {
+  for (const auto& w : c.warnings) log("warning: " + w);
   if (part) {
     std::vector<std::vector<double>> all;
     const double halo = model.n_points() - part->n_owned;

@@ -1180,3 +1180,39 @@ TEST(GmshCase, SelectionsByNodeAndElementIds) {
 
 }  // namespace
 }  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// A clamped group narrower than δ gives a warning naming it, its width and δ; 4 element columns
+// of the 20 x 20 panel (4 h > 3.015 h) give none.
+TEST(GmshCase, NarrowClampedGroupWarns) {
+  const std::string narrow =
+      "material: {E: 200.0e9, nu: 0.3}\nshell:\n  name: cyl\n  thickness: 0.01\n"
+      "  geometry: {type: mesh, points: nodes, file: " +
+      (kData / "cylinder_panel_10x10.msh").string() + ", clamped_groups: [clamp]}\n";
+  const Case c = read_case_text(narrow, "test.yaml");
+  ASSERT_EQ(c.warnings.size(), 1u);
+  const std::string& w = c.warnings[0];
+  EXPECT_NE(w.find("test.yaml: shell.geometry.clamped_groups: the clamped group \"clamp\" of part "
+                   "\"cyl\" is 0.07"), std::string::npos) << w;  // one row of 10 over 0.7907 m
+  EXPECT_NE(w.find("narrower than the horizon delta = 0.23"), std::string::npos) << w;
+  // With a horizon below one row's width: no warning.
+  const Case c1 =
+      read_case_text(narrow, "test.yaml", {"model.horizon_factor=1", "shell.horizon_spacing=0.07"});
+  EXPECT_TRUE(c1.warnings.empty()) << c1.warnings[0];
+  for (const char* points : {"elements", "nodes"}) {
+    const std::string wide =
+        "material: {E: 200.0e9, nu: 0.3}\nshell:\n  thickness: 0.1\n  geometry: {type: mesh, "
+        "points: " + std::string(points) + ", file: " +
+        (kData / "cylinder_panel_20x20_clamp4.msh").string() + ", clamped_groups: [clamp]}\n";
+    const Case c2 = read_case_text(wide, "test.yaml");
+    EXPECT_TRUE(c2.warnings.empty()) << points << ": " << c2.warnings[0];
+    const Case c3 = read_case_text(wide, "test.yaml", {"model.horizon_factor=4.5"});
+    ASSERT_EQ(c3.warnings.size(), 1u) << points;
+    EXPECT_NE(c3.warnings[0].find("\"clamp\""), std::string::npos) << c3.warnings[0];
+  }
+}
+
+}  // namespace
+}  // namespace pdshell

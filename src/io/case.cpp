@@ -8,10 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include "geometry/gmsh.hpp"
 #include "geometry/surface.hpp"
@@ -350,7 +352,60 @@ struct Reader {
         }
     for (std::size_t i = 0; i < added.size(); ++i)
       if (spacing_of[i] > 0.0) c.cloud.parts[added[i]].spacing = spacing_of[i];
+    for (const std::string& group : clamped)
+      for (Index k : added) warn_narrow_clamp(g, group, k);
     part.finish();
+  }
+
+  // A clamped group narrower than the horizon leaves the families of the material points next
+  // to it reaching past the clamp (a softer support than intended): a warning. The group's width
+  // is how far its fictitious points of part k lie from the part's nearest material point (N
+  // rows of elements of side h: N h, with points per element or per node).
+  void warn_narrow_clamp(YamlMap& g, const std::string& group, Index k) {
+    const Part& part = c.cloud.parts[k];
+    const auto fict = c.cloud.sets.find(part.name + "." + group);
+    const auto real = c.cloud.sets.find(part.name);
+    if (fict == c.cloud.sets.end() || real == c.cloud.sets.end() || real->second.empty()) return;
+    const double delta = part.delta();
+    // Hash grid of the material points, cell δ: a point within δ is in the 27 cells around.
+    auto cell = [delta](const Vec3& x, int d) {
+      return static_cast<std::int64_t>(std::floor(x[d] / delta));
+    };
+    auto key = [](std::int64_t i, std::int64_t j, std::int64_t l) {
+      return (i * 73856093) ^ (j * 19349663) ^ (l * 83492791);
+    };
+    std::unordered_multimap<std::int64_t, Index> grid;
+    for (Index p : real->second)
+      grid.insert({key(cell(c.cloud.x[p], 0), cell(c.cloud.x[p], 1), cell(c.cloud.x[p], 2)), p});
+    double width = 0.0;
+    for (Index f : fict->second) {
+      if (!c.cloud.fictitious[f]) continue;
+      const Vec3& x = c.cloud.x[f];
+      double d2 = std::numeric_limits<double>::infinity();
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int dl = -1; dl <= 1; ++dl) {
+            const auto range =
+                grid.equal_range(key(cell(x, 0) + di, cell(x, 1) + dj, cell(x, 2) + dl));
+            for (auto it = range.first; it != range.second; ++it)
+              d2 = std::min(d2, (c.cloud.x[it->second] - x).squaredNorm());
+          }
+      if (!(d2 < delta * delta)) return;  // a point at least δ from the material: wide enough
+      width = std::max(width, std::sqrt(d2));
+    }
+    if (width == 0.0 || width >= delta * (1.0 - 1e-9)) return;
+    auto num = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4g", v);
+      return std::string(buf);
+    };
+    c.warnings.push_back(
+        g.where("clamped_groups") + ": the clamped group \"" + group + "\" of part \"" +
+        part.name + "\" is " + num(width) + " m wide (its points lie at most that far from the " +
+        "part's material points), narrower than the horizon delta = " + num(delta) +
+        " m: the families next to it reach past the clamp, a softer support (clamp at least " +
+        std::to_string(static_cast<int>(std::ceil(part.horizon_factor - 1e-9))) +
+        " rows of elements, ceil(m))");
   }
 
   // A part whose geometry is a mesh of several parts (`points: nodes` with `parts`): there the

@@ -37,6 +37,7 @@ struct Case {
   std::vector<std::uint8_t> fixed;
   std::vector<double> prescribed;
   std::vector<LoadChannel> channels;  // loads / constraints with their own `history`
+  std::vector<std::string> warnings;  // for stderr: inputs that run, but maybe not as meant
 };
 
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).
