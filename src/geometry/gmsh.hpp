@@ -1,5 +1,7 @@
-// Import of Gmsh surface meshes (MSH 4.1 and 4.0, ASCII): one material point per element
-// (add_gmsh_part), or one per node with several joined parts (add_gmsh_nodes, below).
+// Import of Gmsh surface meshes (MSH 4.1, 4.0 and 2.2, ASCII): one material point per element
+// (add_gmsh_part), or one per node with several joined parts (add_gmsh_nodes, below). Abaqus
+// and Exodus meshes are converted to MSH 4.1 by tools/convert_mesh.py (sets become physical
+// groups: element sets 2D groups, node sets curve groups of exactly their nodes).
 //
 // Supported elements: triangles (type 2), quadrangles (3) and the second-order tri6 (9), quad9 (10)
 // and quad8 (16), of which only the corner nodes are used (a curved element becomes its chord
