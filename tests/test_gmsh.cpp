@@ -528,7 +528,8 @@ void expect_same_points(const PointCloud& a, const PointCloud& b) {
   EXPECT_EQ(a.sets, b.sets);
   EXPECT_EQ(a.edge_lengths, b.edge_lengths);
   ASSERT_EQ(a.parts.size(), b.parts.size());
-  for (std::size_t k = 0; k < a.parts.size(); ++k) EXPECT_EQ(a.parts[k].spacing, b.parts[k].spacing);
+  for (std::size_t k = 0; k < a.parts.size(); ++k)
+    EXPECT_EQ(a.parts[k].spacing, b.parts[k].spacing);
 }
 
 // The rectangle as Gmsh writes it in MSH 2.2 (its line elements twice: once per group).

@@ -699,7 +699,7 @@ struct Reader {
       const auto it = mesh->points.find(id);
       if (it == mesh->points.end())
         m.fail(key, std::string("no ") + what + " " + std::to_string(id) + " in the mesh " +
-                        mesh->file + (nodes ? " (or it is a node of no element of the parts)" : ""));
+                        mesh->file + (nodes ? " (or a node of no element of the parts)" : ""));
       const Index p = it->second;
       if (part >= 0 && nodes) {
         bool in = false;
