@@ -37,7 +37,18 @@ GMSH_TYPES = {
 def read_abaqus(path):
     """meshio's reader, recording the Abaqus node and element ids it parses (it drops them)."""
     import meshio
-    from meshio.abaqus import _abaqus
+    try:
+        from meshio.abaqus import _abaqus
+        _abaqus._read_nodes, _abaqus._read_cells
+    except (ImportError, AttributeError):  # another meshio: its numbers are lost, 1, 2, ... then
+        sys.stderr.write("convert_mesh: note: this meshio hides the Abaqus numbers: numbering "
+                         "nodes and elements 1, 2, ...\n")
+        mesh = meshio.read(path, file_format="abaqus")
+        n = [len(b.data) for b in mesh.cells]
+        etags = [list(range(sum(n[:k]) + 1, sum(n[:k + 1]) + 1)) for k in range(len(n))]
+        sets = {k: [list(map(int, a)) for a in v] for k, v in mesh.cell_sets.items()}
+        return (mesh, list(range(1, len(mesh.points) + 1)), etags, sets,
+                {k: list(map(int, v)) for k, v in mesh.point_sets.items()})
     node_ids, cell_ids = [], []
     orig_nodes, orig_cells = _abaqus._read_nodes, _abaqus._read_cells
 
