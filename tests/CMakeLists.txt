@@ -30,6 +30,10 @@ set_tests_properties(cli_outputs PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME vtu_meshio COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtu_meshio.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/vtu_meshio)
 set_tests_properties(vtu_meshio PROPERTIES SKIP_RETURN_CODE 77)
+# tools/convert_mesh.py (Abaqus .inp -> MSH 4.1) and pdshell on its output; skipped without meshio.
+add_test(NAME convert_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/convert_mesh.sh
+         $<TARGET_FILE:pdshell> ${PROJECT_SOURCE_DIR})
+set_tests_properties(convert_mesh PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

@@ -481,20 +481,159 @@ TEST(Gmsh, CurveWithoutLineElementsUsesItsNodes) {
   EXPECT_EQ(c.edge_lengths.at("s.left"), (std::vector<double>{1.0}));
 }
 
-TEST(Gmsh, RejectsVersion2AndBinary) {
-  const std::string v2 = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n";
-  const auto f2 = write_temp("v2", v2);
-  const Error e2 = error_of([&] { read_gmsh(f2); });
-  EXPECT_EQ(e2.where(), f2.string() + ":2");
-  EXPECT_NE(e2.reason().find("version 2.2 is not supported"), std::string::npos) << e2.what();
-  EXPECT_NE(e2.reason().find("4.1"), std::string::npos) << e2.what();
+TEST(Gmsh, RejectsOtherVersionsAndBinary) {
+  const std::string v3 = "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n";
+  const auto f3 = write_temp("v3", v3);
+  const Error e3 = error_of([&] { read_gmsh(f3); });
+  EXPECT_EQ(e3.where(), f3.string() + ":2");
+  EXPECT_NE(e3.reason().find("version 3.0 is not supported"), std::string::npos) << e3.what();
+  EXPECT_NE(e3.reason().find("4.1"), std::string::npos) << e3.what();
 
-  static const char kBin[] = "$MeshFormat\n4.1 1 8\n\x01\x00\x00\x00\n$EndMeshFormat\n";
-  const std::string bin(kBin, sizeof kBin - 1);
-  const auto fb = write_temp("bin", bin);
-  const Error eb = error_of([&] { read_gmsh(fb); });
-  EXPECT_EQ(eb.where(), fb.string() + ":2");
-  EXPECT_NE(eb.reason().find("binary"), std::string::npos) << eb.what();
+  for (const char* version : {"4.1", "2.2"}) {
+    const std::string bin =
+        std::string("$MeshFormat\n") + version + " 1 8\n" + std::string("\x01\x00\x00\x00", 4) +
+        "\n$EndMeshFormat\n";
+    const auto fb = write_temp(std::string("bin") + version, bin);
+    const Error eb = error_of([&] { read_gmsh(fb); });
+    EXPECT_EQ(eb.where(), fb.string() + ":2") << version;
+    EXPECT_NE(eb.reason().find("binary"), std::string::npos) << eb.what();
+  }
+}
+
+void expect_same_mesh(const GmshMesh& a, const GmshMesh& b) {
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.node_tags, b.node_tags);
+  ASSERT_EQ(a.elements.size(), b.elements.size());
+  for (std::size_t e = 0; e < a.elements.size(); ++e) {
+    EXPECT_EQ(a.elements[e].type, b.elements[e].type) << e;
+    EXPECT_EQ(a.elements[e].tag, b.elements[e].tag) << e;
+    EXPECT_EQ(a.elements[e].nodes, b.elements[e].nodes) << e;
+    EXPECT_EQ(a.elements[e].entity_dim, b.elements[e].entity_dim) << e;
+    EXPECT_EQ(a.elements[e].entity_tag, b.elements[e].entity_tag) << e;
+  }
+  EXPECT_EQ(a.physical_elements, b.physical_elements);
+  EXPECT_EQ(a.physical_nodes, b.physical_nodes);
+  EXPECT_EQ(a.physical_edges, b.physical_edges);
+  EXPECT_EQ(a.physical_dim, b.physical_dim);
+}
+
+void expect_same_points(const PointCloud& a, const PointCloud& b) {
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.fictitious, b.fictitious);
+  EXPECT_EQ(a.owner_point, b.owner_point);
+  EXPECT_EQ(a.owner_part, b.owner_part);
+  EXPECT_EQ(a.owner_area, b.owner_area);
+  EXPECT_EQ(a.owner_normal, b.owner_normal);
+  EXPECT_EQ(a.owner_tangent, b.owner_tangent);
+  EXPECT_EQ(a.sets, b.sets);
+  EXPECT_EQ(a.edge_lengths, b.edge_lengths);
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  for (std::size_t k = 0; k < a.parts.size(); ++k)
+    EXPECT_EQ(a.parts[k].spacing, b.parts[k].spacing);
+}
+
+// The rectangle as Gmsh writes it in MSH 2.2 (its line elements twice: once per group).
+TEST(Gmsh, Version22MatchesVersion41) {
+  const auto f41 = kData / "rect_4x3_quads.msh", f22 = kData / "rect_4x3_quads_v22.msh";
+  const GmshMesh a = read_gmsh(f41), b = read_gmsh(f22);
+  expect_same_mesh(a, b);
+  EXPECT_EQ(b.node_tags.front(), 101);
+  EXPECT_EQ(b.node_tags.back(), 135);
+  EXPECT_EQ(b.physical_edges.at("left_bottom").size(), 7u);
+
+  PointCloud ca, cb;
+  GmshPartSpec sa = spec_for(f41, "rect"), sb = spec_for(f22, "rect");
+  add_gmsh_part(ca, sa);
+  add_gmsh_part(cb, sb);
+  ASSERT_EQ(cb.n_points(), 12);
+  expect_same_points(ca, cb);
+
+  PointCloud na, nb;
+  GmshNodeMeshSpec ns;
+  ns.default_part.thickness = 0.01;
+  ns.file = f41;
+  add_gmsh_nodes(na, ns);
+  ns.file = f22;
+  add_gmsh_nodes(nb, ns);
+  ASSERT_EQ(nb.n_points(), 20);
+  expect_same_points(na, nb);
+}
+
+// MSH 2.2 details: an element in two groups is written twice (here with its own tag each, as
+// older Gmsh numbers them), a group without a name is "<tag>", partition tags are skipped.
+const char* kVersion22 = R"($MeshFormat
+2.2 0 8
+$EndMeshFormat
+$PhysicalNames
+2
+1 1 "edge"
+2 2 "sheet"
+$EndPhysicalNames
+$Nodes
+4
+1 0 0 0
+2 1 0 0
+3 1 1 0
+4 0 1 0
+$EndNodes
+$Elements
+5
+1 1 2 1 1 1 2
+2 2 2 2 6 1 2 3
+3 2 2 7 6 1 2 3
+4 2 4 2 6 1 -2 1 3 4
+5 2 2 0 6 3 4 1
+$EndElements
+)";
+
+TEST(Gmsh, Version22GroupsPerElement) {
+  const auto file = write_temp("v22", kVersion22);
+  const GmshMesh m = read_gmsh(file);
+  ASSERT_EQ(m.elements.size(), 3u);  // element 3 is element 2 again (group 7)
+  EXPECT_EQ(m.elements[0].tag, 2);
+  EXPECT_EQ(m.elements[1].tag, 4);
+  EXPECT_EQ(m.elements[2].tag, 5);
+  EXPECT_EQ(m.elements[1].nodes, (std::vector<int>{0, 2, 3}));
+  EXPECT_EQ(m.elements[0].entity_tag, 6);
+  EXPECT_EQ(m.physical_elements.at("sheet"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(m.physical_elements.at("7"), (std::vector<int>{0}));
+  EXPECT_EQ(m.physical_dim.at("edge"), 1);
+  EXPECT_EQ(m.physical_nodes.at("edge"), (std::vector<int>{0, 1}));
+  EXPECT_EQ(m.node_tags, (std::vector<long long>{1, 2, 3, 4}));
+}
+
+TEST(Gmsh, MalformedVersion22NamesFileAndLine) {
+  struct Case {
+    const char* label;
+    std::string from, to, marker, reason;
+  };
+  const std::string good = kVersion22;
+  const std::vector<Case> cases = {
+      {"coord", "3 1 1 0\n", "3 1 x 0\n", "3 1 x 0", "expected a finite number"},
+      {"node_tag", "5 2 2 0 6 3 4 1", "5 2 2 0 6 3 4 9", "5 2 2 0 6 3 4 9", "refers to node 9"},
+      {"dup_node", "4 0 1 0", "3 0 1 0", "3 0 1 0", "duplicate node tag 3"},
+      {"bad_tag", "4 0 1 0", "0 0 1 0", "0 0 1 0", "invalid node tag 0"},
+      {"count", "$Nodes\n4", "$Nodes\n5", "$EndNodes", "expected an integer (node tag)"},
+      {"el_count", "$Elements\n5", "$Elements\n4", "5 2 2 0 6", "expected $EndElements"},
+      {"type", "5 2 2 0 6", "5 21 2 0 6", "5 21 2 0 6", "element type 21 is not supported"},
+      {"volume", "5 2 2 0 6 3 4 1", "5 4 2 0 6 3 4 1 2", "5 4 2 0 6", "volume elements"},
+      {"ntags", "5 2 2 0 6", "5 2 x 0 6", "5 2 x 0 6", "expected an integer"},
+      {"entities", "$Nodes\n", "$Entities\n0 0 0 0\n$EndEntities\n$Nodes\n", "$Entities",
+       "MSH 2 file"},
+      {"end", "$EndNodes", "$EndNode", "$EndNode", "expected $EndNodes"},
+      {"quote", "2 2 \"sheet\"", "2 2 sheet", "2 2 sheet", "expected a quoted"},
+  };
+  for (const Case& k : cases) {
+    std::string text = good;
+    const auto pos = text.find(k.from);
+    ASSERT_NE(pos, std::string::npos) << k.label;
+    text.replace(pos, k.from.size(), k.to);
+    const auto file = write_temp(k.label, text);
+    const Error e = error_of([&] { read_gmsh(file); });
+    EXPECT_EQ(e.where(), file.string() + ":" + std::to_string(line_of(text, k.marker)))
+        << k.label << ": " << e.what();
+    EXPECT_NE(e.reason().find(k.reason), std::string::npos) << k.label << ": " << e.what();
+  }
 }
 
 // Each case: a file made from kNoLineElements with one edit, the marker of the line the
@@ -970,6 +1109,130 @@ TEST(GmshNodes, YamlForms) {
   elems.replace(elems.find("points: nodes"), 13, "points: elements");
   const Error e2 = error_of([&] { read_case_text(elems, "test.yaml"); });
   EXPECT_NE(e2.reason().find("points: nodes"), std::string::npos) << e2.what();
+}
+
+}  // namespace
+}  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// Selections by the mesh file's node and element tags (rect_4x3_quads: nodes 101 + i + 10 j,
+// elements 9..20 in rows).
+TEST(GmshCase, SelectionsByNodeAndElementIds) {
+  const std::string rect = (kData / "rect_4x3_quads.msh").string();
+  auto mesh_case = [&](const std::string& points, const std::string& rest) {
+    return "material: {E: 200.0e9, nu: 0.3}\nshell:\n  name: rect\n  thickness: 0.01\n"
+           "  geometry: {type: mesh, points: " + points + ", file: " + rect + "}\n" + rest;
+  };
+  auto fixed_points = [](const Case& c) {
+    std::vector<Index> pts;
+    for (Index p = 0; p < c.cloud.n_points(); ++p)
+      if (c.fixed[6 * p]) pts.push_back(p);
+    return pts;
+  };
+  const Case ce = read_case_text(
+      mesh_case("elements", "constraints:\n  - {elements: [20, 9, 9], dofs: [ux]}\n"
+                            "loads:\n  - {type: point_force, part: rect, elements: 12, "
+                            "force: [0, 0, 2.0]}\n"),
+      "test.yaml");
+  EXPECT_EQ(fixed_points(ce), (std::vector<Index>{0, 11}));
+  EXPECT_EQ(ce.f_ext[6 * 3 + 2], 2.0);  // element 12: the 4th element
+
+  const Case cn = read_case_text(
+      mesh_case("nodes", "constraints:\n  - {nodes: [101, 135, 112], dofs: [ux]}\n"), "test.yaml");
+  EXPECT_EQ(fixed_points(cn), (std::vector<Index>{0, 6, 19}));
+  EXPECT_EQ(cn.cloud.x[6], Vec3(0.25, 0.25, 0.0));
+
+  // Unknown ids and the wrong kind name the key, the id and the mesh file.
+  const Error e1 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101, 999], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e1.where().find("test.yaml: constraints.0.nodes"), std::string::npos) << e1.what();
+  EXPECT_NE(e1.reason().find("no node 999 in the mesh " + rect), std::string::npos) << e1.what();
+  const Error e2 = error_of([&] {
+    read_case_text(mesh_case("elements", "constraints:\n  - {elements: [8], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e2.reason().find("no element 8"), std::string::npos) << e2.what();  // a line element
+  const Error e3 = error_of([&] {
+    read_case_text(mesh_case("elements", "constraints:\n  - {nodes: [101], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e3.reason().find("select by elements"), std::string::npos) << e3.what();
+  const Error e4 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101.5], dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e4.reason().find("expected integer node ids, found '101.5'"), std::string::npos)
+      << e4.what();
+  const Error e5 = error_of([&] {
+    read_case_text(mesh_case("nodes", "constraints:\n  - {nodes: [101], set: all, dofs: [ux]}\n"),
+                   "test.yaml");
+  });
+  EXPECT_NE(e5.reason().find("give only one of"), std::string::npos) << e5.what();
+
+  // A mesh part whose points are joined into a plate's (the same centroids) keeps its ids.
+  const std::string joined =
+      "material: {E: 200.0e9, nu: 0.3}\nparts:\n"
+      "  - {name: a, thickness: 0.01, geometry: {type: plate, length: 1, width: 0.75, nx: 4, "
+      "ny: 3}}\n"
+      "  - {name: b, thickness: 0.01, geometry: {type: mesh, file: " + rect + "}}\n"
+      "constraints:\n  - {part: b, elements: [20], dofs: [ux]}\n";
+  const Case c2 = read_case_text(joined, "test.yaml");
+  ASSERT_EQ(c2.cloud.n_points(), 12);  // b's points are joint points of a
+  const std::vector<Index> f2 = fixed_points(c2);
+  ASSERT_EQ(f2.size(), 1u);
+  EXPECT_NEAR((c2.cloud.x[f2[0]] - Vec3(0.875, 0.625, 0.0)).norm(), 0.0, 1e-15);
+  // Two meshes: `part` says which.
+  const std::string two =
+      "material: {E: 200.0e9, nu: 0.3}\nparts:\n"
+      "  - {name: a, thickness: 0.01, geometry: {type: mesh, file: " + rect + "}}\n"
+      "  - {name: b, thickness: 0.01, geometry: {type: mesh, file: " + rect + ", scale: 2}}\n";
+  const Case c3 = read_case_text(two + "constraints:\n  - {part: b, elements: [9], dofs: [ux]}\n",
+                                 "test.yaml");
+  EXPECT_EQ(fixed_points(c3), (std::vector<Index>{12}));
+  const Error e6 = error_of([&] {
+    read_case_text(two + "constraints:\n  - {elements: [9], dofs: [ux]}\n", "test.yaml");
+  });
+  EXPECT_NE(e6.reason().find("several meshes"), std::string::npos) << e6.what();
+}
+
+}  // namespace
+}  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// A clamped group narrower than δ gives a warning naming it, its width and δ; 4 element columns
+// of the 20 x 20 panel (4 h > 3.015 h) give none.
+TEST(GmshCase, NarrowClampedGroupWarns) {
+  const std::string narrow =
+      "material: {E: 200.0e9, nu: 0.3}\nshell:\n  name: cyl\n  thickness: 0.01\n"
+      "  geometry: {type: mesh, points: nodes, file: " +
+      (kData / "cylinder_panel_10x10.msh").string() + ", clamped_groups: [clamp]}\n";
+  const Case c = read_case_text(narrow, "test.yaml");
+  ASSERT_EQ(c.warnings.size(), 1u);
+  const std::string& w = c.warnings[0];
+  EXPECT_NE(w.find("test.yaml: shell.geometry.clamped_groups: the clamped group \"clamp\" of part "
+                   "\"cyl\" is 0.07"), std::string::npos) << w;  // one row of 10 over 0.7907 m
+  EXPECT_NE(w.find("narrower than the horizon delta = 0.23"), std::string::npos) << w;
+  // With a horizon below one row's width: no warning.
+  const Case c1 =
+      read_case_text(narrow, "test.yaml", {"model.horizon_factor=1", "shell.horizon_spacing=0.07"});
+  EXPECT_TRUE(c1.warnings.empty()) << c1.warnings[0];
+  for (const char* points : {"elements", "nodes"}) {
+    const std::string wide =
+        "material: {E: 200.0e9, nu: 0.3}\nshell:\n  thickness: 0.1\n  geometry: {type: mesh, "
+        "points: " + std::string(points) + ", file: " +
+        (kData / "cylinder_panel_20x20_clamp4.msh").string() + ", clamped_groups: [clamp]}\n";
+    const Case c2 = read_case_text(wide, "test.yaml");
+    EXPECT_TRUE(c2.warnings.empty()) << points << ": " << c2.warnings[0];
+    const Case c3 = read_case_text(wide, "test.yaml", {"model.horizon_factor=4.5"});
+    ASSERT_EQ(c3.warnings.size(), 1u) << points;
+    EXPECT_NE(c3.warnings[0].find("\"clamp\""), std::string::npos) << c3.warnings[0];
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Install the Debian packages pdshell needs, if any are missing (Debian 12, run as root).
+# python3-meshio is for tools/convert_mesh.py (Abaqus / Exodus meshes to MSH 4.1).
 # `ensure_deps.sh mpi` adds OpenMPI and PETSc for the distributed build (PDSHELL_ENABLE_MPI=ON,
 # ./test). `ensure_deps.sh fuzz` adds clang 14 with its sanitizer and libFuzzer runtimes and its
 # OpenMP (libomp) for the fuzz targets (tools/fuzz.sh); these must install.

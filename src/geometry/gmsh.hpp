@@ -1,5 +1,7 @@
-// Import of Gmsh surface meshes (MSH 4.1 and 4.0, ASCII): one material point per element
-// (add_gmsh_part), or one per node with several joined parts (add_gmsh_nodes, below).
+// Import of Gmsh surface meshes (MSH 4.1, 4.0 and 2.2, ASCII): one material point per element
+// (add_gmsh_part), or one per node with several joined parts (add_gmsh_nodes, below). Abaqus
+// and Exodus meshes are converted to MSH 4.1 by tools/convert_mesh.py (sets become physical
+// groups: element sets 2D groups, node sets curve groups of exactly their nodes).
 //
 // Supported elements: triangles (type 2), quadrangles (3) and the second-order tri6 (9), quad9 (10)
 // and quad8 (16), of which only the corner nodes are used (a curved element becomes its chord
@@ -20,6 +22,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "points/point_cloud.hpp"
@@ -35,6 +38,7 @@ struct GmshMesh {
     int entity_dim = 2, entity_tag = 0;
   };
   std::vector<Vec3> nodes;        // coordinates as in the file
+  std::vector<long long> node_tags;  // the file's tag of each node
   std::vector<Element> elements;  // 2D elements only, in file order
   // Physical groups by name ("<tag>" for a group without a $PhysicalNames entry). A name is used
   // by one dimension only.
@@ -48,10 +52,27 @@ struct GmshMesh {
 // Number of corner nodes (3 or 4) of a supported 2D element type; 0 for any other type.
 int gmsh_corner_count(int type);
 
-// Reads an ASCII MSH 4.1 / 4.0 file. Throws Error("<file>:<line>", reason) on anything malformed
-// or unsupported (binary files, versions other than 4.x, partitioned meshes, volume elements,
-// higher-order types beyond those above); Error("<file>", reason) for missing sections.
+// Reads an ASCII MSH 4.1 / 4.0 / 2.2 file. Throws Error("<file>:<line>", reason) on anything
+// malformed or unsupported (binary files, other versions, partitioned MSH 4 meshes, volume
+// elements, higher-order types beyond those above); Error("<file>", reason) for missing sections.
+// MSH 2 (2.0-2.2) has no entities: each element names its physical group (an element written
+// once per group it is in is one element), a 1D/0D group has the nodes of its line/point
+// elements, and entity_tag is the element's elementary tag. A 2.2 file and the 4.1 file Gmsh
+// writes of the same model give the same GmshMesh when every node of a curve or point group is
+// a node of its line or point elements (always so in Gmsh's output).
 GmshMesh read_gmsh(const std::filesystem::path& file);
+
+// Selections by id: file tag -> point index of the points add_gmsh_part (`per_node` false:
+// element tags) or add_gmsh_nodes (true: node tags) made of `mesh`, the points first..end-1 of
+// `cloud` in the order the builders add them (elements in file order; the nodes of the parts'
+// elements in file order). `groups`: the 2D groups of add_gmsh_nodes' parts (empty: all
+// elements). A node of no such element has no point. Throws Error(where) if the points do not
+// match the mesh (not made from it with this `scale`).
+std::unordered_map<long long, Index> gmsh_tag_points(const GmshMesh& mesh, bool per_node,
+                                                     const std::vector<std::string>& groups,
+                                                     const PointCloud& cloud, Index first,
+                                                     Index end, double scale,
+                                                     const std::string& where);
 
 struct GmshPartSpec {
   std::string name = "mesh";

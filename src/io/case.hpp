@@ -50,6 +50,7 @@ struct Case {
   // (−1: none).
   std::vector<std::string> support_names;
   std::vector<int> support_of;
+  std::vector<std::string> warnings;  // for stderr: inputs that run, but maybe not as meant
 };
 
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).
