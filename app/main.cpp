@@ -438,12 +438,23 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   }
   out.checkpoint(dir / "checkpoint.bin", st);  // the end state: a later run may continue it
   if (!out.writes()) return res;
-  const std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "contact",
-                                         "external_work", "total"};
+  std::vector<std::string> cols = {"step", "time", "kinetic", "strain", "contact",
+                                   "external_work", "total"};
+  // The supports' reactions per row (<support>.Fx … .Mz), named as compute_reactions lists them.
+  std::size_t n_r = 0;
+  for (const auto& e : st.energy) n_r = std::max(n_r, e.reactions.size());
+  std::vector<std::string> names = pb.support_names;
+  if (n_r / 6 > names.size()) names.push_back("other");
+  for (std::size_t k = 0; k < n_r / 6; ++k)
+    for (const char* comp : {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}) cols.push_back(names[k] + "." + comp);
   std::vector<std::vector<double>> rows;
-  for (const auto& e : st.energy)
+  for (const auto& e : st.energy) {
     rows.push_back({double(e.step), e.time, e.kinetic, e.strain, e.contact, e.external_work,
                     e.total()});
+    for (std::size_t i = 0; i < n_r; ++i)
+      rows.back().push_back(i < e.reactions.size() ? e.reactions[i]
+                                                   : std::numeric_limits<double>::quiet_NaN());
+  }
   write_csv_rows(dir / "energy.csv", cols, rows);
   return res;
 }

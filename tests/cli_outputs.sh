@@ -109,7 +109,12 @@ assert "shell.left" in s["reactions"], s["reactions"]
 p = list(csv.DictReader(open(d + "/probes.csv")))
 assert [int(float(x["step"])) for x in p] == list(range(0, 101, 5)), [x["step"] for x in p]
 assert float(p[0]["tip.uz"]) == 0.0 and float(p[-1]["tip.uz"]) != 0.0
-print("ok   explicit: summary with dt and energies, probes every 5 steps")
+e = list(csv.DictReader(open(d + "/energy.csv")))
+assert "shell.left.Fz" in e[0] and "shell.left.My" in e[0], list(e[0])
+# At t = 0 nothing has reached the clamp yet (q = 0: no internal force, no load on the layers).
+assert float(e[0]["shell.left.Fz"]) == 0.0 and float(e[-1]["shell.left.Fz"]) != 0.0
+assert abs(float(e[-1]["shell.left.Fz"]) - s["reactions"]["shell.left"]["force"][2]) <= 1e-9 * abs(float(e[-1]["shell.left.Fz"]))
+print("ok   explicit: summary with dt and energies, probes every 5 steps, reactions in energy.csv")
 PY
 # A bad probe is refused before the run, naming the key.
 out=$("$exe" check "$tmp/explicit.yaml" --set 'output.probes=[{name: a, set: nowhere}]' 2>&1) \

@@ -15,7 +15,7 @@
 namespace pdshell {
 namespace {
 
-constexpr char kMagic[8] = {'P', 'D', 'S', 'H', 'C', 'K', 'P', '3'};
+constexpr char kMagic[8] = {'P', 'D', 'S', 'H', 'C', 'K', 'P', '4'};
 constexpr std::size_t kNameBytes = 16;
 
 std::uint32_t crc(std::uint32_t c, const void* data, std::size_t n) {
@@ -143,6 +143,8 @@ void write_checkpoint(const std::filesystem::path& path, const ExplicitState& s,
     put(o, std::int64_t(e.step));
     put(o, e.time), put(o, e.kinetic), put(o, e.strain), put(o, e.external_work);
     put(o, e.contact);
+    put(o, std::int64_t(e.reactions.size()));
+    put_array(o, e.reactions);
   }
   for (long st : s.output_steps) put(o, std::int64_t(st));
   const std::string bytes = o.str();
@@ -222,6 +224,10 @@ ExplicitState read_checkpoint(const std::filesystem::path& path, std::int64_t n_
     e.time = r.get<double>(), e.kinetic = r.get<double>(), e.strain = r.get<double>();
     e.external_work = r.get<double>();
     e.contact = r.get<double>();
+    const auto nr = r.get<std::int64_t>();
+    if (nr < 0 || nr > 6 * (std::int64_t(nd) / 6 + 1))
+      throw Error(path.string(), "corrupt checkpoint (energy row)");
+    r.get_array(e.reactions, nr);
   }
   s.output_steps.resize(no);
   for (auto& st : s.output_steps) st = long(r.get<std::int64_t>());

@@ -1,8 +1,8 @@
 // Binary checkpoints of explicit runs (solver/explicit.hpp ExplicitState), in native byte order.
-// Layout: "PDSHCKP3"; uint32 n_fp, then n_fp fingerprint entries (char name[16], uint32 crc);
+// Layout: "PDSHCKP4"; uint32 n_fp, then n_fp fingerprint entries (char name[16], uint32 crc);
 // int64 n_dofs, n_bonds, step, n_energy, n_outputs; doubles dt, time, external_work,
 // next_output_time; q[n_dofs], v[n_dofs]; uint8 intact[n_bonds]; n_energy rows of (int64 step,
-// 5 doubles); int64 output_steps[n_outputs]; and last a uint32 CRC-32 (zlib) of every byte before
+// 5 doubles, int64 n_r, n_r doubles: the supports' reactions); int64 output_steps[n_outputs]; and last a uint32 CRC-32 (zlib) of every byte before
 // it. A file whose checksum does not match is refused as corrupt; one whose fingerprint differs
 // from the case's is refused, naming what differs.
 #pragma once

@@ -2,6 +2,7 @@
 #include "solver/explicit.hpp"
 
 #include "core/progress.hpp"
+#include "solver/reactions.hpp"
 
 #include <fmt/format.h>
 
@@ -547,6 +548,11 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
     e.strain = problem.strain_energy(q.data());
     e.contact = problem.sum(dyn.contact(q.data(), nullptr));
     e.external_work = st.external_work;
+    if (!problem.support_names.empty())  // q is expanded and its halo fresh (after residual())
+      for (const auto& rc : compute_reactions(problem, q.data(), lam_at(st.time))) {
+        e.reactions.insert(e.reactions.end(), rc.force.begin(), rc.force.end());
+        e.reactions.insert(e.reactions.end(), rc.moment.begin(), rc.moment.end());
+      }
     st.energy.push_back(e);
   };
   // Outputs and energy rows on the regular schedule, plus the last step of every run. A run

@@ -117,6 +117,9 @@ struct EnergyRow {
   long step = 0;
   double time = 0.0, kinetic = 0.0, strain = 0.0, external_work = 0.0;
   double contact = 0.0;  // penalty energy of the contact planes [J]
+  // The supports' reactions (solver/reactions.hpp, static form: no inertia): Fx, Fy, Fz, Mx, My,
+  // Mz per support, in compute_reactions' order; empty without supports.
+  std::vector<double> reactions;
   double total() const { return kinetic + strain + contact - external_work; }
 };
 
