@@ -512,7 +512,18 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                                                      "with PETSc: docs/cluster.md)"));
     part = distribute_case(c, comm, global);
   }
+  // The families and constants: the longest step of the set-up on large models.
+  const Index n_pts_build = c.cloud.n_points();
+  if (n_pts_build >= 100000)
+    log(fmt::format("building the model: families of {} points within the horizon ...",
+                    n_pts_build));
+  const auto t_build = std::chrono::steady_clock::now();
   ShellModel model(std::move(c.cloud), c.model);
+  const double build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+  if (n_pts_build >= 100000 || build_s > 2.0)
+    log(fmt::format("model built in {:.2f} s ({} bonds, {:.0f} MB)", build_s,
+                    model.bonds().n_bonds(), model.memory_bytes() / 1e6));
   if (part) distribute_model(model, *part);
   // The solver's memory, now that the bonds are counted (this process's share).
   check_memory(c.file.string() + ": solver.type",
