@@ -152,7 +152,8 @@ constexpr std::int64_t kBlockDofs = std::int64_t{kDofsPerPoint} * kBlockPoints;
 }  // namespace
 
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& M,
-                             int max_iterations, double tolerance, double accept_dt) {
+                             int max_iterations, double tolerance, double accept_dt,
+                             const ProgressFn& progress) {
   StableStep out;
   out.gershgorin = gershgorin_time_step(problem, M);
   const double w2_bound = 4.0 / (out.gershgorin * out.gershgorin);
@@ -204,8 +205,22 @@ StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses&
   bool converged = false;
   int it = 0;
   double wn = m_norm(w);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto last_report = t_start;
   if (wn > 0.0)
     for (; it < max_iterations; ++it) {
+      if (progress && it >= 11) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_report).count() >= 2.0) {
+          last_report = now;
+          const double el = std::chrono::duration<double>(now - t_start).count();
+          progress(fmt::format("explicit: stable step, Lanczos iteration {} (at most {}, {:.2g} "
+                               "it/s): 2/ω = {:.6g} s, changing by {:.2e} over 10 iterations "
+                               "(converged at {:.0e})",
+                               it, max_iterations, it / el, 2.0 / std::sqrt(lam),
+                               std::abs(lam - lam_history[it - 11]) / std::abs(lam), tolerance));
+        }
+      }
       for (std::int64_t i = 0; i < n_own; ++i) v[i] = w[i] / wn;
       problem.residual(v.data(), r.data(), 0.0);
       for (std::int64_t i = 0; i < n_own; ++i) {  // r = K v on free DOFs
@@ -434,7 +449,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   bool auto_contact = false;
   for (const auto& pl : settings.contact) auto_contact |= !(pl.stiffness > 0.0);
   const StableStep est =
-      stable_time_steps(problem, M, 1000, 1e-5, auto_contact ? 0.0 : settings.dt);
+      stable_time_steps(problem, M, 1000, 1e-5, auto_contact ? 0.0 : settings.dt, cb.progress);
   // Contact springs: k per point, and their share of ω_max² (Weyl: ω² ≤ ω_K² + max k/m).
   Dynamics dyn{problem, M, settings.contact, {}};
   double w2_contact = 0.0;

@@ -105,9 +105,10 @@ struct StableStep {
 // 10 iterations. Deterministic (sums in the global DOF order, fixed start). `accept_dt` > 0 at or
 // below the Gershgorin bound: that step is safe already, so the iteration is skipped
 // (iterations 0, method "Gershgorin").
+// `progress` (optional) gets a line every 2 s of a long iteration.
 StableStep stable_time_steps(const StaticProblem& problem, const ExplicitMasses& masses,
                              int max_iterations = 1000, double tolerance = 1e-5,
-                             double accept_dt = 0.0);
+                             double accept_dt = 0.0, const ProgressFn& progress = nullptr);
 // Δt_crit = stable_time_steps(...).dt. [s]
 double stable_time_step(const StaticProblem& problem, const ExplicitMasses& masses);
 // Δt_crit from the Gershgorin bound alone. [s]
