@@ -16,7 +16,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_fields import InputError, in_plane_axes, read_csv, save_atomic  # noqa: E402
+from plot_fields import DAMAGE_CMAP, InputError, in_plane_axes, read_csv, save_atomic  # noqa: E402
 
 
 def draw(ax, cols, vmax, ylabel=True):
@@ -30,7 +30,7 @@ def draw(ax, cols, vmax, ylabel=True):
     spacing = np.sqrt(width * (float(py.max() - py.min()) or width) / max(px.size, 1))
     fig_w = ax.get_window_extent().width / ax.figure.dpi * 72.0
     s = (spacing / width * fig_w) ** 2
-    sc = ax.scatter(px[order], py[order], c=phi[order], s=s, marker="s", cmap="jet", vmin=0.0,
+    sc = ax.scatter(px[order], py[order], c=phi[order], s=s, marker="s", cmap=DAMAGE_CMAP, vmin=0.0,
                     vmax=vmax, linewidths=0)
     ax.set_aspect("equal")
     ax.set_xlabel(f"{a} [m]")
@@ -62,7 +62,7 @@ def draw_view(ax, cols, vmax, a, b, depth):
     width = float(max(np.ptp(px), np.ptp(py))) or 1.0
     fig_w = ax.get_window_extent().width / ax.figure.dpi * 72.0
     s = (1.6 * spacing / width * fig_w) ** 2
-    sc = ax.scatter(px[order], py[order], c=phi[order], s=s, marker="s", cmap="jet", vmin=0.0,
+    sc = ax.scatter(px[order], py[order], c=phi[order], s=s, marker="s", cmap=DAMAGE_CMAP, vmin=0.0,
                     vmax=vmax, linewidths=0)
     ax.set_aspect("equal")
     ax.set_xlabel(f"{a} [m]")
