@@ -34,8 +34,8 @@ SIGNED_CMAP = "RdBu_r"
 UNSIGNED_CMAP = "viridis"
 DAMAGE_CMAP = "inferno_r"
 DPI = 110
-# Parts with more points are drawn as square markers (rasterised) rather than filled contours.
-CONTOUR_MAX_POINTS = 30000
+# Parts with more points are drawn as a rectangle per point rather than filled contours.
+CONTOUR_MAX_POINTS = 60000
 
 
 class InputError(Exception):
@@ -264,13 +264,14 @@ def surface_param(pts):
     import numpy as np
 
     centre = pts.mean(axis=0)
-    size = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
-    if len(pts) < 3 or size == 0.0:
-        return Param("3d", xyz=pts)
+    ext = np.ptp(pts, axis=0)
+    if len(pts) < 3 or np.sort(ext)[1] == 0.0:  # a point or a line: its two widest global axes
+        i, j = sorted(np.argsort(-ext, kind="stable")[:2])
+        return Param("plane", pts[:, i], pts[:, j], (f"{'xyz'[i]} [m]", f"{'xyz'[j]} [m]"))
     try:
-        _, sv, vt = np.linalg.svd(pts - centre, full_matrices=False)
+        _, _, vt = np.linalg.svd(pts - centre, full_matrices=False)
     except np.linalg.LinAlgError:
-        return Param("3d", xyz=pts)
+        return Param("3d", xyz=pts, note="3-D view")
     ext = np.ptp((pts - centre) @ vt.T, axis=0)
     if ext[2] <= 1e-6 * ext[0]:
         return _plane_param(pts, centre, vt)
@@ -401,13 +402,31 @@ def colour_scale(name, values):
 
 
 def _spacing(px, py):
-    """A typical point spacing in (px, py), from the area per point of the bounding box."""
+    """Point spacings (along px, along py): the 90th percentiles over a sample of the distance to
+    the nearest neighbour lying mostly along each axis (scipy's k-d tree); else both from the
+    area per point of the bounding box."""
     import numpy as np
 
+    pts = np.stack([px, py], axis=1)
+    try:
+        from scipy.spatial import cKDTree
+
+        rng = np.random.default_rng(0)
+        sample = pts[rng.choice(len(pts), min(500, len(pts)), replace=False)]
+        _, idx = cKDTree(pts).query(sample, k=min(9, len(pts)))
+        d = np.abs(pts[idx[:, 1:]] - sample[:, None, :])  # (sample, k - 1, 2)
+        out = []
+        for a in (0, 1):
+            along = np.where(d[..., a] > d[..., 1 - a], d[..., a], np.inf).min(axis=1)
+            along = along[np.isfinite(along) & (along > 0)]
+            out.append(float(np.percentile(along, 90)) if along.size else 0.0)
+        if min(out) > 0:
+            return out[0], out[1]
+    except (ImportError, ValueError):
+        pass
     w, h = float(np.ptp(px)), float(np.ptp(py))
-    if w == 0 or h == 0:
-        return max(w, h) / max(px.size, 1) or 1.0
-    return float(np.sqrt(w * h / px.size))
+    s = max(w, h) / max(px.size, 1) if w == 0 or h == 0 else float(np.sqrt(w * h / px.size))
+    return s or 1.0, s or 1.0
 
 
 def draw_part(ax, par, values, scale, tri_cache, key):
@@ -427,29 +446,32 @@ def draw_part(ax, par, values, scale, tri_cache, key):
                           cmap=scale["cmap"], norm=scale["norm"], s=4.0, linewidths=0,
                           depthshade=False, rasterized=True)
     u, v = par.u, par.v
-    if u.size <= CONTOUR_MAX_POINTS:
-        if key not in tri_cache:
-            # Triangulated in true-length units (v scaled), drawn in the panel's own units.
-            t = triangulation(u, v * par.aspect)
-            tri_cache[key] = None if t is None else \
-                mtri_module().Triangulation(u, v, t.triangles, t.mask)
-        tri = tri_cache[key]
-        if tri is not None and not finite.all():
-            bad = ~finite[tri.triangles].all(axis=1)
-            mask = bad if tri.mask is None else (tri.mask | bad)
-            tri = None if mask.all() else \
-                mtri_module().Triangulation(tri.x, tri.y, tri.triangles, mask)
-        if tri is not None:
-            vals = np.clip(np.where(finite, values, 0.0), levels[0], levels[-1])
-            return ax.tricontourf(tri, vals, levels=levels, cmap=scale["cmap"],
-                                  norm=scale["norm"])
-    # Many points (or no triangulation): one square marker per point, of its spacing.
+    if key not in tri_cache:
+        # Triangulated in true-length units (v scaled), drawn in the panel's own units.
+        t = triangulation(u, v * par.aspect) if u.size <= CONTOUR_MAX_POINTS else None
+        tri_cache[key] = None if t is None else \
+            mtri_module().Triangulation(u, v, t.triangles, t.mask)
+    tri = tri_cache[key]
+    if tri is not None and not finite.all():
+        bad = ~finite[tri.triangles].all(axis=1)
+        mask = bad if tri.mask is None else (tri.mask | bad)
+        tri = None if mask.all() else \
+            mtri_module().Triangulation(tri.x, tri.y, tri.triangles, mask)
+    if tri is not None:
+        vals = np.clip(np.where(finite, values, 0.0), levels[0], levels[-1])
+        return ax.tricontourf(tri, vals, levels=levels, cmap=scale["cmap"], norm=scale["norm"])
+    # Many points (or no triangulation): a rectangle per point, of its spacings along u and v
+    # (about twice as fast as contours at 10⁵ points, and as fine as the cloud).
     fig = ax.figure
     w_in = ax.get_position().width * fig.get_figwidth()
     span = max(float(np.ptp(u)), float(np.ptp(v)) * par.aspect, 1e-300)
-    size_pt = 1.3 * _spacing(u, v * par.aspect) / span * w_in * 72.0
+    su, sv = _spacing(u, v * par.aspect)
+    big = max(su, sv)
+    size_pt = min(max(1.15 * big / span * w_in * 72.0, 0.5), 30.0)
+    cell = [(-su / big, -sv / big), (su / big, -sv / big), (su / big, sv / big),
+            (-su / big, sv / big)]
     c = np.clip(values[finite], levels[0], levels[-1])
-    return ax.scatter(u[finite], v[finite], c=c, s=max(size_pt, 0.5) ** 2, marker="s",
+    return ax.scatter(u[finite], v[finite], c=c, s=size_pt ** 2, marker=cell,
                       cmap=scale["cmap"], norm=scale["norm"], linewidths=0, rasterized=True)
 
 
