@@ -1,5 +1,6 @@
 #include "io/output.hpp"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,6 +9,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -133,58 +137,105 @@ void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
 
 namespace {
 
-// Runs `/usr/bin/python3 tools/<script> <args...>` as a child process with an argument vector
-// (no shell: names and paths reach the script as they are); returns its output as a note ("" on
-// success).
-std::string run_tool(const std::string& script_name, const std::vector<std::string>& args) {
+// Starts `/usr/bin/python3 tools/<script> <args...>` as a child process with an argument vector
+// (no shell: names and paths reach the script as they are), its output going to `log`; returns
+// its pid, or -1 with the reason in `note`.
+pid_t spawn_tool(const std::string& script_name, const std::vector<std::string>& args,
+                 const std::filesystem::path& log, std::string& note) {
   const char* env = std::getenv("PDSHELL_TOOLS");
   const std::filesystem::path tools = env ? env : std::filesystem::path(PDSHELL_SOURCE_DIR) / "tools";
   const auto script = tools / script_name;
   const std::string python = "/usr/bin/python3";
-  if (!std::filesystem::exists(python)) return "plots skipped: /usr/bin/python3 not found";
-  if (!std::filesystem::exists(script)) return "plots skipped: " + script.string() + " not found";
+  if (!std::filesystem::exists(python)) {
+    note = "plots skipped: /usr/bin/python3 not found";
+    return -1;
+  }
+  if (!std::filesystem::exists(script)) {
+    note = "plots skipped: " + script.string() + " not found";
+    return -1;
+  }
   std::vector<std::string> argv_s = {python, script.string()};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
-  int fds[2];
-  if (pipe(fds) != 0) return "plots skipped: cannot create a pipe";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
   const int err = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
   if (err != 0) {
-    close(fds[0]);
-    return "plots skipped: cannot start python (" + std::string(std::strerror(err)) + ")";
+    note = "plots skipped: cannot start python (" + std::string(std::strerror(err)) + ")";
+    return -1;
   }
-  std::string out;
-  char buf[512];
-  for (;;) {
-    const ssize_t k = read(fds[0], buf, sizeof buf);
-    if (k > 0) out.append(buf, std::size_t(k));
-    else if (k == 0 || errno != EINTR) break;
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  while (!out.empty() && out.back() == '\n') out.pop_back();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "plots failed: " + out;
-  return out;  // the script prints a note when matplotlib is missing
+  return pid;
 }
 
 }  // namespace
 
+PlotJob::PlotJob(const std::string& script, const std::vector<std::string>& args,
+                 const std::filesystem::path& dir)
+    : log_(dir / ("." + script + ".log")) {
+  pid_ = spawn_tool(script, args, log_, note_);
+}
+
+PlotJob::PlotJob(PlotJob&& o) noexcept
+    : pid_(std::exchange(o.pid_, -1)), log_(std::move(o.log_)), note_(std::move(o.note_)) {}
+
+PlotJob& PlotJob::operator=(PlotJob&& o) noexcept {
+  if (this != &o) {
+    finish();
+    pid_ = std::exchange(o.pid_, -1);
+    log_ = std::move(o.log_);
+    note_ = std::move(o.note_);
+  }
+  return *this;
+}
+
+PlotJob::~PlotJob() { finish(); }
+
+std::string PlotJob::finish() {
+  if (pid_ < 0) return note_;
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  std::string out;
+  {
+    std::ifstream in(log_, std::ios::binary);
+    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::error_code ec;
+  std::filesystem::remove(log_, ec);
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) out = "plots failed: " + out;
+  return note_ = out;  // the script prints a note when matplotlib is missing
+}
+
+PlotJob start_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
+                    const std::string& title, const std::string& banner) {
+  std::vector<std::string> args = {points_csv.string(), dir.string(), "--title=" + title};
+  if (!banner.empty()) args.push_back("--banner=" + banner);
+  return PlotJob("plot_fields.py", args, dir);
+}
+
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
-                       const std::string& title) {
-  return run_tool("plot_fields.py", {points_csv.string(), dir.string(), "--title=" + title});
+                       const std::string& title, const std::string& banner) {
+  return start_plots(points_csv, dir, title, banner).finish();
+}
+
+PlotJob start_history_plots(const std::filesystem::path& dir,
+                            const std::filesystem::path& history_csv,
+                            const std::filesystem::path& energy_csv, const std::string& title,
+                            const std::string& banner) {
+  std::vector<std::string> args = {dir.string(), "--title=" + title};
+  if (!history_csv.empty()) args.push_back("--history=" + history_csv.string());
+  if (!energy_csv.empty()) args.push_back("--energy=" + energy_csv.string());
+  if (!banner.empty()) args.push_back("--banner=" + banner);
+  return PlotJob("plot_history.py", args, dir);
 }
 
 std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
@@ -194,7 +245,7 @@ std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
                                    fmt::format("{}", range)};
   for (std::size_t i = 0; i < csvs.size(); ++i)
     args.push_back(fmt::format("{}={:.6g}", csvs[i].string(), times[i]));
-  return run_tool("plot_damage.py", args);
+  return PlotJob("plot_damage.py", args, dir).finish();
 }
 
 }  // namespace pdshell

@@ -1,6 +1,9 @@
-// Writes a run's results: points.csv, result.vtu, summary.json and PNG maps (via
-// tools/plot_fields.py and Debian's matplotlib). Every file appears complete or not at all.
+// Writes a run's results: points.csv, result.vtu, summary.json and PNG maps and curves (via
+// tools/plot_fields.py, plot_history.py and Debian's matplotlib). Every file appears complete or
+// not at all.
 #pragma once
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -32,9 +35,38 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
 void write_summary(const std::filesystem::path& path, const PointCloud& cloud,
                    std::int64_t n_bonds, std::int64_t n_broken, const SolveResult& result,
                    const RunInfo& info);
-// Runs the plot script; returns a one-line note (empty on success).
+// A plot script (tools/*.py, run by /usr/bin/python3 with an argument vector) running in the
+// background, its output in a hidden file in the plot folder; finish() waits for it and returns
+// its one-line note (empty on success). The destructor waits too.
+class PlotJob {
+ public:
+  PlotJob() = default;
+  PlotJob(const std::string& script, const std::vector<std::string>& args,
+          const std::filesystem::path& dir);
+  PlotJob(PlotJob&& o) noexcept;
+  PlotJob& operator=(PlotJob&& o) noexcept;
+  PlotJob(const PlotJob&) = delete;
+  PlotJob& operator=(const PlotJob&) = delete;
+  ~PlotJob();
+  std::string finish();
+
+ private:
+  pid_t pid_ = -1;
+  std::filesystem::path log_;
+  std::string note_;
+};
+// Field maps of a points.csv (tools/plot_fields.py); `banner`: a failure note drawn on every map
+// (the run's stop reason), none if empty. make_plots waits and returns the note.
+PlotJob start_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
+                    const std::string& title, const std::string& banner = "");
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
-                       const std::string& title);
+                       const std::string& title, const std::string& banner = "");
+// load_displacement.png from a quasi-static history.csv and/or energy.png from an explicit
+// run's energy.csv (tools/plot_history.py; an empty path: not that one).
+PlotJob start_history_plots(const std::filesystem::path& dir,
+                            const std::filesystem::path& history_csv,
+                            const std::filesystem::path& energy_csv, const std::string& title,
+                            const std::string& banner = "");
 // Damage maps (φ in [0, range]) of quasi-static snapshots: one damage_t<time>.png per CSV and
 // damage_maps.png with all of them (tools/plot_damage.py); returns a note (empty on success).
 std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
