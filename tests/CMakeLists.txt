@@ -23,6 +23,13 @@ gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:pdshell>)
+# The PNG outputs of coarse runs (tools/plot_fields.py, plot_history.py, plot_damage.py): skipped
+# where /usr/bin/python3 has no matplotlib.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME plot_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_smoke.py
+           $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/plot_smoke)
+  set_tests_properties(plot_smoke PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")
