@@ -482,25 +482,33 @@ def mtri_module():
 
 
 def _layout(pars):
-    """(rows, cols, figsize, row height ratios) for one panel per part."""
+    """(rows, cols, figsize, row height ratios) for one panel per part, in part order: the
+    number of columns (1 to 3) that wastes the least of the figure and keeps it about as high
+    as wide (a panel and its strips: one column; parts alike: side by side)."""
     import math
     import numpy as np
 
     n = len(pars)
-    cols = 1 if n == 1 else 2 if n in (2, 4) else 3
-    rows = math.ceil(n / cols)
     asp = []
     for p in pars:
         if p.kind == "3d":
             asp.append(0.8)
         else:
             w = float(np.ptp(p.u)) or 1.0
-            asp.append(min(max(float(np.ptp(p.v)) * p.aspect / w, 0.15), 1.5))
-    cell_w = 6.5 if cols == 1 else 4.8
-    if cols == 1:  # a tall part: narrower, so that the figure stays about 9 in high
-        cell_w = min(cell_w, 8.0 / max(asp[0], 1e-3))
-    row_h = [max(asp[r * cols:(r + 1) * cols]) * cell_w + 0.8 for r in range(rows)]
-    return rows, cols, (cell_w * cols + 1.2, min(sum(row_h) + 0.8, 16.0)), row_h
+            asp.append(min(max(float(np.ptp(p.v)) * p.aspect / w, 0.1), 1.5))
+    best = None
+    for cols in range(1, min(n, 3) + 1):
+        rows = math.ceil(n / cols)
+        cell_w = 6.5 if cols == 1 else 4.8
+        if cols == 1 and n == 1:  # a tall part: narrower, so that the figure stays ~9 in high
+            cell_w = min(cell_w, 8.0 / max(asp[0], 1e-3))
+        row_h = [max(asp[r * cols:(r + 1) * cols]) * cell_w + 0.8 for r in range(rows)]
+        height, width = sum(row_h), cell_w * cols
+        waste = 1.0 - sum(a * cell_w + 0.8 for a in asp) * cell_w / (height * width)
+        score = waste + 0.15 * abs(math.log(height / width / 0.7)) + (0.5 if height > 16 else 0)
+        if best is None or score < best[0]:
+            best = (score, rows, cols, (width + 1.2, min(height + 0.8, 16.0)), row_h)
+    return best[1:]
 
 
 def _banner_lines(args, cols):
