@@ -480,11 +480,6 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
 
   out.points_csv(dir / "points.csv", res.q);
-  // The plots run in the background while the other results are written (waited for before the
-  // commit); a run that stopped early (res.stop_reason) gets its reason as a banner on them.
-  const bool plots = c.output.plots && out.writes();
-  PlotJob field_plots, history_plots;
-  if (plots) field_plots = start_plots(dir / "points.csv", dir, c.name, res.stop_reason);
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
                                      "max_damage", "applied_x", "applied_y", "applied_z",
@@ -501,10 +496,15 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
                       r.has_tip ? r.tip[2] : nan, r.equilibrium ? 1.0 : 0.0});
     write_csv_rows(dir / "history.csv", cols, rows);
   }
-  if (plots && (!history.empty() || fs::exists(dir / "energy.csv")))
-    history_plots = start_history_plots(dir, history.empty() ? fs::path() : dir / "history.csv",
-                                        history.empty() ? dir / "energy.csv" : fs::path(), c.name,
-                                        res.stop_reason);
+  // The maps and curves run in the background while the other results are written (waited for
+  // before the commit); a run that stopped early (res.stop_reason) gets its reason as a banner.
+  PlotJob plots;
+  if (c.output.plots && out.writes()) {
+    const bool energy = c.solver.type == "explicit" && fs::exists(dir / "energy.csv");
+    plots = start_plots(dir / "points.csv", dir, c.name, res.stop_reason,
+                        history.empty() ? fs::path() : dir / "history.csv",
+                        energy ? dir / "energy.csv" : fs::path());
+  }
   if (c.output.vtu) out.vtu(dir / "result.vtu", res.q);
   if (c.solver.type == "quasi_static") {
     // The final state closes the damage maps (the run may have stopped early on separation).
@@ -528,8 +528,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
   }
   RunInfo info{c.name, c.file,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
-  for (PlotJob* job : {&field_plots, &history_plots})
-    if (const std::string note = job->finish(); !note.empty()) log(staged_note(note, *outset));
+  if (const std::string note = plots.finish(); !note.empty()) log(staged_note(note, *outset));
   out.summary(dir / "summary.json", res, info);
   outset->commit();
   log(fmt::format("results in {}", final_dir.string()));

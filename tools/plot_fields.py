@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Colour maps of a shell's DOFs from a pdshell points.csv, one panel per part.
 
-usage: plot_fields.py POINTS_CSV OUTDIR [--title T] [--banner TEXT]
+usage: plot_fields.py POINTS_CSV OUTDIR [--title T] [--banner TEXT] [--history HISTORY_CSV]
+                      [--energy ENERGY_CSV]
 
 Reads a CSV whose header includes x,y,z,ux,uy,uz,rx,ry,rz (more columns are ignored; damage and
 part are optional) and writes ux.png ... rz.png and u_mag.png (|u|) into OUTDIR, plus damage.png
@@ -14,7 +15,10 @@ a slightly curved part on its best-fit plane, anything else in a 3-D view.
 Signed fields (ux ... rz) use a diverging map whose levels are symmetric about 0, with 0 at the
 centre of the middle (neutral) bin, so that values near zero show no false step; unsigned ones
 (|u|, damage) a perceptual map. --banner TEXT (the run's stop reason, from pdshell) is drawn in
-red on every map; a map of a state with fully detached points (damage 1) says so.
+red on every map; a map of a state with fully detached points (damage 1) says so. --history and
+--energy also draw load_displacement.png and energy.png (tools/plot_history.py) in the same
+process, which saves a Python start. With two free cores, the maps after the first are shared with
+a forked copy of the process.
 Exits 0 with a note on stderr when matplotlib is not installed, so a batch run that only wants
 the numbers does not fail; exits 2 on bad input.
 """
@@ -23,6 +27,8 @@ import argparse
 import csv
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # plot_history, beside it
 
 DOFS = ["ux", "uy", "uz", "rx", "ry", "rz"]
 UNITS = {"ux": "m", "uy": "m", "uz": "m", "rx": "rad", "ry": "rad", "rz": "rad", "damage": "-",
@@ -645,6 +651,8 @@ def main(argv):
     p.add_argument("outdir")
     p.add_argument("--title", default="")
     p.add_argument("--banner", default="", help="a failure note drawn on every map")
+    p.add_argument("--history", default="", help="also load_displacement.png from a history.csv")
+    p.add_argument("--energy", default="", help="also energy.png from an energy.csv")
     args = p.parse_args(argv)
 
     try:
@@ -692,19 +700,73 @@ def main(argv):
         if np.any(d[np.isfinite(d)] != 0):
             fields.append("damage")
     banner = _banner_lines(args, cols)
-    written = []
     cache = {}  # triangulations per part, the figure layout
     figure = FieldFigure(plt, [(pid, par) for pid, _, par in parts], args.title, banner)
-    for name in fields:
-        out = os.path.join(args.outdir, f"{name}.png")
+
+    def curves():
+        """load_displacement.png / energy.png (plot_history.py); 0 or None on an error."""
+        if not args.history and not args.energy:
+            return 0
+        import plot_history
+
+        hist = ["--history=" + args.history] if args.history else []
+        energy = ["--energy=" + args.energy] if args.energy else []
+        ban = ["--banner=" + args.banner] if args.banner else []
+        rc = plot_history.main([args.outdir, "--title=" + args.title] + hist + energy + ban)
+        plt.close("all")
+        return 0 if rc == 0 else None
+
+    def plot(names, with_curves=False):
+        """Plots these fields (and the curves); returns how many maps were written, or None on
+        an error."""
+        if with_curves and curves() is None:
+            return None
+        n = 0
+        for name in names:
+            out = os.path.join(args.outdir, f"{name}.png")
+            try:
+                n += bool(figure.plot(name, [cols[name][idx] for _, idx, _ in parts], out, cache))
+            except OSError as e:
+                print(f"plot_fields: {out}: cannot write: {e.strerror}", file=sys.stderr)
+                return None
+        return n
+
+    # The first field lays the figure out (and triangulates the parts); with two free cores the
+    # others are shared with a forked copy of this process, which has all of that already.
+    written = plot(fields[:1])
+    rest = fields[1:]
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cores = os.cpu_count() or 1
+    child = 0
+    if written is not None and cores > 1 and len(rest) >= 4 and hasattr(os, "fork"):
+        sys.stdout.flush()
+        sys.stderr.flush()
         try:
-            if figure.plot(name, [cols[name][idx] for _, idx, _ in parts], out, cache):
-                written.append(out)
-        except OSError as e:
-            print(f"plot_fields: {out}: cannot write: {e.strerror}", file=sys.stderr)
-            return 2
+            child = os.fork()
+        except OSError:
+            child = -1
+        if child == 0:  # the copy: every other field, its count as the exit status
+            code = 200
+            try:
+                n = plot(rest[1::2], with_curves=True)
+                code = 200 if n is None else n
+            finally:
+                sys.stderr.flush()
+                os._exit(code)
+    mine = rest[0::2] if child > 0 else rest
+    if written is not None:
+        n = plot(mine, with_curves=child <= 0)
+        written = None if n is None else written + n
+    if child > 0:
+        _, status = os.waitpid(child, 0)
+        code = os.WEXITSTATUS(status) if os.WIFEXITED(status) else 200
+        written = None if written is None or code >= 200 else written + code
     figure.close()
-    print(f"plot_fields: wrote {len(written)} plots to {args.outdir}", file=sys.stderr)
+    if written is None:
+        return 2
+    print(f"plot_fields: wrote {written} plots to {args.outdir}", file=sys.stderr)
     return 0
 
 

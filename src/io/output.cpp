@@ -216,9 +216,13 @@ std::string PlotJob::finish() {
 }
 
 PlotJob start_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
-                    const std::string& title, const std::string& banner) {
+                    const std::string& title, const std::string& banner,
+                    const std::filesystem::path& history_csv,
+                    const std::filesystem::path& energy_csv) {
   std::vector<std::string> args = {points_csv.string(), dir.string(), "--title=" + title};
   if (!banner.empty()) args.push_back("--banner=" + banner);
+  if (!history_csv.empty()) args.push_back("--history=" + history_csv.string());
+  if (!energy_csv.empty()) args.push_back("--energy=" + energy_csv.string());
   return PlotJob("plot_fields.py", args, dir);
 }
 
@@ -227,15 +231,15 @@ std::string make_plots(const std::filesystem::path& points_csv, const std::files
   return start_plots(points_csv, dir, title, banner).finish();
 }
 
-PlotJob start_history_plots(const std::filesystem::path& dir,
-                            const std::filesystem::path& history_csv,
-                            const std::filesystem::path& energy_csv, const std::string& title,
-                            const std::string& banner) {
+std::string make_history_plots(const std::filesystem::path& dir,
+                               const std::filesystem::path& history_csv,
+                               const std::filesystem::path& energy_csv, const std::string& title,
+                               const std::string& banner) {
   std::vector<std::string> args = {dir.string(), "--title=" + title};
   if (!history_csv.empty()) args.push_back("--history=" + history_csv.string());
   if (!energy_csv.empty()) args.push_back("--energy=" + energy_csv.string());
   if (!banner.empty()) args.push_back("--banner=" + banner);
-  return PlotJob("plot_history.py", args, dir);
+  return PlotJob("plot_history.py", args, dir).finish();
 }
 
 std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,

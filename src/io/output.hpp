@@ -56,17 +56,21 @@ class PlotJob {
   std::string note_;
 };
 // Field maps of a points.csv (tools/plot_fields.py); `banner`: a failure note drawn on every map
-// (the run's stop reason), none if empty. make_plots waits and returns the note.
+// (the run's stop reason), none if empty; with a history.csv / energy.csv, the same process also
+// draws load_displacement.png / energy.png (one Python start instead of two). make_plots waits
+// and returns the note.
 PlotJob start_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
-                    const std::string& title, const std::string& banner = "");
+                    const std::string& title, const std::string& banner = "",
+                    const std::filesystem::path& history_csv = {},
+                    const std::filesystem::path& energy_csv = {});
 std::string make_plots(const std::filesystem::path& points_csv, const std::filesystem::path& dir,
                        const std::string& title, const std::string& banner = "");
 // load_displacement.png from a quasi-static history.csv and/or energy.png from an explicit
-// run's energy.csv (tools/plot_history.py; an empty path: not that one).
-PlotJob start_history_plots(const std::filesystem::path& dir,
-                            const std::filesystem::path& history_csv,
-                            const std::filesystem::path& energy_csv, const std::string& title,
-                            const std::string& banner = "");
+// run's energy.csv alone (tools/plot_history.py; an empty path: not that one); returns the note.
+std::string make_history_plots(const std::filesystem::path& dir,
+                               const std::filesystem::path& history_csv,
+                               const std::filesystem::path& energy_csv, const std::string& title,
+                               const std::string& banner = "");
 // Damage maps (φ in [0, range]) of quasi-static snapshots: one damage_t<time>.png per CSV and
 // damage_maps.png with all of them (tools/plot_damage.py); returns a note (empty on success).
 std::string make_damage_maps(const std::vector<std::filesystem::path>& csvs,
