@@ -132,6 +132,28 @@ def main(argv):
     for f in FIELDS + ["damage", "load_displacement"]:
         check_png(os.path.join(gr, f + ".png"))
 
+    # A history that ended without equilibrium (the specimen came apart) gets a red banner.
+    if os.path.isfile(os.path.join(gr, "history.csv")):
+        with open(os.path.join(gr, "history.csv")) as f:
+            lines = f.read().splitlines()
+        head = lines[0].split(",")
+        last = lines[-1].split(",")
+        last[head.index("equilibrium")] = "0"
+        for k in ("reaction_x", "reaction_y", "reaction_z"):
+            last[head.index(k)] = "nan"
+        failed = os.path.join(work, "failed")
+        os.makedirs(failed)
+        with open(os.path.join(failed, "history.csv"), "w") as f:
+            f.write("\n".join(lines[:-1] + [",".join(last)]) + "\n")
+        p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "plot_history.py"), failed,
+                            "--history=" + os.path.join(failed, "history.csv")],
+                           capture_output=True, text=True)
+        check(p.returncode == 0, f"plot_history.py on a failed history {p.stderr.strip()}")
+        rgb = check_png(os.path.join(failed, "load_displacement.png"))
+        if rgb is not None:
+            red = np.sum((rgb[:, 0] == 176) & (rgb[:, 1] == 0) & (rgb[:, 2] == 0))
+            check(red > 500, f"failed history: {red} red banner pixels")
+
     # Signed scales: symmetric, 0 in the middle of the (neutral) middle bin, no step at 0.
     for amax in (1.0, 3.7e-5, 0.2914, 7e-17):
         levels, step = pf.signed_levels(amax)
