@@ -651,6 +651,15 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
     }
     write_csv_rows(dir / "history.csv", cols, rows);
   }
+  // The maps and curves run in the background while the other results are written (waited for
+  // before the commit); a run that stopped early (res.stop_reason) gets its reason as a banner.
+  PlotJob plots;
+  if (c.output.plots && out.writes()) {
+    const bool energy = c.solver.type == "explicit" && fs::exists(dir / "energy.csv");
+    plots = start_plots(dir / "points.csv", dir, c.name, res.stop_reason,
+                        history.empty() ? fs::path() : dir / "history.csv",
+                        energy ? dir / "energy.csv" : fs::path());
+  }
   if (c.output.vtu) out.vtu(dir / "result.vtu", res.q);
   if (c.solver.type == "quasi_static") {
     // The final state closes the damage maps (the run may have stopped early on separation).
@@ -684,10 +693,7 @@ int cmd_run(const std::string& file, const std::string& outdir, const std::vecto
       info.external_work = e.external_work;
     }
   }
-  if (c.output.plots && out.writes()) {
-    const std::string note = make_plots(dir / "points.csv", dir, c.name);
-    if (!note.empty()) log(staged_note(note, *outset));
-  }
+  if (const std::string note = plots.finish(); !note.empty()) log(staged_note(note, *outset));
   // The reactions of the final state: under the solver's loads (static), the last step's
   // (quasi-static: computed with its equilibrium), or the end time's load factor (explicit).
   std::vector<Reaction> reactions;
