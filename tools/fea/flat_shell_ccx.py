@@ -28,6 +28,32 @@ Run with /usr/bin/python3 (numpy only).  The committed references:
 (a negative load needs the --pz=-1e7 form).
 Mesh study (tip values and field differences):
     /usr/bin/python3 tools/fea/flat_shell_ccx.py --convergence 20,40,60,80
+
+Stress resultants (--resultants CSV): the deck also asks for the expanded nodal stresses
+(*ELEMENT OUTPUT, OUTPUT=3D, S), and N11 N22 N12 M11 M22 M12 Q1 Q2 (1 = x, 2 = y, normal
++z; M = int s z dz, Q_a = int s_a3 dz) are the through-thickness integrals at each corner
+fibre (extract_resultants), written on the same corner grid as the displacement CSV:
+    /usr/bin/python3 tools/fea/flat_shell_ccx.py --h 0.1 --px 1e7 --pz=-1e7 --nel 80 \
+        --refine 2 --resultants tests/reference/flat_shell_L10_ccx_resultants.csv
+    /usr/bin/python3 tools/fea/flat_shell_ccx.py --h 0.01 --px 1e2 --pz=-1e2 --nel 80 \
+        --refine 2 --resultants tests/reference/flat_shell_L100_ccx_resultants.csv
+Checks of the signs and factors (measured with ccx 2.20):
+  * closed form (--strip-check: the same plate with nu = 0 is a cantilever strip of unit
+    width, pointwise N11 = px, M11 = -pz (L - x), Q1 = pz, the rest 0): at nel 20,
+    refine 1, h = 0.1, px = 1e7, pz = -1e7 the largest deviations over x in [0.1, 0.9]
+    are N11 4.0e-5 |px|, M11 5.6e-6 |pz| L, Q1 4.0e-5 |pz|, the other five < 1e-11
+    (< 3e-11 at all nodes);
+  * statics of the cuts x = 0, 1/4, 1/2, 3/4 of the nu = 0.45 plate (printed with every
+    --resultants run): int N11 dy = px W, int M11 dy = -pz W (L - x), int Q1 dy = pz W
+    to 4e-5, 6e-6 and 4e-5 (L10 and L100, committed mesh); |int N12 dy| <= 3e-9 px W;
+  * the 4e-5 in N and Q is ccx's, not the integration's: in uniform tension (nu = 0, pz = 0)
+    the displacement is exact (ux = px L/(E h)) and so are the integration-point stresses
+    (*EL PRINT: 1.000000e8 Pa), but the node-extrapolated C3D20R stresses are 0.99996 of
+    that (C3D20: 1.00005), for a shell and for a genuine C3D20R solid alike, independent of
+    load and h (presumably rounded extrapolation coefficients; not traced in the ccx
+    source).  Not corrected here; it is far below the PD differences;
+  * the stresses extrapolated to the corner fibres are linear in z (the 2-point rule
+    through the thickness): max|s_mid - (s_top + s_bot)/2| <= 5e-8 max|s|.
 """
 
 import argparse
@@ -114,7 +140,8 @@ def edge_load_weights(yc):
     return w
 
 
-def write_deck(path, mesh, h, px, pz, E, nu):
+def write_deck(path, mesh, h, px, pz, E, nu, stresses=False):
+    """stresses: also write the expanded (3D) nodal stresses (--resultants)."""
     out = []
     out.append("** flat_shell_ccx.py: clamped square plate, edge line load, S8R")
     out.append(f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} px={px} pz={pz} "
@@ -170,6 +197,12 @@ def write_deck(path, mesh, h, px, pz, E, nu):
     # expanded nodes (they do not exist when sets are read).
     out.append("*NODE OUTPUT, OUTPUT=3D")
     out.append("U")
+    if stresses:
+        # Stresses of the expanded C3D20R bricks, extrapolated by ccx from the
+        # integration points to the nodes and averaged over the elements sharing a
+        # node (frd block STRESS: SXX SYY SZZ SXY SYZ SZX, global axes, binary).
+        out.append("*ELEMENT OUTPUT, OUTPUT=3D")
+        out.append("S")
     # reaction forces at the original clamped shell nodes (equilibrium check)
     out.append("*NODE PRINT, NSET=LEFT, TOTALS=ONLY")
     out.append("RF")
@@ -198,7 +231,14 @@ def run_ccx(workdir, job, ccx="ccx"):
 
 
 def read_frd_binary(path):
-    """Parse a binary .frd (from *NODE OUTPUT): coordinates and the DISP block.
+    """Coordinates and the DISP block of a binary .frd (see read_frd_blocks)."""
+    coords, blocks = read_frd_blocks(path)
+    return coords, blocks.get("DISP", {})
+
+
+def read_frd_blocks(path):
+    """Parse a binary .frd (from *NODE/*ELEMENT OUTPUT): coordinates and every
+    nodal result block, {name: {nid: values}} (DISP: 3, STRESS: 6 components).
 
     Layout (CalculiX GraphiX result format, binary flavour): text header lines;
     '    2C' block: n records (int32 id, 3 x float64 xyz); '    3C' block: n
@@ -209,7 +249,7 @@ def read_frd_binary(path):
     pos = 0
     nnode_per_type = {1: 8, 2: 6, 3: 4, 4: 20, 5: 15, 6: 10, 7: 3, 8: 6, 9: 4,
                       10: 8, 11: 2, 12: 3}
-    coords, disp = {}, {}
+    coords, blocks = {}, {}
 
     def line_at(p):
         q = data.index(b"\n", p)
@@ -252,14 +292,14 @@ def read_frd_binary(path):
                 comps.append(l5.split()[1])
             nstore = len([c for c in comps if c != "ALL"])
             rec = struct.Struct("<i%df" % nstore)
+            blk = blocks.setdefault(name, {})
             for k in range(nval):
                 vals = rec.unpack_from(data, pos + k * rec.size)
-                if name == "DISP":
-                    disp[vals[0]] = vals[1:4]
+                blk[vals[0]] = vals[1:]
             pos += nval * rec.size
             continue
         pos = nxt
-    return coords, disp
+    return coords, blocks
 
 
 def read_rf_totals(path):
@@ -278,6 +318,48 @@ def read_rf_totals(path):
 
 
 # --------------------------------------------------------------------------- post
+def corner_fibres(mesh, h, coords):
+    """Expanded node numbers (bottom, middle, top) of the fibre at every element
+    corner, ids[b, a] for the corner (xc[a], yc[b]), identified by coordinates
+    (see extract_fields); also whether ccx's numbering is the documented one."""
+    nx, ny = mesh.nx, mesh.ny
+    tol = 1e-6 * min(np.diff(mesh.xl).min(), np.diff(mesh.yl).min(), h)
+
+    def lattice_index(v, grid):
+        k = int(np.searchsorted(grid, v))
+        k = min(max(k, 0), len(grid) - 1)
+        if k > 0 and abs(grid[k - 1] - v) < abs(grid[k] - v):
+            k -= 1
+        if abs(grid[k] - v) > tol:
+            raise RuntimeError(f"coordinate {v} off lattice")
+        return k
+
+    # bucket expanded nodes by lattice position (x, y)
+    fibre = {}
+    for nid, (x, y, z) in coords.items():
+        fibre.setdefault((lattice_index(x, mesh.xl), lattice_index(y, mesh.yl)),
+                         []).append((z, nid))
+
+    ids = np.zeros((ny + 1, nx + 1, 3), dtype=np.int64)  # [b, a] = (y index, x index)
+    mapping_ok = True
+    nk = mesh.ni * mesh.nj
+    rank = {n: r for r, (n, _, _) in enumerate(mesh.nodes())}
+    for b in range(ny + 1):
+        for a in range(nx + 1):
+            i, j = 2 * a, 2 * b
+            f = sorted(fibre[(i, j)])
+            if len(f) != 3:
+                raise RuntimeError(f"expected 3 expanded nodes at corner {(a, b)}")
+            (zb, nb), (zm, nm), (zt, nt) = f
+            if not (abs(zb + h / 2) < tol and abs(zm) < tol and abs(zt - h / 2) < tol):
+                raise RuntimeError(f"unexpected fibre z at {(a, b)}: {zb}, {zm}, {zt}")
+            r = rank[mesh.nid(i, j)]
+            if (nb, nm, nt) != (nk + 3 * r + 1, nk + 3 * r + 2, nk + 3 * r + 3):
+                mapping_ok = False
+            ids[b, a] = (nb, nm, nt)
+    return ids, mapping_ok
+
+
 def extract_fields(mesh, h, coords, disp):
     """Shell kinematics at the element-corner nodes from the expanded 3D nodes.
 
@@ -299,46 +381,10 @@ def extract_fields(mesh, h, coords, disp):
       rz = 1/2 (d uy/dx - d ux/dy) of the mid-surface field (see drilling_rotation;
     `solve` recomputes it on the regular output grid).
     """
-    nx, ny = mesh.nx, mesh.ny
-    tol = 1e-6 * min(np.diff(mesh.xl).min(), np.diff(mesh.yl).min(), h)
-
-    def lattice_index(v, grid):
-        k = int(np.searchsorted(grid, v))
-        k = min(max(k, 0), len(grid) - 1)
-        if k > 0 and abs(grid[k - 1] - v) < abs(grid[k] - v):
-            k -= 1
-        if abs(grid[k] - v) > tol:
-            raise RuntimeError(f"coordinate {v} off lattice")
-        return k
-
-    # bucket expanded nodes by lattice position (x, y)
-    fibre = {}
-    for nid, (x, y, z) in coords.items():
-        fibre.setdefault((lattice_index(x, mesh.xl), lattice_index(y, mesh.yl)),
-                         []).append((z, nid))
-
-    shape = (ny + 1, nx + 1)  # [b, a] = (y index, x index)
-    U = np.zeros(shape + (3,))
-    Ut = np.zeros(shape + (3,))
-    Ub = np.zeros(shape + (3,))
-    mapping_ok = True
-    nk = mesh.ni * mesh.nj
-    rank = {n: r for r, (n, _, _) in enumerate(mesh.nodes())}
-    for b in range(ny + 1):
-        for a in range(nx + 1):
-            i, j = 2 * a, 2 * b
-            f = sorted(fibre[(i, j)])
-            if len(f) != 3:
-                raise RuntimeError(f"expected 3 expanded nodes at corner {(a, b)}")
-            (zb, nb), (zm, nm), (zt, nt) = f
-            if not (abs(zb + h / 2) < tol and abs(zm) < tol and abs(zt - h / 2) < tol):
-                raise RuntimeError(f"unexpected fibre z at {(a, b)}: {zb}, {zm}, {zt}")
-            r = rank[mesh.nid(i, j)]
-            if (nb, nm, nt) != (nk + 3 * r + 1, nk + 3 * r + 2, nk + 3 * r + 3):
-                mapping_ok = False
-            U[b, a] = disp[nm]
-            Ut[b, a] = disp[nt]
-            Ub[b, a] = disp[nb]
+    ids, mapping_ok = corner_fibres(mesh, h, coords)
+    U = np.array([[disp[n] for n in row] for row in ids[..., 1]], float)
+    Ut = np.array([[disp[n] for n in row] for row in ids[..., 2]], float)
+    Ub = np.array([[disp[n] for n in row] for row in ids[..., 0]], float)
 
     ry = (Ut[..., 0] - Ub[..., 0]) / h
     rx = -(Ut[..., 1] - Ub[..., 1]) / h
@@ -350,6 +396,50 @@ def extract_fields(mesh, h, coords, disp):
         "FE mesh: max|u_mid-(u_top+u_bot)/2| (x,y,z)": np.abs(U - 0.5 * (Ut + Ub)).max(axis=(0, 1)),
     }
     return U, rx, ry, rz, diag, Ut, Ub
+
+
+RESULTANT_NAMES = ["N11", "N22", "N12", "M11", "M22", "M12", "Q1", "Q2"]
+
+
+def extract_resultants(mesh, h, coords, stress):
+    """Shell stress resultants at the element corners from the expanded nodal stresses.
+
+    ccx computes the C3D20R stresses at the 2 x 2 x 2 integration points, extrapolates
+    them to the nodes and averages them over the elements sharing a node.  At each
+    corner fibre (bottom z = -h/2, middle 0, top +h/2, see corner_fibres) with the
+    stresses s_b, s_m, s_t (global = local axes: 1 = x, 2 = y, normal +z):
+      N_ab = int s_ab dz           = h/6 (s_b + 4 s_m + s_t)          (Simpson)
+      M_ab = int s_ab z dz         = h/6 (-h/2 s_b + h/2 s_t) = h^2/12 (s_t - s_b)
+      Q_a  = int s_a3 dz           = h/6 (s_b + 4 s_m + s_t)   (s_13 = SZX, s_23 = SYZ)
+    Simpson's rule is exact for any quadratic s(z) (z s(z) is then cubic), so these
+    are the exact integrals of the quadratic through the three nodal values.  The
+    extrapolation from 2 points through the thickness is linear in z at the corners
+    (checked: max|s_m - (s_b + s_t)/2| is printed as a diagnostic), so N = h s_m.
+    Returns R[b, a, k] in RESULTANT_NAMES order and a diagnostics dict.
+    """
+    ids, _ = corner_fibres(mesh, h, coords)
+    S = {}
+    for k, lvl in enumerate("bmt"):
+        S[lvl] = np.array([[stress[n] for n in row] for row in ids[..., k]], float)
+    # frd STRESS components: 0 SXX, 1 SYY, 2 SZZ, 3 SXY, 4 SYZ, 5 SZX
+    simpson = h / 6.0 * (S["b"] + 4.0 * S["m"] + S["t"])
+    moment = h * h / 12.0 * (S["t"] - S["b"])
+    R = np.stack([simpson[..., 0], simpson[..., 1], simpson[..., 3],
+                  moment[..., 0], moment[..., 1], moment[..., 3],
+                  simpson[..., 5], simpson[..., 4]], axis=-1)
+    Sa = np.stack([S["b"], S["m"], S["t"]])  # [level, b, a, component]
+    lin = np.abs(S["m"] - 0.5 * (S["b"] + S["t"])).max(axis=(0, 1))
+    diag = {"stress: max|s_mid-(s_top+s_bot)/2| / max|s| (xx,yy,zz,xy,yz,zx)":
+            lin / np.maximum(np.abs(Sa).max(axis=(0, 1, 2)), 1e-300)}
+    # thickness stress relative to the bending stress, at all corners and at those at
+    # least 0.05 from every edge (the clamp, the loaded edge and the free corners
+    # carry local 3-D stress states)
+    X, Y = np.meshgrid(mesh.xc, mesh.yc)
+    far = (np.minimum(np.minimum(X, mesh.L - X), np.minimum(Y, mesh.W - Y)) >= 0.05 - 1e-12)
+    for lab, m in (("all corners", np.ones_like(far)), ("corners >= 0.05 from the edges", far)):
+        diag[f"stress: max|szz| / max|sxx|, {lab}"] = \
+            np.abs(Sa[:, m, 2]).max() / np.abs(Sa[:, m, 0]).max()
+    return R, diag
 
 
 def drilling_rotation(U, xc, yc):
@@ -376,6 +466,20 @@ def write_csv(path, res):
                         ",".join(f"{s:.9e}" for s in v) + "\n")
 
 
+def write_resultants_csv(path, res):
+    """Resultants on the regular grid x = a/nel, y = b/nel, rows sorted by y then x."""
+    n = res["nel"]
+    R = res["R"]
+    d = os.path.dirname(os.path.abspath(path))
+    os.makedirs(d, exist_ok=True)
+    with open(path, "w") as f:
+        f.write("x,y," + ",".join(RESULTANT_NAMES) + "\n")
+        for b in range(n + 1):
+            for a in range(n + 1):
+                f.write(f"{a / n:.10g},{b / n:.10g}," +
+                        ",".join(f"{v:.9e}" for v in R[b, a]) + "\n")
+
+
 # --------------------------------------------------------------------------- driver
 def graded_axis(nel, length, lo_levels=0, hi_levels=0, ratio=0.5):
     """Corner coordinates: the regular grid k*length/nel, k = 0..nel, plus a
@@ -392,18 +496,19 @@ def graded_axis(nel, length, lo_levels=0, hi_levels=0, ratio=0.5):
 
 
 def solve(h, px, pz, nel, workdir, E=E_DEFAULT, nu=NU_DEFAULT, ccx="ccx",
-          refine=1, grade=GRADE_DEFAULT, grade_corners=0, ratio=0.5):
+          refine=1, grade=GRADE_DEFAULT, grade_corners=0, ratio=0.5, resultants=False):
     """nel: output (CSV) grid; refine: FE elements per output interval;
     grade: geometric refinement levels towards the clamped edge x = 0;
-    grade_corners: the same towards y = 0 and y = W (all along x)."""
+    grade_corners: the same towards y = 0 and y = W (all along x);
+    resultants: also the stress resultants (res["R"], see extract_resultants)."""
     xc = graded_axis(nel * refine, 1.0, grade, 0, ratio)
     yc = graded_axis(nel * refine, 1.0, grade_corners, grade_corners, ratio)
     mesh = Mesh(xc, yc)
     job = "flat_shell"
-    write_deck(os.path.join(workdir, job + ".inp"), mesh, h, px, pz, E, nu)
+    write_deck(os.path.join(workdir, job + ".inp"), mesh, h, px, pz, E, nu, resultants)
     dt = run_ccx(workdir, job, ccx)
-    coords, disp = read_frd_binary(os.path.join(workdir, job + ".frd"))
-    U, rx, ry, rz, diag, Ut, Ub = extract_fields(mesh, h, coords, disp)
+    coords, blocks = read_frd_blocks(os.path.join(workdir, job + ".frd"))
+    U, rx, ry, rz, diag, Ut, Ub = extract_fields(mesh, h, coords, blocks["DISP"])
     rf = read_rf_totals(os.path.join(workdir, job + ".dat"))
     # indices of the regular output grid k/nel among the FE corner lines
     gx = [int(np.argmin(np.abs(xc - k / nel))) for k in range(nel + 1)]
@@ -420,8 +525,14 @@ def solve(h, px, pz, nel, workdir, E=E_DEFAULT, nu=NU_DEFAULT, ccx="ccx",
         np.abs(U[sub] - 0.5 * (Ut[sub] + Ub[sub])).max(axis=(0, 1))
     diag["output grid: max|uz_top-uz_bot| (thickness change)"] = \
         np.abs(Ut[sub][..., 2] - Ub[sub][..., 2]).max()
-    return dict(mesh=mesh, nel=nel, U=U[sub], rx=rx[sub], ry=ry[sub], rz=rz_out,
-                diag=diag, rf=rf, time=dt, nx_fe=mesh.nx, ny_fe=mesh.ny)
+    out = dict(mesh=mesh, nel=nel, U=U[sub], rx=rx[sub], ry=ry[sub], rz=rz_out,
+               diag=diag, rf=rf, time=dt, nx_fe=mesh.nx, ny_fe=mesh.ny)
+    if resultants:
+        R, rdiag = extract_resultants(mesh, h, coords, blocks["STRESS"])
+        out["R"] = R[sub]
+        out["R_fe"] = R  # on the whole (graded) FE corner grid
+        diag.update(rdiag)
+    return out
 
 
 def tip(res):
@@ -482,16 +593,73 @@ def report(res, h, px, pz, E, nu):
         print(f"  {k_}: {v}")
 
 
+def section_statics(res, h, px, pz, L=1.0, W=1.0, xs=(0.0, 0.25, 0.5, 0.75, 1.0)):
+    """Statics of the cut x = const (the sides y = 0, W are free, the load is uniform
+    along x = L): int N11 dy = px W, int N12 dy = 0, int Q1 dy = pz W and
+    int M11 dy = -pz W (L - x) (M = int s z dz; pz < 0 bends the plate down, top in
+    tension, M11 > 0).  Trapezoidal rule over the FE corner lines in y.
+    Returns rows (x, [(name, FEA, exact)])."""
+    mesh, R = res["mesh"], res["R_fe"]
+    rows = []
+    for x in xs:
+        a = int(np.argmin(np.abs(mesh.xc - x)))
+        col = R[:, a, :]
+        integ = lambda k: np.trapz(col[:, k], mesh.yc)
+        rows.append((mesh.xc[a], [("N11", integ(0), px * W), ("N12", integ(2), 0.0),
+                                  ("M11", integ(3), -pz * W * (L - mesh.xc[a])),
+                                  ("Q1", integ(6), pz * W)]))
+    return rows
+
+
+def report_resultants(res, h, px, pz):
+    print("resultants (x = L/2, y = W/2 and x = 1/4, y = W/2):")
+    n = res["nel"]
+    for a in (n // 2, n // 4):
+        v = res["R"][n // 2, a]
+        print(f"  x={a / n:.4g}: " + "  ".join(f"{k}={x:.6e}" for k, x in zip(RESULTANT_NAMES, v)))
+    print("  statics of the cuts x = const (FEA integral over y / exact):")
+    for x, items in section_statics(res, h, px, pz):
+        print(f"    x={x:.4g}: " + "  ".join(
+            f"{k} {f:.6e}/{e:.6e}" for k, f, e in items))
+
+
+def strip_check(a, base):
+    """Closed-form check of the resultants' signs and factors: the same plate with
+    nu = 0 (no anticlastic bending, no lateral contraction) is a Timoshenko
+    cantilever of unit width, so pointwise N11 = px, M11 = -pz (L - x), Q1 = pz and
+    N22 = N12 = M22 = M12 = Q2 = 0.  Prints the largest deviations, relative to
+    |px|, |pz| L and |pz|, over x in [0.1, 0.9] and over all nodes."""
+    wd = os.path.join(base, "strip_nu0")
+    os.makedirs(wd, exist_ok=True)
+    res = solve(a.h, a.px, a.pz, a.nel, wd, a.E, 0.0, a.ccx, a.refine, a.grade,
+                a.grade_corners, a.ratio, resultants=True)
+    n = res["nel"]
+    x = np.arange(n + 1) / n
+    X = np.broadcast_to(x[None, :], (n + 1, n + 1))
+    exact = {"N11": a.px, "N22": 0.0, "N12": 0.0, "M11": -a.pz * (1.0 - X), "M22": 0.0,
+             "M12": 0.0, "Q1": a.pz, "Q2": 0.0}
+    scale = {"N": abs(a.px), "M": abs(a.pz), "Q": abs(a.pz)}
+    inner = (X >= 0.1 - 1e-12) & (X <= 0.9 + 1e-12)
+    print(f"nu = 0 strip check (h={a.h}, px={a.px}, pz={a.pz}, nel={n}, refine={a.refine}): "
+          "max|FEA - exact| / scale (N: |px|, M: |pz| L, Q: |pz|), x in [0.1, 0.9] | all nodes")
+    for k, name in enumerate(RESULTANT_NAMES):
+        d = np.abs(res["R"][..., k] - exact[name]) / scale[name[0]]
+        print(f"  {name}: {d[inner].max():.3e} | {d.max():.3e}")
+    report_resultants(res, a.h, a.px, a.pz)
+
+
 def convergence(a, base):
     """Mesh study: tip values per nel and field differences against the last
     (finest) entry on the grid of the first (coarsest) entry (nel multiples)."""
-    rows, fields = [], []
+    rows, fields, rfields = [], [], []
     nels = [int(v) for v in a.convergence.split(",")]
     for nel in nels:
         wd = os.path.join(base, f"nel{nel}")
         os.makedirs(wd, exist_ok=True)
         res = solve(a.h, a.px, a.pz, nel, wd, a.E, a.nu, a.ccx,
-                    a.refine, a.grade, a.grade_corners, a.ratio)
+                    a.refine, a.grade, a.grade_corners, a.ratio, a.resultants)
+        if a.resultants:
+            rfields.append(res["R"])
         (ux, uy, uz), ry = tip(res)
         rows.append((nel, ux, uz, ry, res["time"], res["nx_fe"], res["ny_fe"]))
         print(f"nel={nel:4d} (FE {res['nx_fe']}x{res['ny_fe']})  ux_tip={ux:.7e}  "
@@ -530,6 +698,23 @@ def convergence(a, base):
             d = [np.abs(fc[:, keep, k] - fr[:, keep, k]).max() / np.abs(fr[..., k]).max()
                  for k in range(6)]
             print(f"| {nel} | " + " | ".join(f"{v:.2e}" for v in d) + " |")
+    if rfields and all(n % n0 == 0 for n in nels):
+        # relative L2 differences of the resultants against the finest entry on the
+        # coarsest grid; 'interior': at least 2 delta = 2 * 3.015 / 150 from every edge
+        # (the mask of tools/verify_resultants.py)
+        g = np.arange(n0 + 1) / n0
+        G = np.minimum(np.minimum(g[None, :], 1 - g[None, :]), np.minimum(g[:, None], 1 - g[:, None]))
+        inner = G >= 2 * 3.015 / 150 - 1e-12
+        fr = rfields[-1][::nels[-1] // n0, ::nels[-1] // n0]
+        for lab, m in (("all nodes", np.ones_like(inner)), ("interior (>= 0.0402 from the edges)", inner)):
+            print(f"\nresultants: relative L2 difference vs nel={ref[0]} on the {n0}x{n0} grid, {lab}:")
+            print("| nel | " + " | ".join(RESULTANT_NAMES) + " |")
+            print("|---" * (len(RESULTANT_NAMES) + 1) + "|")
+            for nel, f in zip(nels[:-1], rfields[:-1]):
+                fc = f[::nel // n0, ::nel // n0]
+                d = [np.linalg.norm((fc[..., k] - fr[..., k])[m]) / np.linalg.norm(fr[..., k][m])
+                     for k in range(len(RESULTANT_NAMES))]
+                print(f"| {nel} | " + " | ".join(f"{v:.2e}" for v in d) + " |")
 
 
 def main(argv=None):
@@ -553,6 +738,13 @@ def main(argv=None):
     p.add_argument("--grade-corners", type=int, default=0,
                    help="geometric refinement levels towards y=0 and y=W (0)")
     p.add_argument("--ratio", type=float, default=0.5, help="grading ratio (0.5)")
+    p.add_argument("--resultants", help="also write the stress resultants N11 N22 N12 "
+                   "M11 M22 M12 Q1 Q2 on the same corner grid to this CSV (through-thickness "
+                   "integrals of the expanded nodal stresses, see extract_resultants); with "
+                   "--convergence: compare the resultant fields too (any value)")
+    p.add_argument("--strip-check", action="store_true",
+                   help="closed-form check of the resultants: the same deck with nu = 0 "
+                   "(pointwise beam statics), no CSV")
     p.add_argument("--convergence", help="comma-separated nel list: run a mesh study "
                    "(tip values only, no CSV)")
     a = p.parse_args(argv)
@@ -563,15 +755,23 @@ def main(argv=None):
     else:
         base, made = tempfile.mkdtemp(prefix="flat_shell_ccx_"), True
     try:
+        if a.strip_check:
+            strip_check(a, base)
+            return 0
         if a.convergence:
             convergence(a, base)
             return 0
         res = solve(a.h, a.px, a.pz, a.nel, base, a.E, a.nu, a.ccx,
-                    a.refine, a.grade, a.grade_corners, a.ratio)
+                    a.refine, a.grade, a.grade_corners, a.ratio, bool(a.resultants))
         report(res, a.h, a.px, a.pz, a.E, a.nu)
+        if a.resultants:
+            report_resultants(res, a.h, a.px, a.pz)
         if a.out:
             write_csv(a.out, res)
             print(f"wrote {a.out}")
+        if a.resultants:
+            write_resultants_csv(a.resultants, res)
+            print(f"wrote {a.resultants}")
     finally:
         if made and not a.keep:
             shutil.rmtree(base, ignore_errors=True)
