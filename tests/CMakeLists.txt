@@ -30,6 +30,15 @@ set_tests_properties(cli_outputs PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME vtu_meshio COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtu_meshio.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/vtu_meshio)
 set_tests_properties(vtu_meshio PROPERTIES SKIP_RETURN_CODE 77)
+# Stress resultants against the CalculiX section forces (tools/verify_resultants.py,
+# docs/verification.md "Stress resultants against CalculiX"): examples/01_flat_shell at 40 x 40,
+# lattice correction + mirrored clamp, relative L2 error over the points >= 2 delta from every
+# edge. Measured: N11 1.06 %, M11 1.07 %, Q1 1.18 % (the seed's formulation: 2.65, 4.00, 4.58 %,
+# which fails). Skipped without numpy.
+add_test(NAME resultants_fea COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
+         --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations lc+mirror
+         --check N11=1.2,M11=1.2,Q1=1.3 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea)
+set_tests_properties(resultants_fea PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")
