@@ -304,6 +304,14 @@ void check_family_sizes(const Case& c, const ShellModel& model) {
   }
 }
 
+int n_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
 int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   Case c = read_case(file, sets);
   check_supported(c);
@@ -356,11 +364,12 @@ int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
     const double dt = xs.dt > 0.0 ? xs.dt : xs.safety * st.dt;
     const double steps = std::ceil(xs.end_time / dt - 1e-9);
     std::cout << fmt::format("explicit: stable step {:.4g} s ({}), dt {:.4g} s ({}), {:.0f} steps "
-                             "to t = {:.4g} s; about {} of force evaluations ({:.3g} s each, "
-                             "one thread here){}\n",
+                             "to t = {:.4g} s; about {} of force evaluations ({:.3g} s each "
+                             "on {} thread{}){}\n",
                              st.dt, st.method, dt,
                              xs.dt > 0.0 ? "user" : fmt::format("safety {}", xs.safety), steps,
                              xs.end_time, format_duration(steps * t_force), t_force,
+                             n_threads(), n_threads() == 1 ? "" : "s",
                              xs.contact.empty() ? "" : "; contact springs may lower the step");
     if (xs.dt > 0.0 && xs.dt > st.dt && !xs.allow_unstable_dt)
       std::cout << fmt::format("warning: solver.dt {:.4g} s exceeds the stable estimate {:.4g} s: "
