@@ -245,5 +245,43 @@ TEST(Surfaces, PressureTowardTheNormal) {
   EXPECT_NEAR(outward, 1000 * total_area(c.cloud), 1e-9 * outward);
 }
 
+// A mirrored clamp along a cylinder panel's generator: each layer point is the antisymmetric
+// image of its partner in surface components (normal, hoop, axial), so its displacement keeps
+// pointing along its own normal, not along the partner's; fold is expand's transpose.
+TEST(Curved, MirroredClampAlongAGeneratorFollowsTheSurfaceFrame) {
+  const auto b = test::build(
+      "material: {E: 200.0e9, nu: 0.3}\n"
+      "shell:\n  geometry: {type: cylinder_panel, radius: 1.0, angle: [75.0, 90.0], length: 0.3,\n"
+      "             n_axial: 12, n_hoop: 20}\n"
+      "  thickness: 0.01\n"
+      "  supports: [{edge: angle_min, mirror: [ux, uy, uz, rx, ry, rz]}]\n");
+  const PointCloud& cl = b.model.cloud();
+  ASSERT_FALSE(cl.ghosts.empty());
+  int rotated = 0;
+  for (const auto& g : cl.ghosts) {
+    const Index op = cl.owner_offset[g.partner], og = cl.owner_offset[g.point];
+    const Vec3 np = cl.owner_normal[op], tp = cl.owner_tangent[op], sp = np.cross(tp);
+    const Vec3 ng = cl.owner_normal[og], tg = cl.owner_tangent[og], sg = ng.cross(tg);
+    rotated += g.rotated;
+    double qp[6], qg[6];
+    const Vec3 u = 1.0 * np + 2.0 * tp + 3.0 * sp, r = -0.5 * np + 0.25 * tp + 4.0 * sp;
+    for (int a = 0; a < 3; ++a) qp[a] = u[a], qp[3 + a] = r[a];
+    g.expand(qp, qg);
+    const Vec3 ug(qg[0], qg[1], qg[2]), rg(qg[3], qg[4], qg[5]);
+    const Vec3 want_u = -(1.0 * ng + 2.0 * tg + 3.0 * sg), want_r = -(-0.5 * ng + 0.25 * tg + 4.0 * sg);
+    EXPECT_LT((ug - want_u).norm(), 1e-12) << "ghost " << g.point;
+    EXPECT_LT((rg - want_r).norm(), 1e-12) << "ghost " << g.point;
+    // <T a, c> = <a, Tᵀ c>
+    const double a6[6] = {0.3, -1.2, 0.7, 2.0, 0.1, -0.4}, c6[6] = {1.1, 0.5, -0.9, 0.2, -2.0, 0.6};
+    double Ta[6], Tc[6] = {0, 0, 0, 0, 0, 0};
+    g.expand(a6, Ta);
+    g.fold(c6, Tc);
+    double lhs = 0, rhs = 0;
+    for (int k = 0; k < 6; ++k) lhs += Ta[k] * c6[k], rhs += a6[k] * Tc[k];
+    EXPECT_NEAR(lhs, rhs, 1e-12);
+  }
+  EXPECT_EQ(rotated, static_cast<int>(cl.ghosts.size()));  // every layer point is off its partner's frame
+}
+
 }  // namespace
 }  // namespace pdshell

@@ -204,7 +204,15 @@ def main():
               "every PD formulation's u2 is below both (tools/fea/README.md), so against the solid "
               "the corrected formulations' u2 error grows (the 'vs solid' rows). At R = 3 the solid "
               "and the S8 reference agree to 0.2 % or better except r2 (1.1 %), and r2 of the "
-              "drilling formulations is closer to the solid than to S8."]
+              "drilling formulations is closer to the solid than to S8.",
+              "* Where the R = 1 u2 gap comes from (measured, lc: fixed layers 3.96 % vs the "
+              "solid, mirrored 8.93 %; seed: 5.14 % and 11.4 %): the mirrored clamp makes the "
+              "strongly curved, thick panel stiffer in the hoop direction, while on the plates it "
+              "removes the fixed layers' softness. Mirroring in the surface frame (the layer "
+              "points turned into their own frame, docs/model.md §10) changes r2 by 0.9 % and u2 "
+              "not at all, so it is not the frames; the next suspects are how the antisymmetric "
+              "image represents a clamp where the layers curve away from the edge's tangent "
+              "plane, and the membrane–bending coupling of the bond measures at h/R = 0.1."]
     lines += ["", f"The whole script took {time.time() - t_all:.0f} s."]
     with open(a.md, "w") as f:
         f.write("\n".join(lines) + "\n")

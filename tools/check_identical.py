@@ -9,7 +9,8 @@ and after, byte for byte.
 The cases are the `example_test(...)` entries of tests/CMakeLists.txt (one list for both), run
 with one OpenMP thread and plots off. Compared: every file a run writes (points.csv,
 result.vtu, history.csv, energy.csv, probes.csv, result.pvd, series/, snapshots/,
-checkpoint.bin), byte for byte; summary.json without its wall-time fields. PNG files are not
+checkpoint.bin), byte for byte; summary.json without its wall-time fields and the case
+file's path (baseline and change may be two checkouts). PNG files are not
 compared (matplotlib embeds nothing stable). Exit status 0 when everything is identical, 1
 otherwise (each difference is listed), 2 on usage errors.
 """
@@ -22,7 +23,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TIME_KEYS = {"solve_wall_s", "setup_wall_s", "total_wall_s"}
+TIME_KEYS = {"solve_wall_s", "setup_wall_s", "total_wall_s", "case_file"}  # + the checkout's path
 
 
 def cases():

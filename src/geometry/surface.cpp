@@ -100,6 +100,8 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
     elen[e] = &cloud.edge_lengths[sp.name + "." + sp.edge_names[e]];
   }
   std::vector<Index> grid(std::size_t(i1 - i0) * std::size_t(j1 - j0), -1);  // (i, j) -> point
+  std::vector<Index> owner_of;  // point - first_point -> its owner (for the mirrored frames)
+  const Index first_point = cloud.n_points();
   struct Pending {
     Index point;
     int i, j;
@@ -120,6 +122,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       const bool real = in_s && in_t;
       const Index p = cloud.add_point(m.x, part, sp.material, area, sp.thickness, nrm, m.rs, !real);
       grid[std::size_t(j - j0) * std::size_t(i1 - i0) + std::size_t(i - i0)] = p;
+      owner_of.push_back(cloud.n_owners() - 1);
       if (!real) {
         fict.push_back(p);
         const int es = i < 0 ? 0 : (i >= sp.ns ? 1 : -1), et = j < 0 ? 2 : (j >= sp.nt ? 3 : -1);
@@ -182,6 +185,18 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
                                   std::to_string(std::max({layers[0], layers[1], layers[2],
                                                            layers[3]})) + ")");
     gh.partner = at(i, j);
+    // The partner's frame turned into the point's, R = Σ_k e_k(point) e_k(partner)ᵀ: on a
+    // curved surface the layer's normal is not the partner's.
+    const Index op = owner_of[gh.partner - first_point], og = owner_of[gh.point - first_point];
+    const Vec3 np = cloud.owner_normal[op], tp = cloud.owner_tangent[op];
+    const Vec3 ng = cloud.owner_normal[og], tg = cloud.owner_tangent[og];
+    if (np != ng || tp != tg) {
+      const Vec3 fp[3] = {tp, np.cross(tp), np}, fg[3] = {tg, ng.cross(tg), ng};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          gh.rot[3 * a + b] = fg[0][a] * fp[0][b] + fg[1][a] * fp[1][b] + fg[2][a] * fp[2][b];
+      gh.rotated = true;
+    }
     if (ghosts) ghosts->push_back(gh);
   }
   return part;

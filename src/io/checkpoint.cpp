@@ -94,7 +94,10 @@ Fingerprint case_fingerprint(const Case& c) {
   Hash geometry, thickness, material, model, loads;
   geometry.add(cl.x).add(cl.fictitious).add(cl.owner_point).add(cl.owner_part).add(cl.owner_area);
   geometry.add(cl.owner_normal).add(cl.owner_tangent);
-  for (const auto& g : cl.ghosts) geometry.add(g.point).add(g.partner).add(g.sign);
+  for (const auto& g : cl.ghosts) {
+    geometry.add(g.point).add(g.partner).add(g.sign);
+    if (g.rotated) geometry.add(g.rot);
+  }
   for (const auto& p : cl.parts) geometry.add(p.spacing).add(p.horizon_factor);
   thickness.add(cl.owner_thickness);
   for (const auto& m : cl.materials)

@@ -39,8 +39,7 @@ std::vector<Index> real_points(const PointCloud& cloud) {
 Resultants model_resultants(const ShellModel& model, const std::vector<double>& q) {
   std::vector<double> qe = q;
   for (const auto& g : model.cloud().ghosts)
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      qe[kDofsPerPoint * g.point + a] = g.sign[a] * qe[kDofsPerPoint * g.partner + a];
+    g.expand(&qe[std::size_t(kDofsPerPoint) * g.partner], &qe[std::size_t(kDofsPerPoint) * g.point]);
   return compute_resultants(model, qe.data());
 }
 

@@ -141,18 +141,15 @@ SparseMatrix assemble_bond_stiffness(const ShellModel& model,
   }
   const double* sp = scale.empty() ? nullptr : scale.data();
   const double* kp = keep.empty() ? nullptr : keep.data();
-  // Columns: a ghost DOF stands for its partner's, with a sign. Rows: a point collects its own
-  // rows and those of its ghosts.
-  std::vector<std::int64_t> col_map(dof_map);
-  std::vector<double> col_sign(dof_map.size(), 1.0);
+  // Columns: a ghost's DOF c stands for T[c][d] of its partner's DOFs d (Ghost::T: signs, and
+  // the frame rotation on curved surfaces). Rows: a point collects its own rows and, through
+  // Tᵀ, those of its ghosts.
+  std::vector<const Ghost*> ghost_at(n_pts, nullptr);
   std::vector<std::vector<const Ghost*>> ghosts_of(n_pts);
   if (ghosts)
     for (const auto& g : *ghosts) {
       ghosts_of[g.partner].push_back(&g);
-      for (int a = 0; a < kDofsPerPoint; ++a) {
-        col_map[kDofsPerPoint * g.point + a] = dof_map[kDofsPerPoint * g.partner + a];
-        col_sign[kDofsPerPoint * g.point + a] = g.sign[a];
-      }
+      ghost_at[g.point] = &g;
     }
   // Rows of each point built independently (no races), then concatenated in row order.
   std::vector<std::vector<std::pair<std::int64_t, double>>> rows(static_cast<std::size_t>(n_rows));
@@ -162,17 +159,31 @@ SparseMatrix assemble_bond_stiffness(const ShellModel& model,
     for (const Ghost* g : ghosts_of[P]) sources.push_back({g->point, g});
     for (const auto& [S, g] : sources) {
       const auto blocks = point_row_blocks(model, S, symmetric_drilling, sp, kp);
-      for (int r = 0; r < 6; ++r) {
+      for (int r = 0; r < 6; ++r) {  // the target row: P's DOF r
         const std::int64_t row = dof_map[kDofsPerPoint * P + r];
         if (row < 0) continue;
-        const double rs = g ? g->sign[r] : 1.0;
         auto& out = rows[row];
-        for (const auto& [Q, blk] : blocks)
-          for (int col = 0; col < 6; ++col) {
-            const std::int64_t cc = col_map[kDofsPerPoint * Q + col];
-            const double v = blk[6 * r + col];
-            if (cc >= 0 && v != 0.0) out.push_back({cc, rs * col_sign[kDofsPerPoint * Q + col] * v});
+        for (int c = 0; c < 6; ++c) {  // the source's row c, weighted T[c][r] (own: c == r)
+          const double rs = g ? g->T(c, r) : (c == r ? 1.0 : 0.0);
+          if (rs == 0.0) continue;
+          for (const auto& [Q, blk] : blocks) {
+            const Ghost* gq = ghost_at[Q];
+            for (int col = 0; col < 6; ++col) {
+              const double v = blk[6 * c + col];
+              if (v == 0.0) continue;
+              if (!gq) {
+                const std::int64_t cc = dof_map[kDofsPerPoint * Q + col];
+                if (cc >= 0) out.push_back({cc, rs * v});
+                continue;
+              }
+              for (int d = 0; d < 6; ++d) {
+                const double w = gq->T(col, d);
+                const std::int64_t cc = dof_map[kDofsPerPoint * gq->partner + d];
+                if (w != 0.0 && cc >= 0) out.push_back({cc, rs * w * v});
+              }
+            }
           }
+        }
       }
     }
     for (int r = 0; r < 6; ++r) {

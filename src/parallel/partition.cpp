@@ -11,6 +11,13 @@
 namespace pdshell {
 namespace {
 
+// A mirrored point with its indices in another numbering (sign and frame rotation kept).
+Ghost relabel(Ghost g, Index point, Index partner) {
+  g.point = point;
+  g.partner = partner;
+  return g;
+}
+
 // Recursive coordinate bisection of pts[lo, hi) into nr processes from r0: split along the
 // longest extent at the weighted median (ties by index, so every process computes the same).
 void bisect(const PointCloud& g, const std::vector<double>& w, std::vector<Index>& pts,
@@ -150,10 +157,10 @@ Partition partition_cloud(const PointCloud& global, int me, int np, PointCloud& 
   // model (distribute_model drops them again; their partner may not be local: -1).
   for (const auto& gh : global.ghosts)
     if (part.rank_of[gh.point] == me)
-      local.ghosts.push_back({local_of[gh.point], local_of[gh.partner], gh.sign});
+      local.ghosts.push_back(relabel(gh, local_of[gh.point], local_of[gh.partner]));
   for (const auto& gh : global.ghosts)
     if (part.rank_of[gh.point] != me && halo[gh.point])
-      local.ghosts.push_back({local_of[gh.point], local_of[gh.partner], gh.sign});
+      local.ghosts.push_back(relabel(gh, local_of[gh.point], local_of[gh.partner]));
 
   for (int s = 0; s < np; ++s) {
     auto& sl = send[s];

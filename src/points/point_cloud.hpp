@@ -34,10 +34,44 @@ struct Part {
   double delta() const { return horizon_factor * spacing; }
 };
 
-// A layer point whose DOFs follow a material point (mirrored layers): q_point = sign ∘ q_partner.
+// A layer point whose DOFs follow a material point (mirrored layers): q_point = T q_partner with
+// T = diag(R, R) diag(sign): the signs act on the partner's components, and R (row-major) turns
+// the partner's surface frame into the point's, so that on a curved surface a mirrored
+// component keeps its meaning (normal stays normal). R is the identity (rotated false) where the
+// two frames are the same, e.g. on a plate and across a cylinder's end.
 struct Ghost {
   Index point = -1, partner = -1;
   std::array<double, 6> sign{};
+  std::array<double, 9> rot{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  bool rotated = false;
+
+  // q_point from q_partner (6 values each).
+  void expand(const double* qp, double* qg) const {
+    for (int b = 0; b < 6; b += 3) {
+      const double s[3] = {sign[b] * qp[b], sign[b + 1] * qp[b + 1], sign[b + 2] * qp[b + 2]};
+      if (!rotated) {
+        for (int a = 0; a < 3; ++a) qg[b + a] = s[a];
+        continue;
+      }
+      for (int a = 0; a < 3; ++a)
+        qg[b + a] = rot[3 * a] * s[0] + rot[3 * a + 1] * s[1] + rot[3 * a + 2] * s[2];
+    }
+  }
+  // fp += Tᵀ fg: the point's force acting on its partner's DOFs (the chain rule of expand).
+  void fold(const double* fg, double* fp) const {
+    for (int b = 0; b < 6; b += 3)
+      for (int a = 0; a < 3; ++a) {
+        const double t = rotated ? rot[a] * fg[b] + rot[3 + a] * fg[b + 1] + rot[6 + a] * fg[b + 2]
+                                 : fg[b + a];
+        fp[b + a] += sign[b + a] * t;
+      }
+  }
+  // T[c][d] (c: the point's DOF, d: the partner's).
+  double T(int c, int d) const {
+    if (c / 3 != d / 3) return 0.0;
+    const double r = rotated ? rot[3 * (c % 3) + d % 3] : (c == d ? 1.0 : 0.0);
+    return r * sign[d];
+  }
 };
 
 struct PointCloud {

@@ -26,8 +26,7 @@ std::vector<Reaction> compute_reactions(const StaticProblem& pb, const double* q
   std::vector<std::uint8_t> is_ghost(cl.n_points(), 0);
   for (const auto& g : pb.ghosts()) {
     is_ghost[g.point] = 1;
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      folded[kDofsPerPoint * g.partner + a] += g.sign[a] * f[kDofsPerPoint * g.point + a];
+    g.fold(&f[std::size_t(kDofsPerPoint) * g.point], &folded[std::size_t(kDofsPerPoint) * g.partner]);
   }
   const int n_groups = static_cast<int>(pb.support_names.size());
   std::vector<double> sums(6 * std::size_t(n_groups + 1), 0.0);  // the last: "other"
@@ -51,12 +50,9 @@ std::vector<Reaction> compute_reactions(const StaticProblem& pb, const double* q
   for (const auto& g : pb.ghosts()) {
     if (g.point >= n_owned) continue;
     double* s = &sums[6 * std::size_t(group_of(g.point))];
-    double at_g[6], at_p[6];
-    for (int a = 0; a < kDofsPerPoint; ++a) {
-      const double fg = f[kDofsPerPoint * g.point + a];
-      at_g[a] = -fg;
-      at_p[a] = g.sign[a] * fg;
-    }
+    double at_g[6], at_p[6] = {0, 0, 0, 0, 0, 0};
+    for (int a = 0; a < kDofsPerPoint; ++a) at_g[a] = -f[kDofsPerPoint * g.point + a];
+    g.fold(&f[std::size_t(kDofsPerPoint) * g.point], at_p);
     add_at(cl.x[g.point], at_g, s);
     add_at(cl.x[g.partner], at_p, s);
   }

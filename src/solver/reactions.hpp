@@ -3,9 +3,9 @@
 //
 // For a fixed DOF i (fixed layers, clamped groups, constraints): R_i = −(f_int,i + f_ext,i), the
 // residual it would carry if it were free (f_int with the mirrored layers' forces folded on).
-// For a mirrored layer point g with partner p (q_g = S q_p): the tie holds g against the force
-// f_g the structure exerts on it (−f_g at g) and passes S f_g to p, so the support's share is
-// −f_g at x_g and S f_g at x_p. Since the internal forces sum to zero (the energy is invariant
+// For a mirrored layer point g with partner p (q_g = T q_p, Ghost): the tie holds g against the
+// force f_g the structure exerts on it (−f_g at g) and passes Tᵀ f_g to p, so the support's share
+// is −f_g at x_g and Tᵀ f_g at x_p. Since the internal forces sum to zero (the energy is invariant
 // under a translation), Σ R + Σ f_ext = 0 exactly in force; in moment to the accuracy of the
 // energy's invariance under a rigid rotation (exact on a flat shell up to the non-variational
 // drilling term). Dynamic runs: the same static form (no inertia of the fixed DOFs: they do not

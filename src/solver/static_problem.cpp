@@ -17,8 +17,7 @@ std::vector<double> StaticProblem::initial_state() const {
 
 void StaticProblem::expand(double* q) const {
   for (const auto& g : ghosts())
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      q[kDofsPerPoint * g.point + a] = g.sign[a] * q[kDofsPerPoint * g.partner + a];
+    g.expand(q + std::int64_t{kDofsPerPoint} * g.partner, q + std::int64_t{kDofsPerPoint} * g.point);
 }
 
 void StaticProblem::internal_residual(double* q, double* r, bool halo_fresh) const {
@@ -28,8 +27,7 @@ void StaticProblem::internal_residual(double* q, double* r, bool halo_fresh) con
   }
   model->internal_forces(q, r);
   for (const auto& g : ghosts())
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      r[kDofsPerPoint * g.partner + a] += g.sign[a] * r[kDofsPerPoint * g.point + a];
+    g.fold(r + std::int64_t{kDofsPerPoint} * g.point, r + std::int64_t{kDofsPerPoint} * g.partner);
 }
 
 void StaticProblem::residual(double* q, double* r, double load_factor) const {
@@ -67,9 +65,10 @@ double StaticProblem::strain_energy(double* q) const {
 std::vector<double> StaticProblem::row_abs_sums() const {
   std::vector<double> S = stiffness_row_abs_sums(*model);
   if (partition) partition->fold_points(S.data(), kDofsPerPoint);
-  for (const auto& g : ghosts())
-    for (int a = 0; a < kDofsPerPoint; ++a)
-      S[kDofsPerPoint * g.partner + a] += S[kDofsPerPoint * g.point + a];
+  for (const auto& g : ghosts())  // Σ_c |T[c][d]| S_c: a bound of (Tᵀ K T)'s rows
+    for (int d = 0; d < kDofsPerPoint; ++d)
+      for (int c = 0; c < kDofsPerPoint; ++c)
+        S[kDofsPerPoint * g.partner + d] += std::abs(g.T(c, d)) * S[kDofsPerPoint * g.point + c];
   return S;
 }
 
