@@ -79,7 +79,7 @@ struct GmshPartSpec {
   std::filesystem::path file;
   double thickness = 0.0;  // [m]
   Index material = 0;
-  double horizon_factor = 3.015;
+  double horizon_factor = kDefaultHorizonFactor;
   // Orientation: normals are first made consistent by propagation across edges shared by exactly
   // two elements (each piece so connected takes the orientation of its first element in the
   // file; a non-orientable piece is an Error; a T-junction edge separates pieces); if this point is
@@ -152,7 +152,7 @@ struct GmshNodePartSpec {  // one pdshell part from one or more 2D physical grou
 struct GmshNodeMeshSpec {
   std::filesystem::path file;
   double scale = 1.0;  // coordinates are multiplied by this
-  double horizon_factor = 3.015;
+  double horizon_factor = kDefaultHorizonFactor;
   Vec3 orientation_point = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // [m]
   // The parts, in order; if empty: the single part `default_part` (named "mesh" if its name is
   // empty), holding the elements of its groups, or all 2D elements if it lists none.

@@ -43,7 +43,7 @@ struct SurfaceSpec {
   std::array<std::string, 4> edge_names = {"s_min", "s_max", "t_min", "t_max"};
   double thickness = 0.0;
   Index material = 0;
-  double horizon_factor = 3.015;
+  double horizon_factor = kDefaultHorizonFactor;
   double spacing = 0.0;  // Δx for the horizon; 0: area-weighted mean of max(|r_s|Δs, |r_t|Δt)
   std::vector<EdgeSupport> supports;
 };

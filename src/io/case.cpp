@@ -62,7 +62,7 @@ struct Reader {
   Case& c;
   std::string file;
   std::map<std::string, Index> material_ids;
-  double default_m = 3.015;
+  double default_m = kDefaultHorizonFactor;
 
   Index material_of(YamlMap& part) {
     YAML::Node mn = part.raw("material");
@@ -1118,7 +1118,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   for (const auto& o : overrides) apply_override(doc, o, file);
   Case c;
   c.file = path;
-  Reader r{c, file, {}, 3.015, {}, path.has_parent_path() ? path.parent_path() : ".", {}, {},
+  Reader r{c, file, {}, kDefaultHorizonFactor, {}, path.has_parent_path() ? path.parent_path() : ".", {}, {},
            false};
   r.want_ids = selects_ids(doc);
   YamlMap root(doc, file, "");
@@ -1130,7 +1130,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   root.get_string("description", "");
 
   YamlMap model = root.get_map("model");
-  r.default_m = model.get_double("horizon_factor", 3.015);
+  r.default_m = model.get_double("horizon_factor", kDefaultHorizonFactor);
   if (!(r.default_m >= 1.0))
     model.fail("horizon_factor", "horizon factor m must be >= 1 (the horizon must not be smaller "
                                  "than the spacing)");

@@ -30,7 +30,7 @@ struct Material {
 struct Part {
   std::string name;
   double spacing = 0.0;          // grid spacing dx [m]
-  double horizon_factor = 3.015; // m in delta = m dx
+  double horizon_factor = kDefaultHorizonFactor;  // m in delta = m dx
   double delta() const { return horizon_factor * spacing; }
 };
 

@@ -143,9 +143,10 @@ void check_family_sizes(const Case& c, const ShellModel& model) {
                   fmt::format("part '{}' has families of {:.1f} bonds on average (horizon {:.4g} m "
                               "= {} x spacing {:.4g} m): too few to carry bending and shear; "
                               "at least {} are needed (horizon_factor 1.5 or more; the default is "
-                              "3.015)",
+                              "{})",
                               cl.parts[k].name, mean, cl.parts[k].delta(),
-                              cl.parts[k].horizon_factor, cl.parts[k].spacing, kMinMeanFamily));
+                              cl.parts[k].horizon_factor, cl.parts[k].spacing, kMinMeanFamily,
+                              kDefaultHorizonFactor));
   }
 }
 
