@@ -67,12 +67,15 @@ if(PDSHELL_ENABLE_MPI)
   endif()
 endif()
 
-# Every example runs at coarse resolution (STYLE.md "Examples"). example_test(NAME CASE DIR
-# SETTINGS...) runs `pdshell run examples/CASE -o <build>/DIR --set SETTINGS...`.
+# Every example runs at coarse resolution (STYLE.md "Examples") and its results are checked.
+# example_test(NAME CASE DIR SETTINGS...) runs `pdshell run examples/CASE -o <build>/DIR --set
+# SETTINGS...`, then tests/check_example.py NAME <build>/DIR (tools/check_identical.py reads
+# these entries too).
 function(example_test name case_file outdir)
   add_test(NAME ${name}
-    COMMAND pdshell run ${PROJECT_SOURCE_DIR}/examples/${case_file}
-            -o ${CMAKE_CURRENT_BINARY_DIR}/${outdir} --set ${ARGN})
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_example.sh $<TARGET_FILE:pdshell>
+            ${PROJECT_SOURCE_DIR}/examples/${case_file} ${CMAKE_CURRENT_BINARY_DIR}/${outdir}
+            ${name} ${ARGN})
 endfunction()
 
 example_test(example_01_flat_shell 01_flat_shell/case.yaml ex01

@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""Checks an example's results at the ctest resolution (tests/CMakeLists.txt, example_test).
+
+    check_example.py NAME OUTDIR
+
+Every static example: the supports' reactions balance the applied loads (force, 1e-6 of the
+load). Then what each example is about, with bounds from the measured coarse results (the
+numbers in the comments; paper-scale accuracy is in docs/verification.md and docs/accuracy.md).
+Exit 0 when every check passes, 1 otherwise (each failure printed).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def table(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def reference(name):
+    return table(os.path.join(HERE, "tests", "reference", name))
+
+
+def norm3(t, i, p="u"):
+    return math.sqrt(sum(t[p + c][i] ** 2 for c in "xyz"))
+
+
+def balance(s):
+    r = s.get("reactions", {})
+    if "applied" not in r:
+        return check(False, "summary.json lists the reactions and the applied loads")
+    scale = math.sqrt(sum(v * v for v in r["applied"]["force"]))
+    worst = max(abs(sum(x["force"][a] for x in r.values())) for a in range(3))
+    check(worst <= 1e-6 * scale, f"Σ reactions + applied loads = 0 ({worst:.3g} N of {scale:.3g} N)")
+
+
+def ratio_check(value, ref, lo, hi, what):
+    q = value / ref
+    check(lo <= q <= hi, f"{what}: {value:.5g} against {ref:.5g} (ratio {q:.3f}, bounds {lo}..{hi})")
+
+
+def main(name, d):
+    s = json.load(open(os.path.join(d, "summary.json")))
+    p = table(os.path.join(d, "points.csv"))
+    n = len(p["x"])
+    check(all(math.isfinite(v) for k in ("ux", "uy", "uz", "rx", "ry", "rz") for v in p[k]),
+          f"{n} points, every DOF finite")
+    static = s["solver"] in ("implicit", "adr")
+    if static:
+        balance(s)
+    if name.startswith("example_01_flat_shell"):
+        # Against the CalculiX S8R reference's largest deflection; measured 1.050 (L/h 10) and
+        # 0.792 (L/h 100: δ = 7.5 h at 20 × 20 locks in shear).
+        ref = reference("flat_shell_L10_ccx.csv" if name.endswith("shell") else "flat_shell_L100_ccx.csv")
+        lo, hi = (0.95, 1.10) if name.endswith("shell") else (0.70, 1.05)
+        ratio_check(max(abs(v) for v in p["uz"]), max(abs(v) for v in ref["uz"]), lo, hi,
+                    "max |uz| against CalculiX")
+    elif name.startswith("example_02_curved_panel"):
+        # Measured 1.018 (R = 3) and 1.089 (R = 1) at the coarse grids.
+        r1 = name.endswith("r1")
+        ref = reference("curved_panel_R1_ccx.csv" if r1 else "curved_panel_R3_ccx.csv")
+        lo, hi = (0.95, 1.15) if r1 else (0.95, 1.06)
+        ratio_check(max(norm3(p, i) for i in range(n)), max(norm3(ref, i) for i in range(len(ref["ux"]))),
+                    lo, hi, "max |u| against CalculiX")
+    elif name == "example_02_scordelis_lo":
+        # The roof sags under its weight, symmetrically about its mid-length and its crown.
+        check(min(p["uz"]) < 0, f"the roof sags (min uz {min(p['uz']):.4g} m)")
+        r = s["reactions"]
+        fa, fb = r["shell.axial_min"]["force"], r["shell.axial_max"]["force"]
+        check(abs(fa[2] - fb[2]) <= 1e-6 * abs(fa[2]), "the two diaphragms carry the same load")
+    elif name == "example_03_stiffened_panel":
+        # The pressure loads each part's surface only (the joint-point fix): no lateral resultant,
+        # and the mirror-image edges carry mirror-image reactions.
+        r = s["reactions"]
+        ap = r["applied"]["force"]
+        check(abs(ap[1]) <= 1e-9 * abs(ap[2]), f"no lateral applied force ({ap[1]:.3g} N of {ap[2]:.3g} N)")
+        a, b = r["panel.angle_min"]["force"], r["panel.angle_max"]["force"]
+        check(abs(a[1] + b[1]) <= 1e-6 * abs(a[1]) and abs(a[2] - b[2]) <= 1e-6 * abs(a[2]),
+              "the two straight edges' reactions mirror each other")
+    elif name == "example_03b_t_joint":
+        check(max(abs(v) for v in p["uz"]) > 0, "the bracket deflects")
+        check(max(p["joint"]) == 1, "the web and flange share joint points")
+    elif name.startswith("example_04_double_torsion"):
+        h = table(os.path.join(d, "history.csv"))
+        check(h["crack_extension"][-1] > 0, f"the crack grows ({h['crack_extension'][-1]:.4g} m)")
+        check(s["broken_bonds"] > 0 and max(p["damage"]) > 0.5, "damage along the crack path")
+    elif name.startswith("example_05_precracked_plate"):
+        h = table(os.path.join(d, "history.csv"))
+        check(h["crack_extension"][-1] > 0, f"the crack grows ({h['crack_extension'][-1]:.4g} m)")
+        # Damage only in the breakable strip |x| < 0.05 m around the crack (the example's region).
+        hit = [i for i in range(n) if p["damage"][i] > 0.3]
+        check(len(hit) > 0 and all(abs(p["x"][i]) < 0.06 for i in hit),
+              f"{len(hit)} damaged points, all in the strip |x| < 0.05 m")
+    elif name.startswith("example_06_glass_cup"):
+        # A sudden temperature change and no damage at this resolution: the energy is conserved
+        # (measured drift 1e-5 of the initial strain energy).
+        e = table(os.path.join(d, "energy.csv"))
+        t0, t1 = e["total"][0], e["total"][-1]
+        check(abs(t1 - t0) <= 1e-3 * abs(t0), f"energy conserved ({t0:.6g} J -> {t1:.6g} J)")
+        check(e["kinetic"][-1] > 0, "the heated cup vibrates")
+    elif name == "example_07_dropped_egg":
+        # The egg breaks where it hits the ground: the damaged points lie in its lowest fifth.
+        z = p["z"]
+        hit = [i for i in range(n) if p["damage"][i] > 0.3]
+        low = min(z) + 0.2 * (max(z) - min(z))
+        check(len(hit) > 0 and sum(z[i] for i in hit) / len(hit) < low,
+              f"{len(hit)} damaged points, near the ground (mean z below {low:.4g} m)")
+    else:
+        check(False, f"no checks for '{name}' (add them to tests/check_example.py)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    sys.exit(main(sys.argv[1], sys.argv[2]))
