@@ -54,6 +54,19 @@ b1=$(summary_field "$tmp/e1/summary.json" broken_bonds)
 [ "$b1" -gt 0 ] || { echo "FAIL: no bond broke"; fail=1; }
 for np in 2 3; do  # 3: a process with two neighbours, a bisection into unequal halves
   echo -n "explicit 1 vs $np processes: "; compare "$tmp/e1/points.csv" "$tmp/e$np/points.csv" 1e-10 1e-10 1e-10 || fail=1
+  # The stress resultants too: Q reads the neighbours' M, which the halo gets from its owners.
+  /usr/bin/python3 - "$tmp/e1/points.csv" "$tmp/e$np/points.csv" $np <<'PY' || fail=1
+import csv, math, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:3])
+worst = 0.0
+for c in ["N11", "N22", "N12", "M11", "M22", "M12", "Q1", "Q2", "vm_top", "vm_bottom"]:
+    fa = [float(x[c]) for x in a]
+    m = max(abs(v) for v in fa if math.isfinite(v))
+    d = max(abs(v - float(y[c])) for v, y in zip(fa, b) if math.isfinite(v))
+    worst = max(worst, d / m)
+print(("ok   " if worst <= 1e-9 else "FAIL: ") + f"resultants 1 vs {sys.argv[3]} processes: max relative difference {worst:.2e}")
+sys.exit(0 if worst <= 1e-9 else 1)
+PY
   bn=$(summary_field "$tmp/e$np/summary.json" broken_bonds)
   if [ "$b1" = "$bn" ]; then echo "ok   broken bonds $b1 on 1 and $np processes"
   else echo "FAIL: broken bonds $b1 (1 process) vs $bn ($np)"; fail=1; fi

@@ -6,7 +6,8 @@
 
 namespace pdshell {
 
-Resultants compute_resultants(const ShellModel& model, const double* q) {
+Resultants compute_resultants(const ShellModel& model, const double* q,
+                              const std::function<void(double*, int)>& exchange_halo) {
   const PointCloud& cl = model.cloud();
   const Bonds& b = model.bonds();
   constexpr int F = Resultants::kFields;
@@ -64,6 +65,14 @@ Resultants compute_resultants(const ShellModel& model, const double* q) {
     v[9] = mises(sm - 0.5 * h * sb);
     Mg[p] = v[3] * a1 * a1.transpose() + v[4] * a2 * a2.transpose() +
             v[5] * (a1 * a2.transpose() + a2 * a1.transpose());
+  }
+  if (exchange_halo) {  // the halo's M from its owners
+    std::vector<double> flat(9 * std::size_t(cl.n_points()));
+    for (Index p = 0; p < cl.n_points(); ++p)
+      for (int e = 0; e < 9; ++e) flat[9 * std::size_t(p) + e] = Mg[p](e / 3, e % 3);
+    exchange_halo(flat.data(), 9);
+    for (Index p = 0; p < cl.n_points(); ++p)
+      for (int e = 0; e < 9; ++e) Mg[p](e / 3, e % 3) = flat[9 * std::size_t(p) + e];
   }
   // Pass 2: Q_a = ∂M_ab/∂x_b, the least-squares gradient of the neighbours' M (read in this
   // point's frame) over the family: ΔM/ξ ≈ ∇M·t, weights ξ A_j.

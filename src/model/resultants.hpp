@@ -20,6 +20,7 @@
 // Owners whose intact bonds do not determine the fit (fewer than three directions, e.g. fully
 // damaged) get NaN.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "model/shell_model.hpp"
@@ -36,6 +37,11 @@ struct Resultants {
 
 // q: the DOFs of every point of the model, ghosts expanded (and, distributed, the halo fresh).
 // Values for every point; fictitious points get theirs too (the writers drop them).
-Resultants compute_resultants(const ShellModel& model, const double* q);
+// Distributed models: `exchange_halo(values, stride)` refreshes the halo points' entries of a
+// point-major array from their owners (Partition::exchange_points), so that Q at an owned point
+// reads its neighbours' M as their own process computed it (a halo point's family is not whole
+// here); collective. Serial: nullptr.
+Resultants compute_resultants(const ShellModel& model, const double* q,
+                              const std::function<void(double*, int)>& exchange_halo = nullptr);
 
 }  // namespace pdshell

@@ -50,7 +50,8 @@ struct Results {
     constexpr int F = Resultants::kFields;
     constexpr int w = kDofsPerPoint + 2 + F;
     const std::vector<double> qe = expanded(q);
-    const Resultants local = compute_resultants(model, qe.data());
+    const Resultants local = compute_resultants(
+        model, qe.data(), [&](double* v, int stride) { part->exchange_points(v, stride); });
     std::vector<double> mine(std::size_t(w) * part->n_owned);
     for (Index P = 0; P < part->n_owned; ++P) {
       for (int a = 0; a < kDofsPerPoint; ++a) mine[w * P + a] = q[kDofsPerPoint * P + a];
