@@ -60,12 +60,12 @@ CASES = {
     "L100": dict(yaml="examples/01_flat_shell/thin.yaml",
                  ref="tests/reference/flat_shell_L100_ccx_resultants.csv", label="L/h = 100"),
 }
-MIRROR = ["shell.clamped=[]",
-          "shell.supports=[{edge: left, mirror: [ux, uy, uz, rx, ry, rz]}]"]
-FORMULATIONS = {
-    "seed": [],
-    "lc+mirror": ["model.lattice_correction=true"] + MIRROR,
-}
+# The formulations of tools/accuracy.py (one list): seed, lc+mirror, lc+sc+mirror, +drill,
+# +drill+lsv, with the flat plate's clamp on its left edge.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import accuracy  # noqa: E402
+
+FORMULATIONS = {tag: sets({"clamp": "left"}) for tag, _, sets in accuracy.FORMULATIONS}
 
 
 def read(path):
