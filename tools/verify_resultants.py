@@ -36,7 +36,6 @@ component (every case and formulation run) is below BOUND %; exit 77 without num
 Needs /usr/bin/python3 with numpy.
 """
 import argparse
-import csv
 import os
 import shutil
 import subprocess
@@ -68,12 +67,7 @@ import accuracy  # noqa: E402
 FORMULATIONS = {tag: sets({"clamp": "left"}) for tag, _, sets in accuracy.FORMULATIONS}
 
 
-def read(path):
-    with open(path, newline="") as f:
-        r = csv.reader(f)
-        head = [h.strip() for h in next(r)]
-        data = np.array([[float(v) for v in row] for row in r])
-    return {k: data[:, i] for i, k in enumerate(head)}
+read = accuracy.read  # a CSV as {column: array}
 
 
 def interp(ref, px, py):
