@@ -1,5 +1,7 @@
 #include "model/resultants.hpp"
 
+#include "model/bond_measures.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -23,18 +25,17 @@ Resultants compute_resultants(const ShellModel& model, const double* q,
     const Vec3 n = cl.owner_normal[k], a1 = cl.owner_tangent[k], a2 = n.cross(a1);
     const Material& mat = cl.materials[cl.owner_material[k]];
     const double h = cl.owner_thickness[k];
-    const Vec3 uk(q + 6 * p), rk(q + 6 * p + 3);
     Eigen::Matrix3d A3 = Eigen::Matrix3d::Zero();
     Eigen::Vector3d be = Eigen::Vector3d::Zero(), bb = Eigen::Vector3d::Zero();
     for (BondIndex i = b.offset[k]; i < b.offset[k + 1]; ++i) {
       if (!b.intact[i]) continue;
       const Index jo = b.nbr[i], j = cl.owner_point[jo];
-      const Vec3 t(&b.t[3 * i]), nb(&b.n[3 * i]), pb = nb.cross(t);
-      const Vec3 du = Vec3(q + 6 * j) - uk, rj(q + 6 * j + 3);
+      const Vec3 t(&b.t[3 * i]);
       const double xi = b.xi[i];
+      const BondMeasures bm = measure(q + 6 * p, q + 6 * j, &b.t[3 * i], &b.n[3 * i], xi);
       const double Tkj = 0.5 * (cl.temperature[p] + cl.temperature[j]);
-      const double e = du.dot(t) / xi - mat.alpha * Tkj;
-      const double eb = (rj - rk).dot(pb) / xi;
+      const double e = bm.e - mat.alpha * Tkj;
+      const double eb = bm.eb;
       double c = t.dot(a1), s = t.dot(a2);
       const double len = std::hypot(c, s);
       c /= len, s /= len;

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "model/bond_measures.hpp"
 #include "model/damage.hpp"
 
 namespace pdshell {
@@ -354,41 +355,6 @@ void ShellModel::apply_surface_correction(const std::vector<double>& target) {
   for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] += g[i];
   for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] = std::max(0.0, bonds_.weight[i]);
 }
-
-namespace {
-
-inline double dot3(const double* a, const double* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline void cross3(const double* a, const double* b, double* c) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-// The five bond measures of docs/model.md §2 in global form (see shell_model.hpp).
-struct BondMeasures {
-  double e, eb, gamma, drill;
-  double p[3];
-};
-
-inline BondMeasures measure(const double* qk, const double* qj, const double* t, const double* n,
-                            double xi) {
-  BondMeasures m;
-  cross3(n, t, m.p);
-  const double du[3] = {qj[0] - qk[0], qj[1] - qk[1], qj[2] - qk[2]};
-  const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
-  const double sr[3] = {qj[3] + qk[3], qj[4] + qk[4], qj[5] + qk[5]};
-  const double inv = 1.0 / xi;
-  m.e = dot3(du, t) * inv;
-  const double lambda = dot3(du, m.p) * inv;
-  m.eb = dot3(dr, m.p) * inv;
-  m.gamma = dot3(du, n) * inv + 0.5 * dot3(sr, m.p);
-  m.drill = 0.5 * dot3(sr, n) - lambda;
-  return m;
-}
-
-}  // namespace
 
 kernel::Args ShellModel::kernel_args(const double* q) const {
   return kernel_args(q, cloud_.temperature.data());

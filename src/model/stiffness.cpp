@@ -1,5 +1,7 @@
 #include "model/stiffness.hpp"
 
+#include "model/bond_measures.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,13 +11,9 @@ namespace {
 
 using Block = std::array<double, 36>;  // 6x6 row-major: rows of point P, columns of point Q
 
-inline void cross3(const double* a, const double* b, double* c) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-// Gradients (12 = u_P, r_P, u_Q, r_Q) of the bond measures, and the weights w of the bond-pair
+// Gradients (12 = u_P, r_P, u_Q, r_Q) of the bond measures (model/bond_measures.hpp: the same
+// measures, as linear maps; test Stiffness.AssembledMatchesKernelJacobian checks K against the
+// force kernel), and the weights w of the bond-pair
 // energy Σ ½ w (g·q)² for the unordered pair (both halves).
 struct BondHessian {
   double g[4][12];
