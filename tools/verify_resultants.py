@@ -38,7 +38,6 @@ Needs /usr/bin/python3 with numpy.
 import argparse
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -119,15 +118,8 @@ def errors(P, F, mask):
 
 
 def run_pdshell(pdshell, case, n, form, work):
-    out = os.path.join(work, f"{case}_{form}_{n}")
-    cmd = [pdshell, "run", os.path.join(ROOT, CASES[case]["yaml"]), "-o", out, "--set",
-           f"shell.geometry.nx={n}", f"shell.geometry.ny={n}", "output.plots=false",
-           "output.vtu=false"] + FORMULATIONS[form]
-    t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"verify_resultants.py: {' '.join(cmd)} failed:\n{p.stderr[-2000:]}")
-    return read(os.path.join(out, "points.csv")), time.time() - t0
+    sets = [f"shell.geometry.nx={n}", f"shell.geometry.ny={n}"] + FORMULATIONS[form]
+    return accuracy.run(pdshell, CASES[case], sets, work, f"{case}_{form}_{n}")
 
 
 def fmt(res):

@@ -136,6 +136,19 @@ const TypeInfo* type_info(int type) {
   return nullptr;
 }
 
+// The element type's description, or an error naming the line: an unknown type, or a volume.
+const TypeInfo* supported_type(Reader& r, int type) {
+  const TypeInfo* ti = type_info(type);
+  if (!ti)
+    r.fail("element type " + std::to_string(type) +
+           " is not supported (surface types: 2 triangle, 3 quadrangle, 9 tri6, 10 quad9, "
+           "16 quad8)");
+  if (ti->dim == 3)
+    r.fail("volume elements (type " + std::to_string(type) + ", " + ti->name +
+           ") are not supported: a shell needs a surface mesh");
+  return ti;
+}
+
 using EntityKey = std::pair<int, int>;  // (dim, tag): tags are unique per dimension only
 
 // What the sections hold before physical groups are resolved (sections may come in any order).
@@ -262,14 +275,7 @@ void read_elements(Reader& r, Raw& raw, GmshMesh& m) {
       dim = r.int32("entity dimension");
     }
     const int type = r.int32("element type");
-    const TypeInfo* ti = type_info(type);
-    if (!ti)
-      r.fail("element type " + std::to_string(type) +
-             " is not supported (surface types: 2 triangle, 3 quadrangle, 9 tri6, 10 quad9, "
-             "16 quad8)");
-    if (ti->dim == 3)
-      r.fail("volume elements (type " + std::to_string(type) + ", " + ti->name +
-             ") are not supported: a shell needs a surface mesh");
+    const TypeInfo* ti = supported_type(r, type);
     if (ti->dim != dim)
       r.fail("element type " + std::to_string(type) + " (" + ti->name + ") is " +
              std::to_string(ti->dim) + "D, but its block is on a " + std::to_string(dim) +
@@ -336,14 +342,7 @@ void read_elements_v2(Reader& r, Raw& raw, GmshMesh& m) {
   for (long long e = 0; e < n; ++e) {
     const long long etag = r.integer("element tag");
     const int type = r.int32("element type");
-    const TypeInfo* ti = type_info(type);
-    if (!ti)
-      r.fail("element type " + std::to_string(type) +
-             " is not supported (surface types: 2 triangle, 3 quadrangle, 9 tri6, 10 quad9, "
-             "16 quad8)");
-    if (ti->dim == 3)
-      r.fail("volume elements (type " + std::to_string(type) + ", " + ti->name +
-             ") are not supported: a shell needs a surface mesh");
+    const TypeInfo* ti = supported_type(r, type);
     const long long n_tags = r.count("number of element tags");
     int phys = 0, elementary = 0;
     for (long long k = 0; k < n_tags; ++k) {

@@ -38,8 +38,7 @@ std::vector<Index> real_points(const PointCloud& cloud) {
 
 Resultants model_resultants(const ShellModel& model, const std::vector<double>& q) {
   std::vector<double> qe = q;
-  for (const auto& g : model.cloud().ghosts)
-    g.expand(&qe[std::size_t(kDofsPerPoint) * g.partner], &qe[std::size_t(kDofsPerPoint) * g.point]);
+  expand_ghosts(model.cloud().ghosts, qe.data());
   return compute_resultants(model, qe.data());
 }
 
@@ -95,6 +94,8 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
   PointField tmp{"temperature", 1, std::vector<double>(pts.size())};
   PointField nrm{"normal", 3, std::vector<double>(3 * pts.size())};
   PointField area{"area", 1, std::vector<double>(pts.size())};
+  // Axis 1 of the local frame of the resultants (axis 2 = normal × tangent).
+  PointField tan{"tangent", 3, std::vector<double>(3 * pts.size())};
   IntPointField part{"part", std::vector<int32_t>(pts.size())};
   IntPointField joint{"joint", std::vector<int32_t>(pts.size())};
   std::vector<std::int64_t> out_of(cloud.n_points(), -1);  // cloud point -> output point
@@ -107,6 +108,7 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
       disp.values[3 * m + a] = q[kDofsPerPoint * p + a];
       rot.values[3 * m + a] = q[kDofsPerPoint * p + 3 + a];
       nrm.values[3 * m + a] = cloud.owner_normal[o][a];
+      tan.values[3 * m + a] = cloud.owner_tangent[o][a];
     }
     dmg.values[m] = phi[p];
     thk.values[m] = cloud.owner_thickness[o];
@@ -116,9 +118,6 @@ void write_result_vtu(const std::filesystem::path& path, const PointCloud& cloud
     joint.values[m] = cloud.owner_offset[p + 1] - cloud.owner_offset[p] > 1 ? 1 : 0;
   }
   // Resultants in the local frame (tangent = axis 1): N, M as (11, 22, 12), Q as (1, 2).
-  PointField tan{"tangent", 3, std::vector<double>(3 * pts.size())};
-  for (std::size_t m = 0; m < pts.size(); ++m)
-    for (int a = 0; a < 3; ++a) tan.values[3 * m + a] = cloud.owner_tangent[cloud.owner_offset[pts[m]]][a];
   std::vector<PointField> fields = {disp, rot, dmg, thk, tmp, nrm, area, tan};
   if (!res.values.empty()) {
     constexpr int F = Resultants::kFields;

@@ -74,6 +74,12 @@ struct Ghost {
   }
 };
 
+// Sets every ghost's DOFs of q (6 per point) from its partner's.
+inline void expand_ghosts(const std::vector<Ghost>& ghosts, double* q) {
+  for (const auto& g : ghosts)
+    g.expand(q + std::int64_t{kDofsPerPoint} * g.partner, q + std::int64_t{kDofsPerPoint} * g.point);
+}
+
 struct PointCloud {
   // Per point.
   std::vector<Vec3> x;              // reference position [m]

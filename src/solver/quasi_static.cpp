@@ -220,19 +220,20 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     const auto phi = model.damage();
     for (Index p = 0; p < model.n_points(); ++p)
       if (!model.cloud().fictitious[p]) row.max_damage = std::max(row.max_damage, phi[p]);
-    std::vector<double> f(n);
-    model.internal_forces(res.q.data(), f.data());
-    for (std::int64_t i = 0; i < n && row.equilibrium; ++i) {
-      if (i % kDofsPerPoint >= 3) continue;
-      // Reaction at the driven DOFs (prescribed non-zero: the grips of displacement control).
-      if (driven[i]) row.reaction[i % kDofsPerPoint] -= f[i];
-      row.applied[i % kDofsPerPoint] += pb.f_ext[i];
-    }
     if (row.equilibrium) {
-      std::vector<double> qe = res.q;
+      // One force evaluation of the equilibrium state (expanded, halo fresh) for the grips'
+      // reaction and every support's.
+      std::vector<double> qe = res.q, f(n);
       pb.expand(qe.data());
       pb.exchange(qe.data());
-      row.supports = compute_reactions(pb, qe.data());
+      model.internal_forces(qe.data(), f.data());
+      for (std::int64_t i = 0; i < n; ++i) {
+        if (i % kDofsPerPoint >= 3) continue;
+        // Reaction at the driven DOFs (prescribed non-zero: the grips of displacement control).
+        if (driven[i]) row.reaction[i % kDofsPerPoint] -= f[i];
+        row.applied[i % kDofsPerPoint] += pb.f_ext[i];
+      }
+      row.supports = reactions_from_forces(pb, f);
       row.supports.push_back(applied_loads(pb));
     }
     tracker.update(intact0, row);

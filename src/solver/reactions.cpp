@@ -17,11 +17,14 @@ void add_at(const Vec3& x, const double* f, double* r) {
 
 std::vector<Reaction> compute_reactions(const StaticProblem& pb, const double* q,
                                         double load_factor) {
-  const ShellModel& model = *pb.model;
-  const PointCloud& cl = model.cloud();
-  const std::int64_t nd = pb.n_dofs();
-  std::vector<double> f(nd, 0.0);
-  model.internal_forces(q, f.data());
+  std::vector<double> f(pb.n_dofs(), 0.0);
+  pb.model->internal_forces(q, f.data());
+  return reactions_from_forces(pb, f, load_factor);
+}
+
+std::vector<Reaction> reactions_from_forces(const StaticProblem& pb, const std::vector<double>& f,
+                                            double load_factor) {
+  const PointCloud& cl = pb.model->cloud();
   std::vector<double> folded = f;
   std::vector<std::uint8_t> is_ghost(cl.n_points(), 0);
   for (const auto& g : pb.ghosts()) {

@@ -25,6 +25,10 @@ namespace pdshell {
 // residual()). `load_factor` scales f_ext as in residual().
 std::vector<Reaction> compute_reactions(const StaticProblem& problem, const double* q,
                                         double load_factor = 1.0);
+// The same from the model's internal forces f = f_int(q) (ShellModel::internal_forces, ghosts
+// not folded), where the caller has them already.
+std::vector<Reaction> reactions_from_forces(const StaticProblem& problem,
+                                            const std::vector<double>& f, double load_factor = 1.0);
 
 // Σ of the applied nodal forces and moments (about the origin) times load_factor, as a Reaction
 // named "applied" (collective).

@@ -16,8 +16,7 @@ std::vector<double> StaticProblem::initial_state() const {
 }
 
 void StaticProblem::expand(double* q) const {
-  for (const auto& g : ghosts())
-    g.expand(q + std::int64_t{kDofsPerPoint} * g.partner, q + std::int64_t{kDofsPerPoint} * g.point);
+  expand_ghosts(ghosts(), q);
 }
 
 void StaticProblem::internal_residual(double* q, double* r, bool halo_fresh) const {
