@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "model/stiffness.hpp"
 #include "test_util.hpp"
 
 #ifndef PDSHELL_SOURCE_DIR
@@ -281,6 +282,78 @@ TEST(Curved, MirroredClampAlongAGeneratorFollowsTheSurfaceFrame) {
     EXPECT_NEAR(lhs, rhs, 1e-12);
   }
   EXPECT_EQ(rotated, static_cast<int>(cl.ghosts.size()));  // every layer point is off its partner's frame
+}
+
+}  // namespace
+}  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// The curvature coupling (model.curvature_coupling): the assembled stiffness equals the kernel's
+// Jacobian on a curved panel (ν = 1/3: no dilatation terms), and flat parts get no k_n at all.
+TEST(CurvatureCoupling, StiffnessMatchesKernelJacobian) {
+  auto b = test::build("material: {E: 200.0e9, nu: 0.3333333333333333}\n"
+                       "model: {curvature_coupling: true, lattice_correction: true}\n"
+                       "shell:\n  geometry: {type: cylinder_panel, radius: 0.5, angle: [60, 110], "
+                       "length: 0.3, n_axial: 6, n_hoop: 7}\n  thickness: 0.05\n  clamped: [angle_min]\n");
+  const auto& m = b.model;
+  ASSERT_FALSE(m.bond_curvature().empty());
+  double kmax = 0.0;
+  for (double k : m.bond_curvature()) kmax = std::max(kmax, std::abs(k));
+  EXPECT_NEAR(kmax, 1.0 / 0.5, 0.05);  // hoop bonds: k_n = 1/R
+  std::vector<std::int64_t> map(m.n_dofs());
+  for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false));
+  std::vector<double> q(m.n_dofs(), 0.0), f(m.n_dofs()), f0(m.n_dofs());
+  m.internal_forces(q.data(), f0.data());
+  double err = 0, scale = K.cwiseAbs().maxCoeff();
+  for (std::int64_t j = 0; j < m.n_dofs(); ++j) {
+    q[j] = 1.0;
+    m.internal_forces(q.data(), f.data());
+    q[j] = 0.0;
+    for (std::int64_t i = 0; i < m.n_dofs(); ++i)
+      err = std::max(err, std::abs(-(f[i] - f0[i]) - K(i, j)));
+  }
+  EXPECT_LT(err / scale, 1e-12);
+  auto flat = test::build("material: {E: 200.0e9, nu: 0.3}\nmodel: {curvature_coupling: true}\n"
+                          "shell:\n  geometry: {type: plate, length: 1, width: 1, nx: 5, ny: 5}\n"
+                          "  thickness: 0.05\n");
+  EXPECT_TRUE(flat.model.bond_curvature().empty());
+}
+
+// A curved cantilever strip (R = 1, h = 0.1, 15°, clamped at one end, a normal line load at the
+// other): through the thickness the hoop fibres outside the mid-surface are longer, so the
+// bending moment relieves the mid-surface hoop strain (ε = (N + M/R)/K, Flügge) and the tip's hoop
+// displacement grows: here by 3.8 % (fixed-layer clamp, 8 × 30 points); on the examples' r1.yaml
+// panel u_hoop moves from 8 % below the CalculiX reference to 1 % (docs/accuracy.md).
+TEST(CurvatureCoupling, RaisesTheHoopDisplacementOfAThickCurvedCantilever) {
+  auto tip_hoop = [](bool coupled) {
+    auto b = test::build(std::string("material: {E: 200.0e9, nu: 0.27}\nmodel: {curvature_coupling: ") +
+                         (coupled ? "true" : "false") +
+                         "}\nshell:\n  geometry: {type: cylinder_panel, radius: 1.0, angle: [75, 90], "
+                         "length: 0.2, n_axial: 8, n_hoop: 30}\n  thickness: 0.1\n"
+                         "  clamped: [angle_min]\n"
+                         "loads:\n  - {type: edge_load, edge: angle_max, force_per_length: [0, 0, -1.0e7]}\n");
+    SolverSettings s;
+    s.progress_interval_s = 0;
+    const SolveResult r = solve_implicit(b.problem(), s, nullptr);
+    double u = 0.0;
+    int n = 0;
+    for (Index P = 0; P < b.model.n_points(); ++P) {
+      const Vec3& x = b.model.cloud().x[P];
+      if (std::atan2(x[2], x[1]) < (90.0 - 0.5) * M_PI / 180.0) continue;
+      const Vec3 th(0.0, -std::sin(std::atan2(x[2], x[1])), std::cos(std::atan2(x[2], x[1])));
+      u += Vec3(r.q[6 * P], r.q[6 * P + 1], r.q[6 * P + 2]).dot(th), ++n;
+    }
+    return u / n;
+  };
+  const double u0 = tip_hoop(false), u1 = tip_hoop(true);
+  std::printf("[ coupling ] tip hoop displacement %.4e without, %.4e with the coupling (ratio %.4f)\n",
+              u0, u1, u1 / u0);
+  EXPECT_GT(u0, 0.0);
+  EXPECT_GT(u1 / u0, 1.02);
+  EXPECT_LT(u1 / u0, 1.15);
 }
 
 }  // namespace

@@ -229,10 +229,11 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
 }
 
 // A small irregular model: jittered positions, tilted normals, random thickness and ΔT.
-Built random_model(double k0, bool corrected = false) {
+Built random_model(double k0, bool corrected = false, bool coupled = false) {
   std::string yaml = plate_yaml(6, 0.6, 0.04, 0.27,
                                 "model: {k0: " + std::to_string(k0) + ", lattice_correction: " +
-                                    (corrected ? "true" : "false") + "}\n",
+                                    (corrected ? "true" : "false") + ", curvature_coupling: " +
+                                    (coupled ? "true" : "false") + "}\n",
                                 "[]", 1.2e-5);
   Case c = read_case_text(yaml, "random.yaml");
   std::mt19937 rng(42);
@@ -252,10 +253,12 @@ Built random_model(double k0, bool corrected = false) {
 
 // (b) f = −∂U/∂q by central differences (exact for a quadratic U up to round-off).
 TEST(Forces, AreMinusEnergyGradient) {
-  for (int variant = 0; variant < 3; ++variant) {
+  // variant 3: the curvature coupling (the tilted normals give every bond a k_n)
+  for (int variant = 0; variant < 4; ++variant) {
     const double k0 = variant == 0 ? 0.0 : 1.0;
-    auto b = random_model(k0, variant == 2);
+    auto b = random_model(k0, variant >= 2, variant == 3);
     const auto& m = b.model;
+    if (variant == 3) ASSERT_FALSE(m.bond_curvature().empty());
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     std::vector<double> q(m.n_dofs());
@@ -275,7 +278,7 @@ TEST(Forces, AreMinusEnergyGradient) {
       const double g = (m.strain_energy(qp.data()) - m.strain_energy(qm.data())) / (2 * step);
       err_max = std::max(err_max, std::abs(f[i] + g));
     }
-    EXPECT_LT(err_max / fmax, 1e-6) << "k0 = " << k0;
+    EXPECT_LT(err_max / fmax, 1e-6) << "variant " << variant;
   }
 }
 

@@ -36,17 +36,10 @@ def mirror(edge):
 
 
 FORMULATIONS = [
-    ("seed", "the seed's formulation (today's default)", lambda c: []),
-    ("lc+mirror", "lattice correction, mirrored clamp",
-     lambda c: ["model.lattice_correction=true"] + mirror(c["clamp"])),
-    ("lc+sc+mirror", "+ surface correction",
-     lambda c: ["model.lattice_correction=true", "model.surface_correction=true"] + mirror(c["clamp"])),
-    ("+drill", "+ drilling_factor 1",
-     lambda c: ["model.lattice_correction=true", "model.surface_correction=true", "model.k0=null",
-                "model.drilling_factor=1"] + mirror(c["clamp"])),
-    ("+drill+lsv", "+ shear_stabilization 1",
-     lambda c: ["model.lattice_correction=true", "model.surface_correction=true", "model.k0=null",
-                "model.drilling_factor=1", "model.shear_stabilization=1"] + mirror(c["clamp"])),
+    ("seed", "the seed's formulation (`model.formulation: seed`, today's default)", lambda c: ["model.formulation=seed"]),
+    ("corrected", "`model.formulation: corrected` (docs/model.md §12)", lambda c: ["model.formulation=corrected"]),
+    ("ks 5/6", "corrected with the transverse shear factor 5/6", lambda c: ["model.formulation=corrected", "material.ks=0.8333333333333334"]),
+    ("no coupling", "corrected without the curvature coupling", lambda c: ["model.formulation=corrected", "model.curvature_coupling=false"]),
 ]
 
 

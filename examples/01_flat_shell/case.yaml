@@ -3,7 +3,7 @@
 name: flat_shell
 description: "Nguyen & Oterkus §7.1, L = W = 1 m, h = 0.1 m (L/h = 10)"
 material: {E: 200.0e9, nu: 0.45}
-model: {horizon_factor: 3.015, k0: 1.0}
+model: {horizon_factor: 3.015}
 shell:
   geometry: {type: plate, length: 1.0, width: 1.0, nx: 150, ny: 150}
   thickness: 0.1

@@ -5,7 +5,7 @@
 name: curved_panel_R3
 description: "Nguyen & Oterkus §7.2, R = 3 m, h = 0.1 m, clamped at 75 deg, pz = -1e7 N/m at 90 deg"
 material: {E: 200.0e9, nu: 0.27}
-model: {horizon_factor: 3.015, k0: 1.0}
+model: {horizon_factor: 3.015}
 shell:
   geometry: {type: cylinder_panel, radius: 3.0, angle: [75.0, 90.0], length: 0.7907,
              n_axial: 150, n_hoop: 150}

@@ -4,7 +4,7 @@
 name: scordelis_lo
 description: "R = 25, L = 50, 40 deg half-angle, t = 0.25, E = 4.32e8, nu = 0, weight 90 per area"
 material: {E: 4.32e8, nu: 0.0}
-model: {horizon_factor: 3.015, k0: 1.0}
+model: {horizon_factor: 3.015}
 shell:
   # Axis along x; angle measured from +y toward +z, so 90 deg is the crown (top).
   geometry: {type: cylinder_panel, radius: 25.0, angle: [50.0, 130.0], length: 50.0,

@@ -788,21 +788,27 @@ Index add_gmsh_part(PointCloud& cloud, const GmshPartSpec& spec) {
     }
     auto& set = cloud.sets[spec.name + "." + g];
     auto& len = cloud.edge_lengths[spec.name + "." + g];
+    auto& off = cloud.edge_offsets[spec.name + "." + g];
     for (int e = 0; e < n_el; ++e) {
       if (fict[e]) continue;
       const auto& el = mesh.elements[e];
       const int k = gmsh_corner_count(el.type);
       double length = 0.0;
+      Vec3 middle = Vec3::Zero();  // length-weighted middle of the element's sides on the curve
       for (int i = 0; i < k; ++i) {
         const int a = el.nodes[i], b = el.nodes[(i + 1) % k];
         if (a == b) continue;
         const bool on =
             on_node.empty() ? on_edges.count(edge_key(a, b)) > 0 : (on_node[a] && on_node[b]);
-        if (on) length += (x[a] - x[b]).norm();
+        if (!on) continue;
+        const double l = (x[a] - x[b]).norm();
+        length += l;
+        middle += 0.5 * l * (x[a] + x[b]);
       }
       if (length > 0.0) {
         set.push_back(point[e]);
         len.push_back(length);
+        off.push_back(middle / length - centre[e]);
       }
     }
   }

@@ -89,15 +89,18 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
   auto& fict = cloud.sets[sp.name + ".fictitious"];
   std::array<std::vector<Index>*, 4> edge;
   std::array<std::vector<double>*, 4> elen;
+  std::array<std::vector<Vec3>*, 4> eoff;
   for (int e = 0; e < 4; ++e) {
     const bool closed = e < 2 ? sp.closed_s : sp.closed_t;
     if (closed) {
       edge[e] = nullptr;
       elen[e] = nullptr;
+      eoff[e] = nullptr;
       continue;
     }
     edge[e] = &cloud.sets[sp.name + "." + sp.edge_names[e]];
     elen[e] = &cloud.edge_lengths[sp.name + "." + sp.edge_names[e]];
+    eoff[e] = &cloud.edge_offsets[sp.name + "." + sp.edge_names[e]];
   }
   std::vector<Index> grid(std::size_t(i1 - i0) * std::size_t(j1 - j0), -1);  // (i, j) -> point
   std::vector<Index> owner_of;  // point - first_point -> its owner (for the mirrored frames)
@@ -145,10 +148,15 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       }
       all.push_back(p);
       const double ls = m.rs.norm() * ds, lt = m.rt.norm() * dt;  // cell sides
-      if (i == 0 && edge[0]) edge[0]->push_back(p), elen[0]->push_back(lt);
-      if (i == sp.ns - 1 && edge[1]) edge[1]->push_back(p), elen[1]->push_back(lt);
-      if (j == 0 && edge[2]) edge[2]->push_back(p), elen[2]->push_back(ls);
-      if (j == sp.nt - 1 && edge[3]) edge[3]->push_back(p), elen[3]->push_back(ls);
+      // The edge rows, with the vector from the cell centre to its edge side's middle.
+      auto on_edge = [&](int e, double se, double te, double l) {
+        edge[e]->push_back(p), elen[e]->push_back(l);
+        eoff[e]->push_back(metric(sp, se, te).x - m.x);
+      };
+      if (i == 0 && edge[0]) on_edge(0, sp.s0, t, lt);
+      if (i == sp.ns - 1 && edge[1]) on_edge(1, sp.s1, t, lt);
+      if (j == 0 && edge[2]) on_edge(2, s, sp.t0, ls);
+      if (j == sp.nt - 1 && edge[3]) on_edge(3, s, sp.t1, ls);
     }
   }
   // Output cells: the dual quads joining the centres of neighbouring material cells, (i, j),

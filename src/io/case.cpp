@@ -31,7 +31,8 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-Material read_material(YamlMap m, const std::string& name) {
+// ks_default: 1 with the corrected formulation, the seed's 5/6 with `formulation: seed`.
+Material read_material(YamlMap m, const std::string& name, double ks_default) {
   Material mat;
   mat.name = name;
   mat.E = m.require_double("E");
@@ -42,7 +43,7 @@ Material read_material(YamlMap m, const std::string& name) {
   mat.alpha = m.get_double("alpha", 0.0);
   mat.rho = m.get_double("rho", 0.0);
   if (mat.rho < 0.0) m.fail("rho", "density must not be negative");
-  mat.ks = m.get_double("ks", 5.0 / 6.0);
+  mat.ks = m.get_double("ks", ks_default);
   if (!(mat.ks > 0.0)) m.fail("ks", "shear correction factor must be positive");
   mat.Gc = m.get_double("Gc", 0.0);
   if (m.has("KIc")) {
@@ -68,7 +69,8 @@ struct Reader {
     YAML::Node mn = part.raw("material");
     if (mn && mn.IsMap()) {
       c.cloud.materials.push_back(
-          read_material(YamlMap(mn, file, part.path() + ".material"), part.path() + ".material"));
+          read_material(YamlMap(mn, file, part.path() + ".material"), part.path() + ".material",
+                        ks_default()));
       return static_cast<Index>(c.cloud.materials.size() - 1);
     }
     if (mn && mn.IsScalar()) {
@@ -557,9 +559,11 @@ struct Reader {
       if ((k < 2 && sp.closed_s) || (k >= 2 && sp.closed_t))
         part.fail(key, "edge '" + e + "' lies in a closed direction (full revolution)");
     };
+    // A clamped edge: mirrored layers, every DOF antisymmetric (the corrected formulation), or
+    // the seed's fixed layers.
     for (const auto& e : part.get_string_list("clamped")) {
       check_edge("clamped", e);
-      sp.supports.push_back({e, {0, 1, 2, 3, 4, 5}, false});
+      sp.supports.push_back({e, {0, 1, 2, 3, 4, 5}, !seed});
     }
     YAML::Node sup = part.raw("supports");
     if (sup && !sup.IsNull()) {
@@ -916,9 +920,27 @@ struct Reader {
     if (type == "edge_load") {
       const std::string edge = m.require_string("edge");
       const auto& pts = find_set(m, "edge", edge, true);
-      const auto& len = c.cloud.edge_lengths.at(resolved_set_name(edge));
+      const std::string name = resolved_set_name(edge);
+      const auto& len = c.cloud.edge_lengths.at(name);
       const Vec3 p = m.require_vec3("force_per_length");
-      for (std::size_t i = 0; i < pts.size(); ++i) add_force(pts[i], p * len[i], Vec3::Zero());
+      // Where the line load acts: on the edge line (the corrected formulation's default: a point
+      // of an edge row lies half a cell inside, so it also gets the moment of the load about it,
+      // its bending part — the drilling part is left out) or on the edge row's points (the seed).
+      const std::string at = m.get_string("acts_at", seed ? "row" : "edge");
+      if (at != "edge" && at != "row")
+        m.fail("acts_at", "must be 'edge' (the line load acts on the edge line) or 'row' (on the "
+                          "edge row's points), not '" + at + "'");
+      const auto off = c.cloud.edge_offsets.find(name);
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        Vec3 mom = Vec3::Zero();
+        if (at == "edge" && off != c.cloud.edge_offsets.end()) {
+          const Index o = c.cloud.owner_offset[pts[i]];
+          const Vec3& nrm = c.cloud.owner_normal[o];
+          mom = off->second[i].cross(p * len[i]);
+          mom -= mom.dot(nrm) * nrm;
+        }
+        add_force(pts[i], p * len[i], mom);
+      }
     } else if (type == "pressure") {
       // A pressure acts on the surface of the part it is given for: at a joint point only that
       // part's owner is loaded (the other parts' owners there are other surfaces).
@@ -1078,6 +1100,8 @@ struct Reader {
     }
     return loads;
   }
+  bool seed = false;  // model.formulation: seed (the seed's defaults, docs/model.md §12)
+  double ks_default() const { return seed ? 5.0 / 6.0 : 1.0; }
 };
 
 // solver.history: [[time, factor], ...] with increasing times; leaves `h` as is when absent.
@@ -1134,19 +1158,29 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (!(r.default_m >= 1.0))
     model.fail("horizon_factor", "horizon factor m must be >= 1 (the horizon must not be smaller "
                                  "than the spacing)");
+  // The formulation sets the defaults of the keys below (docs/model.md §12): the seed's (still
+  // the default) or `corrected`.
+  const std::string formulation = model.get_string("formulation", "seed");
+  if (formulation != "corrected" && formulation != "seed")
+    model.fail("formulation", "must be 'seed' (the default) or 'corrected', not '" + formulation + "'");
+  r.seed = formulation == "seed";
+  const bool corrected = !r.seed;
   c.model.k0 = model.get_double("k0", 1.0);
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
-  c.model.lattice_correction = model.get_bool("lattice_correction", false);
-  c.model.surface_correction = model.get_bool("surface_correction", false);
-  c.model.shear_stabilization = model.get_double("shear_stabilization", 0.0);
+  c.model.lattice_correction = model.get_bool("lattice_correction", corrected);
+  c.model.surface_correction = model.get_bool("surface_correction", c.model.lattice_correction && corrected);
+  c.model.shear_stabilization = model.get_double("shear_stabilization", corrected ? 0.25 : 0.0);
   if (!(c.model.shear_stabilization >= 0.0))
     model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
-  c.model.drilling_factor = model.get_double("drilling_factor", 0.0);
+  // Corrected: a dimensionless drilling stiffness, unless the seed's k0 is given.
+  c.model.drilling_factor =
+      model.get_double("drilling_factor", corrected && !model.has("k0") ? 1.0 : 0.0);
   if (!(c.model.drilling_factor >= 0.0))
     model.fail("drilling_factor", "must not be negative (0: the seed's k0 h²/6)");
   if (model.has("drilling_factor") && model.has("k0"))
     model.fail("drilling_factor", "give k0 (the seed's kT = k0 h²/6) or drilling_factor (a "
                                   "dimensionless kT), not both");
+  c.model.curvature_coupling = model.get_bool("curvature_coupling", corrected);
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   const std::string damage_strain = model.get_string("damage_strain", "mechanical");
   if (damage_strain != "mechanical" && damage_strain != "total")
@@ -1162,14 +1196,14 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   model.finish();
 
   if (root.has("material")) {
-    c.cloud.materials.push_back(read_material(root.require_map("material"), "default"));
+    c.cloud.materials.push_back(read_material(root.require_map("material"), "default", r.ks_default()));
     r.material_ids["default"] = 0;
   }
   if (root.has("materials")) {
     YamlMap mats = root.require_map("materials");
     for (const auto& kv : doc["materials"]) {
       const std::string name = kv.first.as<std::string>();
-      c.cloud.materials.push_back(read_material(mats.require_map(name), name));
+      c.cloud.materials.push_back(read_material(mats.require_map(name), name, r.ks_default()));
       r.material_ids[name] = static_cast<Index>(c.cloud.materials.size() - 1);
     }
     mats.finish();

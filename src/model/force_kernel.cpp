@@ -77,9 +77,16 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
       const double om = ok ? a.weight[i] : 0.0;
       double ftm = (ck.b * Aj + cj.b * Ak) * e;
       if constexpr (Thermal) ftm -= (ck.ba * Aj + cj.ba * Ak) * TT;
+      const double bbc = ck.bb * Aj + cj.bb * Ak;
+      double ebc = eb;
+      if (a.kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b
+        const double kn = a.kn[i];
+        ftm -= bbc * kn * eb;
+        ebc -= kn * (Thermal ? e - alpha * TT : e);
+      }
       const double ft = om * ftm;
       const double ws = om * (ck.s * Aj + cj.s * Ak) * gamma;
-      const double fp = om * (ck.bb * Aj + cj.bb * Ak) * eb - 0.5 * xi * ws;
+      const double fp = om * bbc * ebc - 0.5 * xi * ws;
       const double fn = -xi * om * (ck.c * Aj + cj.c * Ak) * drill;
       for (int c = 0; c < 3; ++c) {
         fk[c] += ft * t[c] + ws * n[c];

@@ -71,6 +71,9 @@ struct Args {
   const std::uint8_t* intact = nullptr;
   BondIndex n_bonds = 0;  // the length of `intact` (the kernels read no state past it)
   const double* weight = nullptr;
+  // Per bond k_n of the curvature coupling (ShellModel::bond_curvature), nullptr: none. Read by
+  // the stored-frame paths only (a flat model has none).
+  const double* kn = nullptr;
   bool unit_weight = false;            // true: every weight is 1 (the array is not read)
   const Coefficients* coef = nullptr;  // per owner
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and

@@ -264,9 +264,18 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
       V ftm = coef_sum<Uniform>(ck.b, cf + 1, jc, Aj_all, Ak) * e;
       if constexpr (Thermal) ftm -= coef_sum<Uniform>(ck.ba, cf + 2, jc, Aj_all, Ak) * TT;
+      const V bbc = coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak);
+      V ebc = eb;
+      if constexpr (G == kStored) {
+        if (a.kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b (the scalar kernel's)
+          const V kn = bond_values(a.kn, c, ln);
+          ftm -= bbc * kn * eb;
+          ebc -= kn * (Thermal ? e - alpha * TT : e);
+        }
+      }
       const V ft = om * ftm;
       const V ws = om * coef_sum<Uniform>(ck.s, cf + 3, jc, Aj_all, Ak) * gamma;
-      const V fp = om * coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak) * eb - 0.5 * xi * ws;
+      const V fp = om * bbc * ebc - 0.5 * xi * ws;
       const V fn = -xi * om * coef_sum<Uniform>(ck.c, cf + 6, jc, Aj_all, Ak) * drill;
       V x0, x1, x2;
       t_plus_n<G>(g, ft, ws, x0, x1, x2);

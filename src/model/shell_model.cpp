@@ -67,6 +67,19 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     for (Index k = cloud_.owner_offset[g.point]; k < cloud_.owner_offset[g.point + 1]; ++k)
       for (auto* v : {&c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct})
         (*v)[k] = 0.0;
+  if (options_.curvature_coupling) {
+    // k_n = (n_j − n_k)·t/ξ from the owners' normals: the same from both ends (t and n_j − n_k
+    // both change sign), 0 on flat parts (then no array: the flat paths are unchanged).
+    kn_.assign(bonds_.nbr.size(), 0.0);
+    bool any = false;
+    for (Index k = 0; k < n_own; ++k)
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+        const Vec3 t(&bonds_.t[3 * i]);
+        kn_[i] = (cloud_.owner_normal[bonds_.nbr[i]] - cloud_.owner_normal[k]).dot(t) / bonds_.xi[i];
+        any = any || kn_[i] != 0.0;
+      }
+    if (!any) kn_.clear();
+  }
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
   f_owner_.assign(std::size_t{kDofsPerPoint} * n_own, 0.0);
@@ -386,6 +399,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.intact = bonds_.intact.data();
   a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
+  a.kn = kn_.empty() ? nullptr : kn_.data();
   a.unit_weight = unit_weight_;
   a.uniform_coef = uniform_coef_;
   a.unit = {unit_[0], unit_[1], unit_[2], unit_[3], unit_[4]};
@@ -466,8 +480,9 @@ std::vector<double> ShellModel::energy_density(const double* q) const {
       const BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
                                      &bonds_.t[3 * i], &bonds_.n[3 * i], xi);
       const double eps = m.e - c_.alpha[k] * 0.5 * (Tk + T[Q]);
+      const double kn = kn_.empty() ? 0.0 : kn_[i];
       Wb += xi * cloud_.owner_thickness[k] * cloud_.owner_area[j] * bonds_.weight[i] *
-            (c_.A_b[k] * eps * eps + c_.A_bb[k] * m.eb * m.eb +
+            (c_.A_b[k] * eps * eps + c_.A_bb[k] * m.eb * (m.eb - 2.0 * kn * eps) +
              0.25 * c_.A_cs[k] * m.gamma * m.gamma + 0.5 * c_.A_ct[k] * m.drill * m.drill);
     }
     W[k] = Wd + Wb / A;
@@ -495,7 +510,8 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   auto temp = [T](Index P) { return T ? T[P] : 0.0; };
   // One-sided micropotential of bond i seen from owner k (per unit area of k, per unit
   // neighbour volume), times A_j A_k / Δx: ĝ_kj; Tkj is the bond's temperature.
-  auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om, double Tkj) {
+  auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om, double Tkj,
+                   double kn) {
     const double Ak = cloud_.owner_area[k], Aj = cloud_.owner_area[j];
     const Index P = op[k];
     const double eps = m.e - c_.alpha[k] * Tkj;
@@ -503,7 +519,7 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
     const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * temp(P)) * c_.d[k] +
                             2 * om * b * xi * eps) * eps +
                      0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] + 2 * om * bb * xi * m.eb) * m.eb +
-                     0.25 * om * cs * xi * m.gamma * m.gamma;
+                     0.25 * om * cs * xi * m.gamma * m.gamma - 2.0 * om * bb * xi * kn * eps * m.eb;
     // The bond's energy is w V_j A_k with V_j = A_j h_k; the crack face it stands for is
     // Δx × h_c, h_c = the thinner end (a bond into a groove crosses the crack plane there).
     const double hk = cloud_.owner_thickness[k];
@@ -523,7 +539,9 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
       // The reverse bond's measures: e, e_b equal, γ changes sign (squared: equal).
       const double Tkj = 0.5 * (temp(P) + temp(op[j]));
       const double om = bonds_.weight[i];
-      fn(k, i, j, 0.5 * (g_hat(k, j, m, xi, om, Tkj) + g_hat(j, k, m, xi, om, Tkj)), m, Tkj);
+      const double kn = kn_.empty() ? 0.0 : kn_[i];
+      fn(k, i, j, 0.5 * (g_hat(k, j, m, xi, om, Tkj, kn) + g_hat(j, k, m, xi, om, Tkj, kn)), m,
+         Tkj);
     }
   }
 }

@@ -50,6 +50,13 @@ struct ModelOptions {
   // so that the drilling penalty is G h kT (r_n − ω_n)² per unit area, independent of the
   // thickness and the unit system.
   double drilling_factor = 0.0;
+  // Not in the seed (off by default): the membrane–bending coupling of a curved shell. A fibre at
+  // height z along a bond is longer by the factor 1 + z k_n (k_n = (n_j − n_k)·t/ξ, the surface's
+  // normal curvature along the bond), so its strain is (e + z e_b)/(1 + z k_n), and integrating
+  // through the thickness adds −2 bb k_n (e − αT) e_b to the bond terms (docs/model.md §3.3).
+  // Zero on flat parts; a thick curved shell (h/R = 0.1) otherwise carries its hoop membrane
+  // force with the wrong strain.
+  bool curvature_coupling = false;
   // Parts whose normals differ by less than this [deg] are bonded across (smooth continuation).
   double join_angle = 5.0;
   // Not in the seed (off by default): a bond breaks only while its mechanical membrane stretch
@@ -82,6 +89,9 @@ class ShellModel {
   const PointCloud& cloud() const { return cloud_; }
   PointCloud& cloud() { return cloud_; }
   const Bonds& bonds() const { return bonds_; }
+  // Per bond: the normal curvature k_n of the curvature coupling (ModelOptions::
+  // curvature_coupling); empty when it is off or every bond is flat.
+  const std::vector<double>& bond_curvature() const { return kn_; }
   Bonds& bonds() { return bonds_; }
   const OwnerConstants& constants() const { return c_; }
   const ModelOptions& options() const { return options_; }
@@ -156,6 +166,7 @@ class ShellModel {
   ModelOptions options_;
   Bonds bonds_;
   OwnerConstants c_;
+  std::vector<double> kn_;  // bond_curvature()
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)

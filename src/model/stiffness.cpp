@@ -16,9 +16,13 @@ using Block = std::array<double, 36>;  // 6x6 row-major: rows of point P, column
 // force kernel), and the weights w of the bond-pair
 // energy Σ ½ w (g·q)² for the unordered pair (both halves).
 struct BondHessian {
-  double g[4][12];
-  double w[4];
-  bool rotation_rows_only[4];
+  // Measures e, e_b, γ, D, and for the curvature coupling's cross term −w_c e e_b the pair
+  // e + e_b, e − e_b: −w_c e e_b = ½ (−w_c/2) (e + e_b)² + ½ (w_c/2) (e − e_b)².
+  static constexpr int kMax = 6;
+  double g[kMax][12];
+  double w[kMax];
+  bool rotation_rows_only[kMax];
+  int count = 4;
 };
 
 BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const double* scale) {
@@ -61,12 +65,24 @@ BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const do
   h.w[3] = xi * (sk * c.A_ct[k] * Vj + sj * c.A_ct[j] * Vk);
   h.rotation_rows_only[0] = h.rotation_rows_only[1] = h.rotation_rows_only[2] = false;
   h.rotation_rows_only[3] = true;
+  if (const auto& kn = model.bond_curvature(); !kn.empty() && kn[i] != 0.0) {
+    // the pair's coupling energy −2 k_n ξ (bb terms) e e_b = −k_n w[1] e e_b
+    const double wc = kn[i] * h.w[1];
+    for (int col = 0; col < 12; ++col) {
+      h.g[4][col] = h.g[0][col] + h.g[1][col];
+      h.g[5][col] = h.g[0][col] - h.g[1][col];
+    }
+    h.w[4] = -0.5 * wc;
+    h.w[5] = 0.5 * wc;
+    h.rotation_rows_only[4] = h.rotation_rows_only[5] = false;
+    h.count = 6;
+  }
   return h;
 }
 
 // Adds the rows of point P (first 6 entries of g) of one bond into the (P,P) and (P,Q) blocks.
 void add_bond_rows(const BondHessian& h, bool symmetric_drilling, Block& pp, Block& pq) {
-  for (int m = 0; m < 4; ++m) {
+  for (int m = 0; m < h.count; ++m) {
     const bool rot_only = h.rotation_rows_only[m] && !symmetric_drilling;
     for (int r = rot_only ? 3 : 0; r < 6; ++r) {
       const double wr = h.w[m] * h.g[m][r];

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/error.hpp"
 
@@ -85,22 +86,30 @@ Index join_parts(PointCloud& cloud, double tol,
   for (auto& [name, pts] : cloud.sets) {
     const bool has_len = cloud.edge_lengths.count(name) > 0;
     std::vector<double>* len = has_len ? &cloud.edge_lengths[name] : nullptr;
+    const bool has_off = cloud.edge_offsets.count(name) > 0;
+    std::vector<Vec3>* off = has_off ? &cloud.edge_offsets[name] : nullptr;
     std::vector<Index> out;
     std::vector<double> out_len;
+    std::vector<Vec3> out_off;
     std::unordered_map<Index, std::size_t> seen;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const Index q = map(pts[i]);
       auto it = seen.find(q);
       if (it != seen.end()) {  // both copies were on the edge: one point, the longer length
-        if (len) out_len[it->second] = std::max(out_len[it->second], (*len)[i]);
+        if (len && (*len)[i] > out_len[it->second]) {
+          out_len[it->second] = (*len)[i];
+          if (off) out_off[it->second] = (*off)[i];
+        }
         continue;
       }
       seen[q] = out.size();
       out.push_back(q);
       if (len) out_len.push_back((*len)[i]);
+      if (off) out_off.push_back((*off)[i]);
     }
     pts = std::move(out);
     if (len) *len = std::move(out_len);
+    if (off) *off = std::move(out_off);
   }
   if (layer_dofs) {
     std::unordered_map<Index, std::vector<int>> merged;
@@ -123,9 +132,35 @@ Index join_parts(PointCloud& cloud, double tol,
     }
     std::sort(ghosts->begin(), ghosts->end(),
               [](const Ghost& a, const Ghost& b) { return a.point < b.point; });
-    for (std::size_t i = 1; i < ghosts->size(); ++i)
-      if ((*ghosts)[i].point == (*ghosts)[i - 1].point)
-        throw Error("parts", "a mirrored layer point is shared by two parts; use fixed layers there");
+    // A mirrored layer point shared by two parts, or also a fixed layer point of another part,
+    // has no one partner. A clamp's layer (every DOF antisymmetric) then becomes a fixed layer
+    // point (all six DOFs held: the seed's clamp there); any other mirror is refused.
+    std::unordered_set<Index> held;
+    if (layer_dofs)
+      for (const auto& [p, d] : *layer_dofs)
+        if (d.size() == kDofsPerPoint) held.insert(p);
+    auto clamp = [](const Ghost& g) {
+      return std::all_of(g.sign.begin(), g.sign.end(), [](double v) { return v == -1.0; });
+    };
+    std::vector<Ghost> kept;
+    std::vector<Index> to_fix;
+    for (std::size_t i = 0; i < ghosts->size();) {
+      std::size_t e = i;
+      while (e < ghosts->size() && (*ghosts)[e].point == (*ghosts)[i].point) ++e;
+      const bool shared = e - i > 1 || held.count((*ghosts)[i].point) > 0;
+      if (!shared) {
+        kept.push_back((*ghosts)[i]);
+      } else {
+        for (std::size_t k = i; k < e; ++k)
+          if (!clamp((*ghosts)[k]) || !layer_dofs)
+            throw Error("parts", "a mirrored layer point is shared by two parts; use fixed layers there");
+        if (!held.count((*ghosts)[i].point)) to_fix.push_back((*ghosts)[i].point);
+      }
+      i = e;
+    }
+    *ghosts = std::move(kept);
+    for (Index p : to_fix) layer_dofs->push_back({p, {0, 1, 2, 3, 4, 5}});
+    if (!to_fix.empty()) std::sort(layer_dofs->begin(), layer_dofs->end());
   }
   return n_joint;
 }

@@ -114,6 +114,10 @@ struct PointCloud {
   std::map<std::string, std::vector<Index>> sets;
   // For edge sets: the edge length each point stands for [m] (line loads), aligned with sets.
   std::map<std::string, std::vector<double>> edge_lengths;
+  // For edge sets whose points lie inside the edge (cell or element centres): the vector from
+  // each point to the middle of the edge piece it stands for [m, global], aligned with sets; an
+  // edge_load acts there (docs/input.md `acts_at`). Absent: the points lie on the edge.
+  std::map<std::string, std::vector<Vec3>> edge_offsets;
 
   Index n_points() const { return static_cast<Index>(x.size()); }
   Index n_owners() const { return static_cast<Index>(owner_point.size()); }
