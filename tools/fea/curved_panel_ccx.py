@@ -51,13 +51,13 @@ import argparse
 import math
 import os
 import shutil
-import struct
 import sys
 import tempfile
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import flat_shell_ccx as fs  # noqa: E402
 
 E_DEFAULT = 200e9
@@ -225,64 +225,10 @@ def write_deck(path, mesh, h, pz, E, nu, clamp_dofs=(1, 5), elem="S8", material=
 
 # --------------------------------------------------------------------------- frd
 def read_frd_results(path):
-    """Binary .frd: coordinates and ALL nodal result blocks.
-
-    The same format walk as flat_shell_ccx.read_frd_binary (which keeps only
-    DISP); returns coords {nid: (x, y, z)} and {block name: {nid: values}},
-    e.g. DISP (3), STRESS (6: xx yy zz xy yz zx), FORC (3)."""
-    data = open(path, "rb").read()
-    pos = 0
-    nnode_per_type = {1: 8, 2: 6, 3: 4, 4: 20, 5: 15, 6: 10, 7: 3, 8: 6, 9: 4,
-                      10: 8, 11: 2, 12: 3}
-    coords, blocks = {}, {}
-
-    def line_at(p):
-        q = data.index(b"\n", p)
-        return data[p:q].decode("latin-1"), q + 1
-
-    while pos < len(data):
-        line, nxt = line_at(pos)
-        key = line.split()[0] if line.split() else ""
-        if key == "9999":
-            break
-        if key == "2C":
-            n = int(line[6:36])
-            fmt = int(line[36:].split()[-1]) if line[36:].split() else 0
-            if fmt < 2:
-                raise RuntimeError("frd coordinates not binary")
-            pos = nxt
-            rec = struct.Struct("<i3d")
-            for k in range(n):
-                nid, x, y, z = rec.unpack_from(data, pos + k * rec.size)
-                coords[nid] = (x, y, z)
-            pos += n * rec.size
-            continue
-        if key == "3C":
-            n = int(line[6:36])
-            pos = nxt
-            for _ in range(n):
-                _, typ, _, _ = struct.unpack_from("<4i", data, pos)
-                pos += 16 + 4 * nnode_per_type[typ]
-            continue
-        if key == "100CL":
-            nval = int(line.split()[3])
-            pos = nxt
-            head, pos = line_at(pos)
-            name = head.split()[1]
-            comps = []
-            for _ in range(int(head.split()[2])):
-                l5, pos = line_at(pos)
-                comps.append(l5.split()[1])
-            nstore = len([c for c in comps if c != "ALL"])
-            rec = struct.Struct("<i%df" % nstore)
-            blk = blocks.setdefault(name, {})
-            for k in range(nval):
-                vals = rec.unpack_from(data, pos + k * rec.size)
-                blk[vals[0]] = vals[1:]
-            pos += nval * rec.size
-            continue
-        pos = nxt
-    return coords, blocks
+    """Binary .frd: coordinates and ALL nodal result blocks (common.read_frd_blocks):
+    coords {nid: (x, y, z)} and {block name: {nid: values}}, e.g. DISP (3),
+    STRESS (6: xx yy zz xy yz zx), FORC (3)."""
+    return common.read_frd_blocks(path)
 
 
 # --------------------------------------------------------------------------- post
@@ -484,16 +430,11 @@ def write_csv(path, res):
     """Rows sorted by theta then x."""
     U, r = res["U"], res["r"]
     xg, thg, R = res["xg"], res["thg"], res["R"]
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    with open(path, "w") as f:
-        f.write("x,theta_deg,y,z,ux,uy,uz,rx,ry,rz\n")
-        for b in range(len(thg)):
-            th = thg[b]
-            for a in range(len(xg)):
-                v = (U[b, a, 0], U[b, a, 1], U[b, a, 2], r[b, a, 0], r[b, a, 1], r[b, a, 2])
-                f.write(f"{xg[a]:.10g},{math.degrees(th):.10g},{R * math.cos(th):.10g},"
-                        f"{R * math.sin(th):.10g}," + ",".join(f"{q:.9e}" for q in v) + "\n")
+    common.write_table(
+        path, ["x", "theta_deg", "y", "z", "ux", "uy", "uz", "rx", "ry", "rz"],
+        (((xg[a], math.degrees(th), R * math.cos(th), R * math.sin(th)),
+          (U[b, a, 0], U[b, a, 1], U[b, a, 2], r[b, a, 0], r[b, a, 1], r[b, a, 2]))
+         for b, th in enumerate(thg) for a in range(len(xg))))
 
 
 # --------------------------------------------------------------------------- driver

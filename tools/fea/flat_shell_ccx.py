@@ -59,13 +59,16 @@ Checks of the signs and factors (measured with ccx 2.20):
 import argparse
 import os
 import shutil
-import struct
-import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# the shared ccx helpers (tools/fea/common.py); re-exported under their old names, which
+# the other scripts use as fs.graded_axis, fs.run_ccx, fs.read_frd_blocks, ...
+from common import (edge_load_weights, graded_axis, read_frd_binary, read_frd_blocks,  # noqa: E402,F401
+                    read_rf_totals, run_ccx, write_table)
 
 E_DEFAULT = 200e9
 NU_DEFAULT = 0.45
@@ -124,22 +127,6 @@ class Mesh:
 
 
 # --------------------------------------------------------------------------- deck
-def edge_load_weights(yc):
-    """Consistent nodal weights (x line-load intensity) along the quadratic edge x = L.
-
-    Each 3-node edge of length le with a uniform load q has nodal forces
-    q*le*(1/6, 4/6, 1/6).  Interior corner nodes collect 1/6 from each of their two
-    edges, the end nodes (y = 0 and y = W) belong to one edge only.
-    Returns the weights for lattice rows j = 0 .. 2*ny; they sum to W.
-    """
-    le = np.diff(yc)
-    w = np.zeros(2 * len(le) + 1)
-    w[1::2] = 4.0 / 6.0 * le
-    w[0:-1:2] += le / 6.0
-    w[2::2] += le / 6.0
-    return w
-
-
 def write_deck(path, mesh, h, px, pz, E, nu, stresses=False):
     """stresses: also write the expanded (3D) nodal stresses (--resultants)."""
     out = []
@@ -209,112 +196,6 @@ def write_deck(path, mesh, h, px, pz, E, nu, stresses=False):
     out.append("*END STEP")
     with open(path, "w") as f:
         f.write("\n".join(out) + "\n")
-
-
-# --------------------------------------------------------------------------- ccx
-def run_ccx(workdir, job, ccx="ccx"):
-    env = dict(os.environ)
-    ncpu = str(os.cpu_count() or 1)
-    env.setdefault("OMP_NUM_THREADS", ncpu)
-    env.setdefault("CCX_NPROC_STIFFNESS", ncpu)
-    env.setdefault("CCX_NPROC_EQUATION_SOLVER", ncpu)
-    t0 = time.time()
-    with open(os.path.join(workdir, job + ".log"), "w") as log:
-        r = subprocess.run([ccx, "-i", job], cwd=workdir, stdout=log,
-                           stderr=subprocess.STDOUT, env=env)
-    dt = time.time() - t0
-    logtxt = open(os.path.join(workdir, job + ".log")).read()
-    if r.returncode != 0 or "*ERROR" in logtxt:
-        sys.stderr.write(logtxt[-3000:])
-        raise RuntimeError(f"ccx failed (rc={r.returncode}), see {workdir}/{job}.log")
-    return dt
-
-
-def read_frd_binary(path):
-    """Coordinates and the DISP block of a binary .frd (see read_frd_blocks)."""
-    coords, blocks = read_frd_blocks(path)
-    return coords, blocks.get("DISP", {})
-
-
-def read_frd_blocks(path):
-    """Parse a binary .frd (from *NODE/*ELEMENT OUTPUT): coordinates and every
-    nodal result block, {name: {nid: values}} (DISP: 3, STRESS: 6 components).
-
-    Layout (CalculiX GraphiX result format, binary flavour): text header lines;
-    '    2C' block: n records (int32 id, 3 x float64 xyz); '    3C' block: n
-    records (4 x int32 [id, type, group, mat] + nodes int32); result block: text
-    lines '  100CL ...', '-4 ...', '-5 ...' then records (int32 id, ncomp x float32).
-    """
-    data = open(path, "rb").read()
-    pos = 0
-    nnode_per_type = {1: 8, 2: 6, 3: 4, 4: 20, 5: 15, 6: 10, 7: 3, 8: 6, 9: 4,
-                      10: 8, 11: 2, 12: 3}
-    coords, blocks = {}, {}
-
-    def line_at(p):
-        q = data.index(b"\n", p)
-        return data[p:q].decode("latin-1"), q + 1
-
-    while pos < len(data):
-        line, nxt = line_at(pos)
-        key = line.split()[0] if line.split() else ""
-        if key == "9999":
-            break
-        if key == "2C":
-            n = int(line[6:36])
-            fmt = int(line[36:].split()[-1]) if line[36:].split() else 0
-            if fmt < 2:
-                raise RuntimeError("frd coordinates not binary")
-            pos = nxt
-            rec = struct.Struct("<i3d")
-            for k in range(n):
-                nid, x, y, z = rec.unpack_from(data, pos + k * rec.size)
-                coords[nid] = (x, y, z)
-            pos += n * rec.size
-            continue
-        if key == "3C":
-            n = int(line[6:36])
-            pos = nxt
-            for _ in range(n):
-                _, typ, _, _ = struct.unpack_from("<4i", data, pos)
-                pos += 16 + 4 * nnode_per_type[typ]
-            continue
-        if key == "100CL":
-            f = line.split()
-            nval = int(f[3])
-            pos = nxt
-            head, pos = line_at(pos)  # -4  NAME  ncomp  irtype
-            name = head.split()[1]
-            ncomp_listed = int(head.split()[2])
-            comps = []
-            for _ in range(ncomp_listed):
-                l5, pos = line_at(pos)
-                comps.append(l5.split()[1])
-            nstore = len([c for c in comps if c != "ALL"])
-            rec = struct.Struct("<i%df" % nstore)
-            blk = blocks.setdefault(name, {})
-            for k in range(nval):
-                vals = rec.unpack_from(data, pos + k * rec.size)
-                blk[vals[0]] = vals[1:]
-            pos += nval * rec.size
-            continue
-        pos = nxt
-    return coords, blocks
-
-
-def read_rf_totals(path):
-    """Total reaction force of set LEFT from the .dat file (TOTALS=ONLY)."""
-    txt = open(path).read().splitlines()
-    for k, l in enumerate(txt):
-        if "total force" in l.lower() or "forces (fx,fy,fz)" in l.lower():
-            for m in range(k + 1, min(k + 4, len(txt))):
-                f = txt[m].split()
-                if len(f) >= 3:
-                    try:
-                        return tuple(float(v) for v in f[-3:])
-                    except ValueError:
-                        pass
-    return None
 
 
 # --------------------------------------------------------------------------- post
@@ -455,46 +336,20 @@ def write_csv(path, res):
     """Regular grid x = a/nel, y = b/nel, rows sorted by y then x."""
     n = res["nel"]
     U, rx, ry, rz = res["U"], res["rx"], res["ry"], res["rz"]
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    with open(path, "w") as f:
-        f.write("x,y,ux,uy,uz,rx,ry,rz\n")
-        for b in range(n + 1):
-            for a in range(n + 1):
-                v = (U[b, a, 0], U[b, a, 1], U[b, a, 2], rx[b, a], ry[b, a], rz[b, a])
-                f.write(f"{a / n:.10g},{b / n:.10g}," +
-                        ",".join(f"{s:.9e}" for s in v) + "\n")
+    write_table(path, ["x", "y", "ux", "uy", "uz", "rx", "ry", "rz"],
+                (((a / n, b / n), (U[b, a, 0], U[b, a, 1], U[b, a, 2], rx[b, a], ry[b, a], rz[b, a]))
+                 for b in range(n + 1) for a in range(n + 1)))
 
 
 def write_resultants_csv(path, res):
     """Resultants on the regular grid x = a/nel, y = b/nel, rows sorted by y then x."""
     n = res["nel"]
     R = res["R"]
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    with open(path, "w") as f:
-        f.write("x,y," + ",".join(RESULTANT_NAMES) + "\n")
-        for b in range(n + 1):
-            for a in range(n + 1):
-                f.write(f"{a / n:.10g},{b / n:.10g}," +
-                        ",".join(f"{v:.9e}" for v in R[b, a]) + "\n")
+    write_table(path, ["x", "y"] + RESULTANT_NAMES,
+                (((a / n, b / n), R[b, a]) for b in range(n + 1) for a in range(n + 1)))
 
 
 # --------------------------------------------------------------------------- driver
-def graded_axis(nel, length, lo_levels=0, hi_levels=0, ratio=0.5):
-    """Corner coordinates: the regular grid k*length/nel, k = 0..nel, plus a
-    geometric refinement at either end: the end interval of the regular grid is
-    split at length/nel * ratio**m, m = 1..levels (smallest element at the end).
-    The regular grid points are always corner lines (they are the CSV grid)."""
-    d = length / nel
-    pts = set(np.round(np.arange(nel + 1) * d, 15))
-    for m in range(1, lo_levels + 1):
-        pts.add(round(d * ratio ** m, 15))
-    for m in range(1, hi_levels + 1):
-        pts.add(round(length - d * ratio ** m, 15))
-    return np.array(sorted(pts))
-
-
 def solve(h, px, pz, nel, workdir, E=E_DEFAULT, nu=NU_DEFAULT, ccx="ccx",
           refine=1, grade=GRADE_DEFAULT, grade_corners=0, ratio=0.5, resultants=False):
     """nel: output (CSV) grid; refine: FE elements per output interval;

@@ -64,6 +64,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import flat_shell_ccx as fs  # noqa: E402
 import curved_panel_ccx as cp  # noqa: E402
 
@@ -269,22 +270,7 @@ def write_deck(path, mesh, h, loads, E, nu, elem="S8R", material="iso"):
 
 
 # --------------------------------------------------------------------------- post
-def read_frd_elements(path):
-    """{element id: (type, [node ids])} from the binary '3C' block of a .frd (the
-    expanded C3D20R bricks keep the shell element's number)."""
-    import struct
-    data = open(path, "rb").read()
-    nnode = {1: 8, 2: 6, 3: 4, 4: 20, 5: 15, 6: 10, 7: 3, 8: 6, 9: 4, 10: 8, 11: 2, 12: 3}
-    p = data.index(b"    3C")
-    q = data.index(b"\n", p)
-    n = int(data[p:q].decode("latin-1")[6:36])
-    pos, out = q + 1, {}
-    for _ in range(n):
-        eid, typ, _, _ = struct.unpack_from("<4i", data, pos)
-        k = nnode[typ]
-        out[eid] = (typ, list(struct.unpack_from("<%di" % k, data, pos + 16)))
-        pos += 16 + 4 * k
-    return out
+read_frd_elements = common.read_frd_elements
 
 
 def extract(mesh, h, coords, disp, forc, elements):
@@ -449,12 +435,8 @@ def output_rows(res):
 
 
 def write_csv(path, res):
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    with open(path, "w") as f:
-        f.write("x,y,z,ux,uy,uz\n")
-        for x, y, z, u in output_rows(res):
-            f.write(f"{x:.10g},{y:.10g},{z:.10g}," + ",".join(f"{v:.9e}" for v in u) + "\n")
+    common.write_table(path, ["x", "y", "z", "ux", "uy", "uz"],
+                       (((x, y, z), u) for x, y, z, u in output_rows(res)))
 
 
 def beam_theory(F, E, nu, L=L_DEFAULT, B=B_DEFAULT, H=HW_DEFAULT, h=H_DEFAULT, x=None):
