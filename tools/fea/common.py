@@ -5,6 +5,8 @@ Imported by flat_shell_ccx.py, curved_panel_ccx.py, t_bracket_ccx.py (and, throu
 them, the solid scripts), heated_plate_ccx.py and stiffened_panel_ccx.py:
 
   * graded_axis       regular corner lines plus geometric refinement at either end;
+  * material_lines    the *ELASTIC card: isotropic, or the plane-stress material ("ps",
+                      nu13 = nu23 = 0 about the shell normal; optionally a softer E3);
   * edge_load_weights consistent nodal weights of a uniform line load on quadratic edges;
   * run_ccx           run ccx on JOB.inp in a work directory (all cores unless the
                       OMP_NUM_THREADS / CCX_NPROC_* variables say otherwise);
@@ -58,6 +60,31 @@ def edge_load_weights(yc):
     w[0:-1:2] += le / 6.0
     w[2::2] += le / 6.0
     return w
+
+
+# --------------------------------------------------------------------------- material
+def material_lines(E, nu, material="iso", e3_factor=1.0):
+    """*ELASTIC card.  iso: isotropic.  ps: engineering constants E1 = E2 = E, E3 =
+    e3_factor * E, nu12 = nu, nu13 = nu23 = 0, G12 = G13 = G23 = G (the curved tool's
+    plane-stress material).  For expanded shells ccx 2.20 reads
+    orthotropic/anisotropic constants in a shell-local system whose axis 3 is
+    the shell normal (checked: a plate tilted by +-15 deg about x gives results
+    identical to the untilted one to all printed digits, and ORIENTATION= on a
+    non-composite *SHELL SECTION has no effect), so this is the plane-stress
+    material about the local normal everywhere on a curved shell.  With nu13 = nu23
+    = 0 the thickness modulus E3 only sets the fibre stretch under sigma_zz (about 0
+    in a shell); e3_factor < 1 lowers the stiffest (thickness) terms of the expanded
+    bricks, which at L/h = 1000 otherwise cost the direct solver about 1e-3 of the
+    solution in round-off (README, "L/h = 1000")."""
+    if material == "iso":
+        return ["*ELASTIC", f"{E:.15g}, {nu:.15g}"]
+    if material != "ps":
+        raise ValueError(f"material {material!r}: iso or ps")
+    G = E / (2 * (1 + nu))
+    E3 = E * e3_factor
+    return ["*ELASTIC, TYPE=ENGINEERING CONSTANTS",
+            f"{E:.15g}, {E:.15g}, {E3:.15g}, {nu:.15g}, 0.0, 0.0, {G:.15g}, {G:.15g}",
+            f"{G:.15g}"]
 
 
 # --------------------------------------------------------------------------- ccx

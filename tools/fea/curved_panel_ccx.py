@@ -153,19 +153,11 @@ def stiffness_tensor(E, nu, material, theta):
 
 
 def material_lines(E, nu, material):
-    """*ELASTIC card.  ps: engineering constants E1 = E2 = E3 = E, nu12 = nu,
-    nu13 = nu23 = 0, G12 = G13 = G23 = G.  For expanded shells ccx 2.20 reads
-    orthotropic/anisotropic constants in a shell-local system whose axis 3 is
-    the shell normal (checked: a plate tilted by +-15 deg about x gives results
-    identical to the untilted one to all printed digits, and ORIENTATION= on a
-    non-composite *SHELL SECTION has no effect), so this is the plane-stress
-    material about the local normal everywhere on the curved panel."""
-    if material == "iso":
-        return ["*ELASTIC", f"{E:.15g}, {nu:.15g}"]
-    G = E / (2 * (1 + nu))
-    return ["*ELASTIC, TYPE=ENGINEERING CONSTANTS",
-            f"{E:.15g}, {E:.15g}, {E:.15g}, {nu:.15g}, 0.0, 0.0, {G:.15g}, {G:.15g}",
-            f"{G:.15g}"]
+    """*ELASTIC card (common.material_lines): iso, or ps = engineering constants
+    E1 = E2 = E3 = E, nu12 = nu, nu13 = nu23 = 0, G12 = G13 = G23 = G, read by ccx in
+    the shell-local frame (axis 3 = the normal): the plane-stress material about the
+    local normal everywhere on the curved panel."""
+    return common.material_lines(E, nu, material)
 
 
 def row_thetas(mesh):

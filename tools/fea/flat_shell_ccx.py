@@ -67,8 +67,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 # the shared ccx helpers (tools/fea/common.py); re-exported under their old names, which
 # the other scripts use as fs.graded_axis, fs.run_ccx, fs.read_frd_blocks, ...
-from common import (edge_load_weights, graded_axis, read_frd_binary, read_frd_blocks,  # noqa: E402,F401
-                    read_rf_totals, run_ccx, write_table)
+from common import (edge_load_weights, graded_axis, material_lines, read_frd_binary,  # noqa: E402,F401
+                    read_frd_blocks, read_rf_totals, run_ccx, write_table)
 
 E_DEFAULT = 200e9
 NU_DEFAULT = 0.45
@@ -127,8 +127,9 @@ class Mesh:
 
 
 # --------------------------------------------------------------------------- deck
-def write_deck(path, mesh, h, px, pz, E, nu, stresses=False):
-    """stresses: also write the expanded (3D) nodal stresses (--resultants)."""
+def write_deck(path, mesh, h, px, pz, E, nu, stresses=False, material="iso", e3_factor=1.0):
+    """stresses: also write the expanded (3D) nodal stresses (--resultants);
+    material, e3_factor: common.material_lines (iso: the committed references)."""
     out = []
     out.append("** flat_shell_ccx.py: clamped square plate, edge line load, S8R")
     out.append(f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} px={px} pz={pz} "
@@ -145,8 +146,7 @@ def write_deck(path, mesh, h, px, pz, E, nu, stresses=False):
     out.append("*NSET, NSET=RIGHT")
     out.extend(str(mesh.nid(mesh.ni - 1, j)) for j in range(mesh.nj))
     out.append("*MATERIAL, NAME=MAT")
-    out.append("*ELASTIC")
-    out.append(f"{E:.15g}, {nu:.15g}")
+    out.extend(material_lines(E, nu, material, e3_factor))
     out.append("*SHELL SECTION, ELSET=EALL, MATERIAL=MAT")
     out.append(f"{h:.15g}")
     out.append("*STEP")
@@ -351,7 +351,8 @@ def write_resultants_csv(path, res):
 
 # --------------------------------------------------------------------------- driver
 def solve(h, px, pz, nel, workdir, E=E_DEFAULT, nu=NU_DEFAULT, ccx="ccx",
-          refine=1, grade=GRADE_DEFAULT, grade_corners=0, ratio=0.5, resultants=False):
+          refine=1, grade=GRADE_DEFAULT, grade_corners=0, ratio=0.5, resultants=False,
+          material="iso", e3_factor=1.0):
     """nel: output (CSV) grid; refine: FE elements per output interval;
     grade: geometric refinement levels towards the clamped edge x = 0;
     grade_corners: the same towards y = 0 and y = W (all along x);
@@ -360,7 +361,8 @@ def solve(h, px, pz, nel, workdir, E=E_DEFAULT, nu=NU_DEFAULT, ccx="ccx",
     yc = graded_axis(nel * refine, 1.0, grade_corners, grade_corners, ratio)
     mesh = Mesh(xc, yc)
     job = "flat_shell"
-    write_deck(os.path.join(workdir, job + ".inp"), mesh, h, px, pz, E, nu, resultants)
+    write_deck(os.path.join(workdir, job + ".inp"), mesh, h, px, pz, E, nu, resultants,
+               material, e3_factor)
     dt = run_ccx(workdir, job, ccx)
     coords, blocks = read_frd_blocks(os.path.join(workdir, job + ".frd"))
     U, rx, ry, rz, diag, Ut, Ub = extract_fields(mesh, h, coords, blocks["DISP"])
@@ -512,7 +514,8 @@ def convergence(a, base):
         wd = os.path.join(base, f"nel{nel}")
         os.makedirs(wd, exist_ok=True)
         res = solve(a.h, a.px, a.pz, nel, wd, a.E, a.nu, a.ccx,
-                    a.refine, a.grade, a.grade_corners, a.ratio, a.resultants)
+                    a.refine, a.grade, a.grade_corners, a.ratio, a.resultants,
+                    a.material, a.e3_factor)
         if a.resultants:
             rfields.append(res["R"])
         (ux, uy, uz), ry = tip(res)
@@ -593,6 +596,12 @@ def main(argv=None):
     p.add_argument("--grade-corners", type=int, default=0,
                    help="geometric refinement levels towards y=0 and y=W (0)")
     p.add_argument("--ratio", type=float, default=0.5, help="grading ratio (0.5)")
+    p.add_argument("--material", choices=("iso", "ps"), default="iso",
+                   help="iso (isotropic, the L10/L100 references) or ps (plane stress about "
+                   "the normal, nu13 = nu23 = 0; the L1000 reference)")
+    p.add_argument("--e3-factor", type=float, default=1.0,
+                   help="ps only: thickness modulus E3 = factor * E (1; the L1000 reference "
+                   "uses 1e-3 against the solver's round-off, README)")
     p.add_argument("--resultants", help="also write the stress resultants N11 N22 N12 "
                    "M11 M22 M12 Q1 Q2 on the same corner grid to this CSV (through-thickness "
                    "integrals of the expanded nodal stresses, see extract_resultants); with "
@@ -617,7 +626,8 @@ def main(argv=None):
             convergence(a, base)
             return 0
         res = solve(a.h, a.px, a.pz, a.nel, base, a.E, a.nu, a.ccx,
-                    a.refine, a.grade, a.grade_corners, a.ratio, bool(a.resultants))
+                    a.refine, a.grade, a.grade_corners, a.ratio, bool(a.resultants),
+                    a.material, a.e3_factor)
         report(res, a.h, a.px, a.pz, a.E, a.nu)
         if a.resultants:
             report_resultants(res, a.h, a.px, a.pz)
