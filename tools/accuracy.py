@@ -2,16 +2,22 @@
 """Accuracy of pdshell's formulations against the CalculiX references in tests/reference.
 
 usage: tools/accuracy.py [--pdshell build/app/pdshell] [--work /tmp/pdshell_accuracy]
-                         [--md docs/accuracy.md] [--quick]
+                         [--md docs/accuracy.md] [--quick] [--cases KEY ...]
 
-Runs the flat §7.1 plate (L/h = 10 and 100) and the §7.2 curved panels (R = 3 and R = 1) with
-each formulation below, and compares local surface components with the references: u1, u2 (in
+Runs the flat §7.1 plate (L/h = 10, 100 and 1000), the §7.2 curved panels (R = 3 and R = 1),
+the heated plate (ΔT = 100 y, membrane only) and the two-stringer stiffened panel with each
+formulation below, and compares local surface components with the references: u1, u2 (in
 the surface: axial / x and hoop / y), un (along the normal), r1, r2 (rotations about those axes)
 and rn (drilling, against the FEA's ½ curl, not judged). Relative L2 error over all material
-points; FEA interpolated bilinearly to the PD points. A component is judged (no *) where its
-norm is at least 5 % of its group's ((u1, u2), (un), (r1, r2)). Also: the flat L/h = 10 case at
-N = 75, 150, 300 and m = 3.015, 4.015, 5.015 for the corrected formulation. Writes a Markdown
-report (--md). Needs /usr/bin/python3 with numpy. --quick: N = 150 only, no studies.
+points; FEA interpolated bilinearly to the PD points. The stiffened panel is compared part by
+part: the panel in (axial, hoop, normal) like the curved panels, the stringers (both together)
+in their plate frame (axis1 = x, axis2 = radial, normal). A component is judged (no *) where its
+norm is at least 5 % of its group's ((u1, u2), (un), (r1, r2)) and the group is not negligible:
+at least NEGLIGIBLE (1e-8) times the largest displacement group's norm, rotations times the
+structure's size (the heated plate's un and r1, r2 are not judged). Also: the flat L/h = 10
+case at N = 75, 150, 300 and m = 3.015, 4.015, 5.015 for the corrected formulation. Writes a
+Markdown report (--md). Needs /usr/bin/python3 with numpy. --quick: N = 150 only, no studies;
+--cases: only the cases whose key contains one of the given strings.
 """
 import argparse, csv, os, subprocess, sys, time
 import numpy as np
@@ -27,10 +33,33 @@ CASES = [
          solid="curved_panel_R3_solid_ccx.csv", kind="curved", clamp="angle_min", n=None),
     dict(key="panel R=1", yaml="examples/02_curved_panel/r1.yaml", ref="curved_panel_R1_ccx.csv",
          solid="curved_panel_R1_solid_ccx.csv", kind="curved", clamp="angle_min", n=None),
+    dict(key="flat L/h=1000", yaml="examples/01_flat_shell/very_thin.yaml", ref="flat_shell_L1000_ccx.csv",
+         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+    dict(key="heated plate", yaml="examples/01_flat_shell/heated.yaml", ref="heated_plate_ccx.csv",
+         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+    # parts in the case's order; the CSV's part column: 0 panel, 1 s1, 2 s2
+    dict(key="stiffened 2 stringers", yaml="examples/03_stiffened_panel/two_stringers.yaml",
+         ref="stiffened_panel_ccx.csv", kind="stiffened",
+         clamp={0: ["axial_min", "axial_max", "angle_min", "angle_max"], 1: ["left", "right"],
+                2: ["left", "right"]},
+         parts=["panel", "s1", "s2"], groups=[("panel", [0]), ("stringers", [1, 2])], n=None),
 ]
+# A group whose reference norm is negligible is not judged: (un) or (r1, r2) below NEGLIGIBLE
+# times the largest displacement group's norm (rotations times the structure's size, so in
+# m). The heated plate's un and (r1, r2) are round-off of a membrane solution (<= 1e-9 of its
+# (u1, u2)); the smallest load-driven group of these cases, (u1, u2) of L/h = 1000, is 2.8e-7
+# of its un, so 1e-8 separates the two with a margin of 10 to 30 either way.
+NEGLIGIBLE = 1e-8
 
 
 def mirror(edge):
+    """The clamp as mirrored layers: edge (one part, `shell:`) or {part index: [edges]}."""
+    if isinstance(edge, dict):
+        out = []
+        for k, edges in edge.items():
+            out += [f"parts.{k}.clamped=[]", f"parts.{k}.supports=[" + ", ".join(
+                f"{{edge: {e}, mirror: [ux, uy, uz, rx, ry, rz]}}" for e in edges) + "]"]
+        return out
     return ["shell.clamped=[]",
             f"shell.supports=[{{edge: {edge}, mirror: [ux, uy, uz, rx, ry, rz]}}]"]
 
@@ -91,13 +120,83 @@ def errors(points, ref, kind):
                 out += [x, -np.sin(th) * y + np.cos(th) * z, np.cos(th) * y + np.sin(th) * z]
             return out
     Fl, Pl = dict(zip(NAMES, local(F))), dict(zip(NAMES, local(P)))
+    size = max(np.ptp(ref[c]) for c in ("x", "y", "z") if c in ref)
+    return judge(Fl, Pl, size)
+
+
+def judge(Fl, Pl, size):
+    """{component: (relative L2 error in %, judged)}: judged where the component's norm is at
+    least 5 % of its group's, the group is not negligible (NEGLIGIBLE), and it is not rn."""
     res = {}
-    for group in (NAMES[:2], NAMES[2:3], NAMES[3:5], NAMES[5:]):
-        top = max(np.linalg.norm(Fl[k]) for k in group)
+    groups = (NAMES[:2], NAMES[2:3], NAMES[3:5], NAMES[5:])
+    tops = [max(np.linalg.norm(Fl[k]) for k in g) for g in groups]
+    umax = max(tops[0], tops[1])
+    for group, top in zip(groups, tops):
+        scale = top * (size if group[0].startswith("r") else 1.0)
         for k in group:
-            e = 100 * np.linalg.norm(Pl[k] - Fl[k]) / np.linalg.norm(Fl[k])
-            res[k] = (e, k != "rn" and np.linalg.norm(Fl[k]) >= 0.05 * top)
+            n = np.linalg.norm(Fl[k])
+            e = 100 * np.linalg.norm(Pl[k] - Fl[k]) / n if n > 0 else float("inf")
+            res[k] = (e, k != "rn" and n >= 0.05 * top and scale >= NEGLIGIBLE * umax)
     return res
+
+
+def errors_stiffened(points, ref, case):
+    """Part by part: {group label: errors}; the panel in (axial, hoop, outward normal) like
+    'curved', each stringer in its plate frame (axis1 = x, axis2 = radial, normal = axis1 x
+    axis2). FEA interpolated bilinearly in the part's (s, t) to the PD points of that part
+    (points.csv's part column; a joint point counts with the part it is listed in)."""
+    out = {}
+    pnames = case["parts"]
+    ppart = np.asarray(points["part"])
+    for label, parts in case["groups"]:
+        Fl = {k: [] for k in NAMES}
+        Pl = {k: [] for k in NAMES}
+        for k in parts:
+            R = {c: v[ref["part"] == k] for c, v in ref.items()}
+            sel = ppart == pnames[k] if ppart.dtype.kind in "UO" else ppart == k
+            P = {c: np.asarray(v)[sel] for c, v in points.items() if c != "part"}
+            if k == 0:
+                th = np.arctan2(R["z"], R["y"])
+                sa, ta = P["x"], np.degrees(np.arctan2(P["z"], P["y"]))
+                frames = lambda th: (np.array([1.0 + 0 * th, 0 * th, 0 * th]),
+                                     np.array([0 * th, -np.sin(th), np.cos(th)]),
+                                     np.array([0 * th, np.cos(th), np.sin(th)]))
+                eP = frames(np.radians(ta))
+            else:
+                # the stringer's plate frame from the reference rows: base (t = 0) to top
+                base = np.array([R["x"][0], R["y"][0], R["z"][0]])
+                top = np.argmax(R["t"])
+                er = np.array([R["x"][top], R["y"][top], R["z"][top]]) - base
+                er[0] = 0.0
+                er /= np.linalg.norm(er)
+                ex = np.array([1.0, 0.0, 0.0])
+                e3 = np.cross(ex, er)
+                sa = P["x"]
+                ta = (np.stack([P["x"], P["y"], P["z"]], -1) - base) @ er
+                eP = tuple(v[:, None] * np.ones(sa.size) for v in (ex, er, e3))
+            Fi = {c: interp_grid(R["s"], R["t"], R[c], sa, ta) for c in ("ux", "uy", "uz", "rx", "ry", "rz")}
+            for q, src in (("u", None), ("r", None)):
+                for name, e in zip(NAMES[:3] if q == "u" else NAMES[3:], eP):
+                    Fl[name].append(sum(Fi[q + c] * e[i] for i, c in enumerate("xyz")))
+                    Pl[name].append(sum(P[q + c] * e[i] for i, c in enumerate("xyz")))
+        Fl = {k: np.concatenate(v) for k, v in Fl.items()}
+        Pl = {k: np.concatenate(v) for k, v in Pl.items()}
+        size = max(np.ptp(ref[c]) for c in ("x", "y", "z"))
+        out[label] = judge(Fl, Pl, size)
+    return out
+
+
+def interp_grid(a, b, v, pa, pb):
+    """Bilinear interpolation of v given on the tensor grid of (a, b) to (pa, pb) (clipped)."""
+    xs, ys = np.unique(a), np.unique(b)
+    g = np.zeros((ys.size, xs.size))
+    g[np.searchsorted(ys, b), np.searchsorted(xs, a)] = v
+    x, y = np.clip(pa, xs[0], xs[-1]), np.clip(pb, ys[0], ys[-1])
+    i = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, xs.size - 2)
+    j = np.clip(np.searchsorted(ys, y, side="right") - 1, 0, ys.size - 2)
+    tx, ty = (x - xs[i]) / (xs[i + 1] - xs[i]), (y - ys[j]) / (ys[j + 1] - ys[j])
+    return ((1 - tx) * (1 - ty) * g[j, i] + tx * (1 - ty) * g[j, i + 1] +
+            (1 - tx) * ty * g[j + 1, i] + tx * ty * g[j + 1, i + 1])
 
 
 def run(pdshell, case, sets, work, tag):
@@ -116,7 +215,7 @@ def fmt(res):
 
 
 def worst(res):
-    return max(e for e, judged in res.values() if judged)
+    return max((e for e, judged in res.values() if judged), default=float("nan"))
 
 
 def main():
@@ -125,15 +224,20 @@ def main():
     ap.add_argument("--work", default="/tmp/pdshell_accuracy")
     ap.add_argument("--md", default=os.path.join(ROOT, "docs", "accuracy.md"))
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--cases", nargs="+", help="only the cases whose key contains one of these "
+                    "strings (default: all; the shell-vs-solid table and the study are kept)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     t_all = time.time()
     lines = ["# Accuracy of the formulations against CalculiX", "",
              "Generated by `tools/accuracy.py` (do not edit by hand: rerun it). Relative L2 error "
              "in %, over all material points, of the local surface components against the "
-             "CalculiX shell references in `tests/reference/` (S8R for the flat plates, S8 with a "
-             "plane-stress material for the panels; how they were made: `tools/fea/README.md`). "
-             "`*`: not judged (norm below 5 % of its group's); rn is the "
+             "CalculiX shell references in `tests/reference/` (S8R for the flat plates, at L/h = 1000 "
+             "with a plane-stress material; S8 with a plane-stress material for the panels and the "
+             "stiffened panel, compared part by part, the stringers in their plate frame (x, radial, "
+             "normal); how they were made: `tools/fea/README.md`). "
+             "`*`: not judged (norm below 5 % of its group's, or a negligible group: below "
+             f"{NEGLIGIBLE:g} of the largest displacement group, rotations × the structure's size); rn is the "
              "drilling rotation against the FEA's ½ curl (never judged); groups (u1, u2), (un), (r1, r2). "
              "Rows 'vs solid' compare the same PD result with a C3D20R solid (4 layers through the "
              "thickness, welded clamp: every node of the clamped face fixed): the plates "
@@ -162,9 +266,17 @@ def main():
     lines += ["", "| case | formulation | " + " | ".join(NAMES) + " | worst judged | wall s |",
               "|---|---|" + "---|" * (len(NAMES) + 2)]
     for case in CASES:
+        if a.cases and not any(c in case["key"] for c in a.cases):
+            continue
         for tag, _, sets in FORMULATIONS:
             pts, wall = run(a.pdshell, case, sets(case), a.work, f"{case['key']}_{tag}".replace(" ", "_").replace("/", ""))
-            res = errors(pts, read(os.path.join(ROOT, "tests", "reference", case["ref"])), case["kind"])
+            ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
+            if case["kind"] == "stiffened":
+                for label, res in errors_stiffened(pts, ref, case).items():
+                    lines.append(f"| {case['key']}: {label} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
+                    print(lines[-1], flush=True)
+                continue
+            res = errors(pts, ref, case["kind"])
             lines.append(f"| {case['key']} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
             print(lines[-1], flush=True)
             if "solid" in case:  # the same PD result against the 3-D solid reference
