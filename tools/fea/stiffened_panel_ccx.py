@@ -52,7 +52,7 @@ Committed reference (tools/fea/README.md, "Stiffened panel"):
         --out tests/reference/stiffened_panel_ccx.csv
 Mesh study (entries NAXxNHOxNST; differences against the last entry at the output points;
 with --out, the CSV of the last entry: the committed file came from this command):
-    /usr/bin/python3 tools/fea/stiffened_panel_ccx.py --convergence 40x40x6,60x60x8,90x90x12,120x120x16 \
+    /usr/bin/python3 tools/fea/stiffened_panel_ccx.py --convergence 60x60x8,90x90x12,120x120x16 \
         --out tests/reference/stiffened_panel_ccx.csv
 """
 
