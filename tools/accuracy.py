@@ -40,8 +40,9 @@ CASES = [
     # parts in the case's order; the CSV's part column: 0 panel, 1 s1, 2 s2
     dict(key="stiffened 2 stringers", yaml="examples/03_stiffened_panel/two_stringers.yaml",
          ref="stiffened_panel_ccx.csv", kind="stiffened",
-         clamp={0: ["axial_min", "axial_max", "angle_min", "angle_max"], 1: ["left", "right"],
-                2: ["left", "right"]},
+         # pdshell refuses mirrored layer points shared by two parts: the panel's curved ends
+         # (where the stringers end) and the stringer ends keep their fixed layers
+         clamp={0: (["angle_min", "angle_max"], ["axial_min", "axial_max"])},
          parts=["panel", "s1", "s2"], groups=[("panel", [0]), ("stringers", [1, 2])], n=None),
 ]
 # A group whose reference norm is negligible is not judged: (un) or (r1, r2) below NEGLIGIBLE
@@ -54,10 +55,10 @@ NEGLIGIBLE = 1e-8
 
 def mirror(edge):
     """The clamp as mirrored layers: edge (one part, `shell:`) or {part index: [edges]}."""
-    if isinstance(edge, dict):
+    if isinstance(edge, dict):   # {part: (mirrored edges, edges that keep fixed layers)}
         out = []
-        for k, edges in edge.items():
-            out += [f"parts.{k}.clamped=[]", f"parts.{k}.supports=[" + ", ".join(
+        for k, (edges, fixed) in edge.items():
+            out += [f"parts.{k}.clamped=[{', '.join(fixed)}]", f"parts.{k}.supports=[" + ", ".join(
                 f"{{edge: {e}, mirror: [ux, uy, uz, rx, ry, rz]}}" for e in edges) + "]"]
         return out
     return ["shell.clamped=[]",
@@ -211,7 +212,8 @@ def run(pdshell, case, sets, work, tag):
 
 
 def fmt(res):
-    return " | ".join(f"{res[k][0]:.2f}{'' if res[k][1] else '*'}" for k in NAMES)
+    return " | ".join(f"{res[k][0]:.2f}{'' if res[k][1] else '*'}" if np.isfinite(res[k][0])
+                      else "–*" for k in NAMES)
 
 
 def worst(res):
