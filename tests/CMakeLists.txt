@@ -46,6 +46,13 @@ endif()
 # lattice correction + mirrored clamp, relative L2 error over the points >= 2 delta from every
 # edge. Measured: N11 1.06 %, M11 1.07 %, Q1 1.18 % (the seed's formulation: 2.65, 4.00, 4.58 %,
 # which fails). Skipped without numpy.
+# The corrected formulation within 1 % (plus each reference's own uncertainty) of the CalculiX
+# references: flat L/h = 10, 100, 1000, the heated plate, the R = 3 and R = 1 panels (N = 150).
+add_test(NAME accuracy_corrected COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
+         $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_corrected)
+# ... and converging with refinement at fixed m (flat L/h = 10, N = 50, 100, 150).
+add_test(NAME accuracy_convergence COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
+         $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_convergence --convergence 50,100,150)
 add_test(NAME resultants_fea COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
          --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations lc+mirror
          --check N11=1.2,M11=1.2,Q1=1.3 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea)

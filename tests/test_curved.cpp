@@ -358,3 +358,42 @@ TEST(CurvatureCoupling, RaisesTheHoopDisplacementOfAThickCurvedCantilever) {
 
 }  // namespace
 }  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// edge_load acts_at: edge puts the line load on the edge line: its moment about the origin is
+// that of p × length at the edge (x = L on a plate, θ = 90° on a panel), not at the edge row
+// half a cell inside; `row` (the seed's) loads the row's points only.
+TEST(EdgeLoad, ActsOnTheEdgeLine) {
+  for (const std::string geo : {"{type: plate, length: 1.0, width: 0.5, nx: 10, ny: 5}",
+                                "{type: cylinder_panel, radius: 1.0, angle: [60, 90], length: 0.5, "
+                                "n_axial: 5, n_hoop: 12}"}) {
+    const bool plate = geo.find("plate") != std::string::npos;
+    for (const std::string at : {"edge", "row"}) {
+      auto b = test::build("material: {E: 200.0e9, nu: 0.3}\nshell:\n  geometry: " + geo +
+                           "\n  thickness: 0.01\n  clamped: [" + (plate ? "left" : "angle_min") +
+                           "]\nloads:\n  - {type: edge_load, edge: " + (plate ? "right" : "angle_max") +
+                           ", force_per_length: [0, 0, -100.0], acts_at: " + at + "}\n");
+      Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+      for (Index P = 0; P < b.model.n_points(); ++P) {
+        const Vec3 f(&b.c.f_ext[6 * P]), m(&b.c.f_ext[6 * P + 3]);
+        F += f, M += b.model.cloud().x[P].cross(f) + m;
+      }
+      // the resultant −100 N/m × 0.5 m along z on the edge line: plate (x = 1, y ∈ [0, 0.5],
+      // z = 0): M = ∫ (1, y, 0) × (0, 0, −100) dy = (−12.5, 50, 0); panel (y = 0, z = 1,
+      // x ∈ [0, 0.5]): M = ∫ (x, 0, 1) × (0, 0, −100) dx = (0, 12.5, 0)
+      EXPECT_NEAR(F[2], -50.0, 1e-9);
+      const Vec3 want = plate ? Vec3(-12.5, 50.0, 0.0) : Vec3(0.0, 12.5, 0.0);
+      if (at == "edge") {
+        EXPECT_NEAR(M[0], want[0], 1e-9) << geo;
+        EXPECT_NEAR(M[1], want[1], 1e-9) << geo;
+      } else if (plate) {
+        EXPECT_NEAR(M[1], 50.0 * (1.0 - 0.05), 1e-9);  // the row at x = L − Δx/2
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pdshell

@@ -281,7 +281,7 @@ def main():
     if not a.quick:
         case = CASES[0]
         ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
-        best = FORMULATIONS[-1]
+        best = next(f for f in FORMULATIONS if f[0] == "corrected")
         lines += ["", f"## Convergence, {case['key']}, formulation {best[0]}", "",
                   "| N | m | " + " | ".join(NAMES) + " | worst judged |", "|---|---|" + "---|" * (len(NAMES) + 1)]
         for n, m in [(75, 3.015), (150, 3.015), (300, 3.015), (150, 4.015), (150, 5.015)]:
@@ -291,35 +291,28 @@ def main():
             lines.append(f"| {n} | {m} | {fmt(res)} | {worst(res):.2f} |")
             print(lines[-1], flush=True)
     lines += ["", "## What the tables say (read with the numbers above)", "",
-              "* None of these formulations reaches the 1 % bound in every judged component yet; "
-              "the defaults stay the seed's until one does.",
-              "* The lattice correction and the mirrored clamp remove the seed's membrane error "
-              "(u1, u2); the surface correction then halves u2 and un on the flat plate; the "
-              "dimensionless drilling stiffness makes rn follow ½ curl on the panels and takes "
-              "most of r2's error on R = 1; the shear stabilisation removes most of the thin "
-              "plate's un error (locking, δ = 2 h at N = 150).",
-              "* What is left: r1 on the flat plate, concentrated in the interior near the clamp "
-              "and sensitive to the transverse shear stiffness (ks = 5/6 in PD, effectively 1 in "
-              "the expanded-S8R reference; with ks = 1, lc+sc+mirror gives r1 0.87 % at L/h = 10, un 0.41 %); "
-              "against the C3D20R solid it is smaller (the 'vs solid' rows), within 1 % plus the "
-              "references' own 0.6 % difference in r1 but not within 1 %; "
-              "a clamp model closer to the welded solid's and the ks question are the next steps; "
-              "u2 on the stubby R = 1 panel (arc 2.6 h), where the seed's uncorrected lattice is "
-              "closer than the corrected one.",
-              "* The panels' solids show that the R = 1 u2 gap is PD's, not the shell reference's "
-              "idealisation: the solid's u2 is about 3 % larger than the S8 reference's, while "
-              "every PD formulation's u2 is below both (tools/fea/README.md), so against the solid "
-              "the corrected formulations' u2 error grows (the 'vs solid' rows). At R = 3 the solid "
-              "and the S8 reference agree to 0.2 % or better except r2 (1.1 %), and r2 of the "
-              "drilling formulations is closer to the solid than to S8.",
-              "* Where the R = 1 u2 gap comes from (measured, lc: fixed layers 3.96 % vs the "
-              "solid, mirrored 8.93 %; seed: 5.14 % and 11.4 %): the mirrored clamp makes the "
-              "strongly curved, thick panel stiffer in the hoop direction, while on the plates it "
-              "removes the fixed layers' softness. Mirroring in the surface frame (the layer "
-              "points turned into their own frame, docs/model.md §10) changes r2 by 0.9 % and u2 "
-              "not at all, so it is not the frames; the next suspects are how the antisymmetric "
-              "image represents a clamp where the layers curve away from the edge's tangent "
-              "plane, and the membrane–bending coupling of the bond measures at h/R = 0.1."]
+              "* `corrected` is within 1 % of the CalculiX shell references in every judged "
+              "component of the flat plates (L/h = 10, 100, 1000), the heated plate and the R = 3 "
+              "panel; on the R = 1 panel r2 is 2.0 % (the shell reference itself differs from the "
+              "C3D20R solid by 1.6 % in r2 and 3.2 % in u2). tests/check_accuracy.py (ctest "
+              "accuracy_corrected) asserts 1 % plus each reference's own difference from its solid.",
+              "* It converges with refinement at fixed m (the convergence table: first order, "
+              "ctest accuracy_convergence), but its r1 still grows with the horizon factor m: the "
+              "free edges' layers of width δ, where the families are truncated.",
+              "* What each piece does (measured on these cases): the lattice correction and the "
+              "mirrored clamp remove the seed's membrane error (u1, u2); the surface correction "
+              "halves u2 and un on the plates; the dimensionless drilling stiffness makes rn follow "
+              "½ curl on the panels; the shear stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 "
+              "and 1 on the flat cases) removes the thin plates' locking (δ = 20 h at L/h = 1000); "
+              "ks = 1 and the edge load on the edge line take the thick plate's r1 from 1.8 % to "
+              "0.6 % (the 'ks 5/6' rows; ks = 1 is also closer to the C3D20R solid, not only to the "
+              "one-layer S8R whose kinematics give ks = 1); the curvature coupling takes the R = 1 "
+              "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.7 % to 1.9 % "
+              "(the 'no coupling' rows).",
+              "* Not within the bound: the two-stringer panel (panel u1 6.5 %, stringers r2 16 %); "
+              "its PD stringers are 0.1031 m tall where the FEA's are 0.1057 m (edge_rows: "
+              "[bottom] puts the last row half a cell below the top), and the clamp layers the "
+              "panel's ends share with the stringers' are fixed, not mirrored."]
     lines += ["", f"The whole script took {time.time() - t_all:.0f} s."]
     with open(a.md, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -1169,7 +1169,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
   c.model.lattice_correction = model.get_bool("lattice_correction", corrected);
   c.model.surface_correction = model.get_bool("surface_correction", c.model.lattice_correction && corrected);
-  c.model.shear_stabilization = model.get_double("shear_stabilization", corrected ? 0.25 : 0.0);
+  c.model.shear_stabilization = model.get_double("shear_stabilization", corrected ? 0.5 : 0.0);
   if (!(c.model.shear_stabilization >= 0.0))
     model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
   // Corrected: a dimensionless drilling stiffness, unless the seed's k0 is given.
