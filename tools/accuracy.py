@@ -304,12 +304,13 @@ def main():
               "halves u2 and un on the plates; the dimensionless drilling stiffness makes rn follow "
               "½ curl on the panels; the shear stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 "
               "and 1 on the flat cases) removes the thin plates' locking (δ = 20 h at L/h = 1000); "
-              "ks = 1 and the edge load on the edge line take the thick plate's r1 from 1.8 % to "
-              "0.6 % (the 'ks 5/6' rows; ks = 1 is also closer to the C3D20R solid, not only to the "
-              "one-layer S8R whose kinematics give ks = 1); the curvature coupling takes the R = 1 "
-              "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.7 % to 1.9 % "
+              "ks = 1 takes the thick plate's r1 from 2.4 % (the 'ks 5/6' rows) to 0.6 %, and "
+              "is also closer to the C3D20R solid, not only to the one-layer S8R whose kinematics "
+              "give ks = 1; the edge load on the edge line helps only with it (with ks = 5/6 it "
+              "moves r1 from 1.8 to 2.2 %); the curvature coupling takes the R = 1 "
+              "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.8 % to 1.9 % "
               "(the 'no coupling' rows).",
-              "* Not within the bound: the two-stringer panel (panel u1 6.5 %, stringers r2 16 %); "
+              "* Not within the bound: the two-stringer panel (panel u1 6.4 %, stringers r2 16 %); "
               "its PD stringers are 0.1031 m tall where the FEA's are 0.1057 m (edge_rows: "
               "[bottom] puts the last row half a cell below the top), and the clamp layers the "
               "panel's ends share with the stringers' are fixed, not mirrored."]
