@@ -15,17 +15,22 @@ them, the solid scripts), heated_plate_ccx.py and stiffened_panel_ccx.py:
     connectivity (the expanded bricks of a shell model, GraphiX node order);
   * read_rf_totals    the first total of a *NODE PRINT, TOTALS=ONLY block of the .dat;
   * write_table       a CSV with coordinate columns printed %.10g and value columns
-                      %.9e (the format of every reference in tests/reference).
+                      %.9e (the format of every reference in tests/reference);
+  * add_work_args, work_dir  the scripts' --workdir/--keep/--ccx options and the work
+                      directory they name (a temporary one, deleted unless --keep).
 
 The functions are the ones the scripts used to define (or import from flat_shell_ccx.py)
 before, moved here unchanged; the committed references regenerate identically
 (tools/fea/README.md, "Shared code").  Not a command-line tool: --help says so.
 """
 
+import contextlib
 import os
+import shutil
 import struct
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -234,3 +239,29 @@ if __name__ == "__main__":
     argparse.ArgumentParser(description=__doc__,
                             formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     print("common.py is a module of tools/fea, imported by the ccx scripts; nothing to run.")
+
+
+# --------------------------------------------------------------------------- work directory
+def add_work_args(p):
+    """The --workdir, --keep and --ccx options every script has."""
+    p.add_argument("--workdir", help="ccx work directory (default: a temp dir, deleted)")
+    p.add_argument("--keep", action="store_true", help="keep the work directory")
+    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+
+
+@contextlib.contextmanager
+def work_dir(a, prefix):
+    """The work directory of the parsed options a: --workdir (created if missing, kept), or a
+    temporary one (prefix) deleted at the end unless --keep (then its path is printed)."""
+    if a.workdir:
+        os.makedirs(a.workdir, exist_ok=True)
+        base, made = os.path.abspath(a.workdir), False
+    else:
+        base, made = tempfile.mkdtemp(prefix=prefix), True
+    try:
+        yield base
+    finally:
+        if made and not a.keep:
+            shutil.rmtree(base, ignore_errors=True)
+        elif made:
+            print(f"work directory kept: {base}")

@@ -50,9 +50,7 @@ Flat limit:      --R 1000 --arc 0.7853981634 --refine 2 --flat-compare
 import argparse
 import math
 import os
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
@@ -709,20 +707,13 @@ def main(argv=None):
     p.add_argument("--E", type=float, default=E_DEFAULT, help="Young's modulus (200e9)")
     p.add_argument("--nu", type=float, default=NU_DEFAULT, help="Poisson ratio (0.27)")
     p.add_argument("--out", help="CSV to write")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence", help="comma-separated meshes n, NAxNH, optional suffix rK (refine K): mesh study")
     p.add_argument("--flat-compare", action="store_true",
                    help="also solve the equivalent flat plate (arc x L) with the flat deck")
     a = p.parse_args(argv)
 
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="curved_panel_ccx_"), True
-    try:
+    with common.work_dir(a, "curved_panel_ccx_") as base:
         if a.convergence:
             convergence(a, base)
             return 0
@@ -736,11 +727,6 @@ def main(argv=None):
         if a.out:
             write_csv(a.out, res)
             print(f"wrote {a.out}")
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

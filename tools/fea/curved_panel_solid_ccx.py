@@ -58,13 +58,12 @@ import math
 import os
 import re
 import resource
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import flat_shell_ccx as fs  # noqa: E402
 import flat_shell_solid_ccx as fss  # noqa: E402
 import curved_panel_ccx as cp  # noqa: E402
@@ -370,19 +369,12 @@ def main(argv=None):
     p.add_argument("--nu", type=float, default=cp.NU_DEFAULT)
     p.add_argument("--out", help="CSV to write (the shell tool's format)")
     p.add_argument("--compare", help="shell reference CSV to compare with")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir, deleted)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence", help="comma-separated entries NAX[xNHO][rREFINE]"
                    "[lLAYERS][gGRADE][e20]: mesh study against the last entry (with "
                    "--out: the last entry's CSV)")
     a = p.parse_args(argv)
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="panel_solid_ccx_"), True
-    try:
+    with common.work_dir(a, "panel_solid_ccx_") as base:
         if a.convergence:
             convergence(a, base)
             return 0
@@ -395,11 +387,6 @@ def main(argv=None):
             print(f"wrote {a.out}")
         if a.compare:
             compare(res, a.compare)
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

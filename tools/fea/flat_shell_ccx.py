@@ -58,15 +58,14 @@ Checks of the signs and factors (measured with ccx 2.20):
 
 import argparse
 import os
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 # the shared ccx helpers (tools/fea/common.py); re-exported under their old names, which
 # the other scripts use as fs.graded_axis, fs.run_ccx, fs.read_frd_blocks, ...
+import common  # noqa: E402
 from common import (edge_load_weights, graded_axis, material_lines, read_frd_binary,  # noqa: E402,F401
                     read_frd_blocks, read_rf_totals, run_ccx, write_table)
 
@@ -585,9 +584,7 @@ def main(argv=None):
     p.add_argument("--E", type=float, default=E_DEFAULT, help="Young's modulus (200e9)")
     p.add_argument("--nu", type=float, default=NU_DEFAULT, help="Poisson ratio (0.45)")
     p.add_argument("--out", help="CSV to write (x,y,ux,uy,uz,rx,ry,rz on corner grid)")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--refine", type=int, default=1,
                    help="FE elements per output-grid interval (1)")
     p.add_argument("--grade", type=int, default=GRADE_DEFAULT,
@@ -613,12 +610,7 @@ def main(argv=None):
                    "(tip values only, no CSV)")
     a = p.parse_args(argv)
 
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="flat_shell_ccx_"), True
-    try:
+    with common.work_dir(a, "flat_shell_ccx_") as base:
         if a.strip_check:
             strip_check(a, base)
             return 0
@@ -637,11 +629,6 @@ def main(argv=None):
         if a.resultants:
             write_resultants_csv(a.resultants, res)
             print(f"wrote {a.resultants}")
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

@@ -37,13 +37,12 @@ import argparse
 import os
 import re
 import resource
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import flat_shell_ccx as fs  # noqa: E402  (graded_axis, run_ccx, frd reader, ...)
 
 NAMES = ["ux", "uy", "uz", "rx", "ry", "rz"]
@@ -483,9 +482,7 @@ def main(argv=None):
     p.add_argument("--nu", type=float, default=fs.NU_DEFAULT)
     p.add_argument("--out", help="CSV to write (x,y,ux,uy,uz,rx,ry,rz); not written by default")
     p.add_argument("--compare", help="shell reference CSV to compare with")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir, deleted)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence", help="comma-separated entries NEL[rREFINE][lLAYERS]"
                    "[gGRADE][zZGRADE][e20][f] (e20: C3D20; f: --clamp mean): mesh study, field differences against the "
                    "last entry")
@@ -493,12 +490,7 @@ def main(argv=None):
                    "[e20][f]: cylindrical-bending strip check (tip values only)")
     p.add_argument("--save-dir", help="with --convergence: write each level's CSV here")
     a = p.parse_args(argv)
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="flat_solid_ccx_"), True
-    try:
+    with common.work_dir(a, "flat_solid_ccx_") as base:
         if a.strip:
             strip_check(a, base)
             return 0
@@ -513,11 +505,6 @@ def main(argv=None):
             print(f"wrote {a.out}")
         if a.compare:
             compare(stack(res), a.nel, a.compare)
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

@@ -27,9 +27,7 @@ Mesh study (entries NEL[rREFINE][gGRADE]; field differences against the last ent
 import argparse
 import os
 import re
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
@@ -223,17 +221,10 @@ def main(argv=None):
     p.add_argument("--material", choices=("iso", "ps"), default="iso",
                    help="iso (the reference) or ps (plane stress about the normal; a cross-check)")
     p.add_argument("--out", help="CSV to write (x,y,ux,uy,uz,rx,ry,rz on the output grid)")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence", help="mesh study, entries NEL[rREFINE][gGRADE] (no CSV)")
     a = p.parse_args(argv)
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="heated_plate_ccx_"), True
-    try:
+    with common.work_dir(a, "heated_plate_ccx_") as base:
         if a.convergence:
             convergence(a, base)
             return 0
@@ -243,11 +234,6 @@ def main(argv=None):
         if a.out:
             fs.write_csv(a.out, res)
             print(f"wrote {a.out}")
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

@@ -62,7 +62,6 @@ import os
 import re
 import shutil
 import sys
-import tempfile
 
 import numpy as np
 
@@ -508,17 +507,10 @@ def main(argv=None):
     p.add_argument("--elem", choices=("S8", "S8R"), default="S8")
     p.add_argument("--material", choices=("ps", "iso"), default="ps")
     p.add_argument("--out", help="CSV to write (part,s,t,x,y,z,ux..rz)")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence", help="mesh study, entries NAXxNHOxNST (with --out: the last entry's CSV)")
     a = p.parse_args(argv)
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="stiffened_panel_ccx_"), True
-    try:
+    with common.work_dir(a, "stiffened_panel_ccx_") as base:
         if a.convergence:
             convergence(a, base)
             return 0
@@ -527,11 +519,6 @@ def main(argv=None):
         if a.out:
             write_csv(a.out, res)
             print(f"wrote {a.out}")
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 

@@ -57,9 +57,7 @@ Mesh study and load sensitivity (no CSV):
 import argparse
 import math
 import os
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 
@@ -548,19 +546,12 @@ def main(argv=None):
     p.add_argument("--E", type=float, default=E_DEFAULT, help="Young's modulus (200e9)")
     p.add_argument("--nu", type=float, default=NU_DEFAULT, help="Poisson ratio (0.3)")
     p.add_argument("--out", help="CSV to write (x,y,z,ux,uy,uz)")
-    p.add_argument("--workdir", help="ccx work directory (default: a temp dir)")
-    p.add_argument("--keep", action="store_true", help="keep the work directory")
-    p.add_argument("--ccx", default=shutil.which("ccx") or "/usr/bin/ccx")
+    common.add_work_args(p)
     p.add_argument("--convergence",
                    help="comma-separated meshes NXxNYHALFxNZ[rK]: mesh study, no CSV")
     a = p.parse_args(argv)
 
-    if a.workdir:
-        os.makedirs(a.workdir, exist_ok=True)
-        base, made = os.path.abspath(a.workdir), False
-    else:
-        base, made = tempfile.mkdtemp(prefix="t_bracket_ccx_"), True
-    try:
+    with common.work_dir(a, "t_bracket_ccx_") as base:
         if a.convergence:
             convergence(a, base)
             return 0
@@ -571,11 +562,6 @@ def main(argv=None):
         if a.out:
             write_csv(a.out, res)
             print(f"wrote {a.out}")
-    finally:
-        if made and not a.keep:
-            shutil.rmtree(base, ignore_errors=True)
-        elif made:
-            print(f"work directory kept: {base}")
     return 0
 
 
