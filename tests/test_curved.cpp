@@ -9,7 +9,6 @@
 #include <algorithm>
 
 #include "core/error.hpp"
-#include "model/stiffness.hpp"
 #include "test_util.hpp"
 
 #ifndef PDSHELL_SOURCE_DIR
@@ -302,20 +301,7 @@ TEST(CurvatureCoupling, StiffnessMatchesKernelJacobian) {
   double kmax = 0.0;
   for (double k : m.bond_curvature()) kmax = std::max(kmax, std::abs(k));
   EXPECT_NEAR(kmax, 1.0 / 0.5, 0.05);  // hoop bonds: k_n = 1/R
-  std::vector<std::int64_t> map(m.n_dofs());
-  for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
-  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false));
-  std::vector<double> q(m.n_dofs(), 0.0), f(m.n_dofs()), f0(m.n_dofs());
-  m.internal_forces(q.data(), f0.data());
-  double err = 0, scale = K.cwiseAbs().maxCoeff();
-  for (std::int64_t j = 0; j < m.n_dofs(); ++j) {
-    q[j] = 1.0;
-    m.internal_forces(q.data(), f.data());
-    q[j] = 0.0;
-    for (std::int64_t i = 0; i < m.n_dofs(); ++i)
-      err = std::max(err, std::abs(-(f[i] - f0[i]) - K(i, j)));
-  }
-  EXPECT_LT(err / scale, 1e-12);
+  EXPECT_LT(test::kernel_jacobian_error(m), 1e-12);
   auto flat = test::build("material: {E: 200.0e9, nu: 0.3}\nmodel: {curvature_coupling: true}\n"
                           "shell:\n  geometry: {type: plate, length: 1, width: 1, nx: 5, ny: 5}\n"
                           "  thickness: 0.05\n");

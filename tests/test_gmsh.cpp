@@ -602,13 +602,28 @@ TEST(Gmsh, Version22GroupsPerElement) {
   EXPECT_EQ(m.node_tags, (std::vector<long long>{1, 2, 3, 4}));
 }
 
+// A malformed file made from a good one by one edit: replace `from` by `to`; the message must
+// name the line holding `marker` (in the edited file) and contain `reason`.
+struct EditCase {
+  const char* label;
+  std::string from, to, marker, reason;
+};
+
+void expect_error_at_line(const std::string& good, const EditCase& k) {
+  std::string text = good;
+  const auto pos = text.find(k.from);
+  ASSERT_NE(pos, std::string::npos) << k.label;
+  text.replace(pos, k.from.size(), k.to);
+  const auto file = write_temp(k.label, text);
+  const Error e = error_of([&] { read_gmsh(file); });
+  EXPECT_EQ(e.where(), file.string() + ":" + std::to_string(line_of(text, k.marker)))
+      << k.label << ": " << e.what();
+  EXPECT_NE(e.reason().find(k.reason), std::string::npos) << k.label << ": " << e.what();
+}
+
 TEST(Gmsh, MalformedVersion22NamesFileAndLine) {
-  struct Case {
-    const char* label;
-    std::string from, to, marker, reason;
-  };
   const std::string good = kVersion22;
-  const std::vector<Case> cases = {
+  const std::vector<EditCase> cases = {
       {"coord", "3 1 1 0\n", "3 1 x 0\n", "3 1 x 0", "expected a finite number"},
       {"node_tag", "5 2 2 0 6 3 4 1", "5 2 2 0 6 3 4 9", "5 2 2 0 6 3 4 9", "refers to node 9"},
       {"dup_node", "4 0 1 0", "3 0 1 0", "3 0 1 0", "duplicate node tag 3"},
@@ -623,30 +638,13 @@ TEST(Gmsh, MalformedVersion22NamesFileAndLine) {
       {"end", "$EndNodes", "$EndNode", "$EndNode", "expected $EndNodes"},
       {"quote", "2 2 \"sheet\"", "2 2 sheet", "2 2 sheet", "expected a quoted"},
   };
-  for (const Case& k : cases) {
-    std::string text = good;
-    const auto pos = text.find(k.from);
-    ASSERT_NE(pos, std::string::npos) << k.label;
-    text.replace(pos, k.from.size(), k.to);
-    const auto file = write_temp(k.label, text);
-    const Error e = error_of([&] { read_gmsh(file); });
-    EXPECT_EQ(e.where(), file.string() + ":" + std::to_string(line_of(text, k.marker)))
-        << k.label << ": " << e.what();
-    EXPECT_NE(e.reason().find(k.reason), std::string::npos) << k.label << ": " << e.what();
-  }
+  for (const EditCase& k : cases) expect_error_at_line(good, k);
 }
 
-// Each case: a file made from kNoLineElements with one edit, the marker of the line the
-// message must name, and a word of the reason.
+// Each case: a file made from kNoLineElements with one edit (EditCase).
 TEST(Gmsh, MalformedFilesNameFileAndLine) {
-  struct Case {
-    const char* label;
-    std::string from, to;  // replace `from` by `to` in the good file
-    std::string marker;    // text on the line named (in the edited file)
-    std::string reason;
-  };
   const std::string good = kNoLineElements;
-  const std::vector<Case> cases = {
+  const std::vector<EditCase> cases = {
       {"coord", "2 0 0\n", "2 abc 0\n", "2 abc 0", "expected a finite number"},
       {"nan", "2 0 0\n", "2 nan 0\n", "2 nan 0", "expected a finite number"},
       {"node_tag", "2 2 3 6 5", "2 2 3 6 7", "2 2 3 6 7", "refers to node 7"},
@@ -666,17 +664,7 @@ TEST(Gmsh, MalformedFilesNameFileAndLine) {
       {"not_msh", "$MeshFormat", "$MeshFormt", "$MeshFormt", "not a Gmsh MSH file"},
       {"v3", "4.1 0 8", "3.0 0 8", "3.0 0 8", "version 3.0 is not supported"},
   };
-  for (const Case& k : cases) {
-    std::string text = good;
-    const auto pos = text.find(k.from);
-    ASSERT_NE(pos, std::string::npos) << k.label;
-    text.replace(pos, k.from.size(), k.to);
-    const auto file = write_temp(k.label, text);
-    const Error e = error_of([&] { read_gmsh(file); });
-    EXPECT_EQ(e.where(), file.string() + ":" + std::to_string(line_of(text, k.marker)))
-        << k.label << ": " << e.what();
-    EXPECT_NE(e.reason().find(k.reason), std::string::npos) << k.label << ": " << e.what();
-  }
+  for (const EditCase& k : cases) expect_error_at_line(good, k);
 
   // Truncated inside $Nodes: the message names the last line and what was expected.
   const std::string cut = good.substr(0, good.find("1 1 0\n2 1 0\n"));

@@ -386,21 +386,11 @@ TEST(Drilling, ConsistentRotationGivesNoMoment) {
 TEST(Stiffness, AssembledMatchesKernelJacobian) {
   auto b = build(plate_yaml(7, 0.7, 0.05, 1.0 / 3.0, "", "[left]"));
   const auto& m = b.model;
+  EXPECT_LT(test::kernel_jacobian_error(m), 1e-12);
   std::vector<std::int64_t> map(m.n_dofs());
   for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
-  SparseMatrix K = assemble_bond_stiffness(m, map, m.n_dofs(), false);
-  Eigen::MatrixXd Kd = Eigen::MatrixXd(K);
-  std::vector<double> q(m.n_dofs(), 0.0), f(m.n_dofs()), f0(m.n_dofs());
-  m.internal_forces(q.data(), f0.data());
-  double err = 0, scale = Kd.cwiseAbs().maxCoeff();
-  for (std::int64_t j = 0; j < m.n_dofs(); ++j) {
-    q[j] = 1.0;
-    m.internal_forces(q.data(), f.data());
-    q[j] = 0.0;
-    for (std::int64_t i = 0; i < m.n_dofs(); ++i)
-      err = std::max(err, std::abs(-(f[i] - f0[i]) - Kd(i, j)));
-  }
-  EXPECT_LT(err / scale, 1e-12);
+  const double scale =
+      Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false)).cwiseAbs().maxCoeff();
   // And the symmetric-drilling variant is symmetric.
   SparseMatrix Ks = assemble_bond_stiffness(m, map, m.n_dofs(), true);
   Eigen::MatrixXd Ksd = Eigen::MatrixXd(Ks);

@@ -1,10 +1,13 @@
 // Helpers shared by the tests: small models built from YAML text.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "io/case.hpp"
 #include "model/shell_model.hpp"
+#include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
 
 namespace pdshell::test {
@@ -59,6 +62,25 @@ inline Built build(const std::string& yaml, const std::vector<std::string>& over
   Case c = read_case_text(yaml, "test.yaml", overrides);
   ShellModel model(c.cloud, c.model);
   return Built{std::move(c), std::move(model)};
+}
+
+// max |K + ∂f/∂q| / max |K| of the assembled bond stiffness K (unsymmetric drilling rows)
+// against the force kernel's Jacobian, column by column (f is linear in q).
+inline double kernel_jacobian_error(const ShellModel& m) {
+  std::vector<std::int64_t> map(m.n_dofs());
+  for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
+  const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false));
+  std::vector<double> q(m.n_dofs(), 0.0), f(m.n_dofs()), f0(m.n_dofs());
+  m.internal_forces(q.data(), f0.data());
+  double err = 0.0;
+  for (std::int64_t j = 0; j < m.n_dofs(); ++j) {
+    q[j] = 1.0;
+    m.internal_forces(q.data(), f.data());
+    q[j] = 0.0;
+    for (std::int64_t i = 0; i < m.n_dofs(); ++i)
+      err = std::max(err, std::abs(-(f[i] - f0[i]) - K(i, j)));
+  }
+  return err / K.cwiseAbs().maxCoeff();
 }
 
 }  // namespace pdshell::test

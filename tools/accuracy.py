@@ -26,23 +26,20 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NAMES = ["u1", "u2", "un", "r1", "r2", "rn"]
 CASES = [
     dict(key="flat L/h=10", yaml="examples/01_flat_shell/case.yaml", ref="flat_shell_L10_ccx.csv",
-         solid="flat_shell_L10_solid_ccx.csv", kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         solid="flat_shell_L10_solid_ccx.csv", kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     dict(key="flat L/h=100", yaml="examples/01_flat_shell/thin.yaml", ref="flat_shell_L100_ccx.csv",
-         solid="flat_shell_L100_solid_ccx.csv", kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         solid="flat_shell_L100_solid_ccx.csv", kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     dict(key="panel R=3", yaml="examples/02_curved_panel/case.yaml", ref="curved_panel_R3_ccx.csv",
-         solid="curved_panel_R3_solid_ccx.csv", kind="curved", clamp="angle_min", n=None),
+         solid="curved_panel_R3_solid_ccx.csv", kind="curved", n=None),
     dict(key="panel R=1", yaml="examples/02_curved_panel/r1.yaml", ref="curved_panel_R1_ccx.csv",
-         solid="curved_panel_R1_solid_ccx.csv", kind="curved", clamp="angle_min", n=None),
+         solid="curved_panel_R1_solid_ccx.csv", kind="curved", n=None),
     dict(key="flat L/h=1000", yaml="examples/01_flat_shell/very_thin.yaml", ref="flat_shell_L1000_ccx.csv",
-         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     dict(key="heated plate", yaml="examples/01_flat_shell/heated.yaml", ref="heated_plate_ccx.csv",
-         kind="flat", clamp="left", n=("shell.geometry.nx", "shell.geometry.ny")),
+         kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     # parts in the case's order; the CSV's part column: 0 panel, 1 s1, 2 s2
     dict(key="stiffened 2 stringers", yaml="examples/03_stiffened_panel/two_stringers.yaml",
          ref="stiffened_panel_ccx.csv", kind="stiffened",
-         # pdshell refuses mirrored layer points shared by two parts: the panel's curved ends
-         # (where the stringers end) and the stringer ends keep their fixed layers
-         clamp={0: (["angle_min", "angle_max"], ["axial_min", "axial_max"])},
          parts=["panel", "s1", "s2"], groups=[("panel", [0]), ("stringers", [1, 2])], n=None),
 ]
 # A group whose reference norm is negligible is not judged: (un) or (r1, r2) below NEGLIGIBLE
@@ -54,13 +51,7 @@ NEGLIGIBLE = 1e-8
 
 
 def mirror(edge):
-    """The clamp as mirrored layers: edge (one part, `shell:`) or {part index: [edges]}."""
-    if isinstance(edge, dict):   # {part: (mirrored edges, edges that keep fixed layers)}
-        out = []
-        for k, (edges, fixed) in edge.items():
-            out += [f"parts.{k}.clamped=[{', '.join(fixed)}]", f"parts.{k}.supports=[" + ", ".join(
-                f"{{edge: {e}, mirror: [ux, uy, uz, rx, ry, rz]}}" for e in edges) + "]"]
-        return out
+    """The clamp of a one-part case (`shell:`) as mirrored layers on edge."""
     return ["shell.clamped=[]",
             f"shell.supports=[{{edge: {edge}, mirror: [ux, uy, uz, rx, ry, rz]}}]"]
 
@@ -88,19 +79,7 @@ def errors(points, ref, kind):
     else:
         a, b = ref["x"], ref["theta_deg"]
         pa, pb = points["x"], np.degrees(np.arctan2(points["z"], points["y"]))
-    xs, ys = np.unique(a), np.unique(b)
-
-    def interp(name):
-        g = np.zeros((ys.size, xs.size))
-        g[np.searchsorted(ys, b), np.searchsorted(xs, a)] = ref[name]
-        x, y = np.clip(pa, xs[0], xs[-1]), np.clip(pb, ys[0], ys[-1])
-        i = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, xs.size - 2)
-        j = np.clip(np.searchsorted(ys, y, side="right") - 1, 0, ys.size - 2)
-        tx, ty = (x - xs[i]) / (xs[i + 1] - xs[i]), (y - ys[j]) / (ys[j + 1] - ys[j])
-        return ((1 - tx) * (1 - ty) * g[j, i] + tx * (1 - ty) * g[j, i + 1] +
-                (1 - tx) * ty * g[j + 1, i] + tx * ty * g[j + 1, i + 1])
-
-    F = {k: interp(k) for k in ["ux", "uy", "uz", "rx", "ry", "rz"]}
+    F = {k: interp_grid(a, b, ref[k], pa, pb) for k in ["ux", "uy", "uz", "rx", "ry", "rz"]}
     P = {k: points[k] for k in F}
     if kind == "flat":
         local = lambda Q: [Q["ux"], Q["uy"], Q["uz"], Q["rx"], Q["ry"], Q["rz"]]
@@ -150,7 +129,6 @@ def errors_stiffened(points, ref, case):
             sel = ppart == pnames[k] if ppart.dtype.kind in "UO" else ppart == k
             P = {c: np.asarray(v)[sel] for c, v in points.items() if c != "part"}
             if k == 0:
-                th = np.arctan2(R["z"], R["y"])
                 sa, ta = P["x"], np.degrees(np.arctan2(P["z"], P["y"]))
                 frames = lambda th: (np.array([1.0 + 0 * th, 0 * th, 0 * th]),
                                      np.array([0 * th, -np.sin(th), np.cos(th)]),

@@ -58,14 +58,14 @@ CASES = {
     "L100": dict(yaml="examples/01_flat_shell/thin.yaml",
                  ref="tests/reference/flat_shell_L100_ccx_resultants.csv", label="L/h = 100"),
 }
-# The formulations of tools/accuracy.py (one list: seed, corrected, ...), with the flat plate's
-# clamp on its left edge, and lc+mirror: the seed's formulation with the lattice correction and
-# the mirrored clamp only (the corrected formulation's surface-corrected weights make the derived
-# fields worse near edges, docs/verification.md).
+# The formulations of tools/accuracy.py (one list: seed, corrected, ...), and lc+mirror: the
+# seed's formulation with the lattice correction and the mirrored clamp only (the corrected
+# formulation's surface-corrected weights make the derived fields worse near edges,
+# docs/verification.md).
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import accuracy  # noqa: E402
 
-FORMULATIONS = {tag: sets({"clamp": "left"}) for tag, _, sets in accuracy.FORMULATIONS}
+FORMULATIONS = {tag: sets({}) for tag, _, sets in accuracy.FORMULATIONS}
 FORMULATIONS["lc+mirror"] = ["model.formulation=seed", "model.lattice_correction=true"] + accuracy.mirror("left")
 
 

@@ -151,7 +151,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
       // The edge rows, with the vector from the cell centre to its edge side's middle.
       auto on_edge = [&](int e, double se, double te, double l) {
         edge[e]->push_back(p), elen[e]->push_back(l);
-        eoff[e]->push_back(metric(sp, se, te).x - m.x);
+        eoff[e]->push_back(sp.r(se, te) - m.x);
       };
       if (i == 0 && edge[0]) on_edge(0, sp.s0, t, lt);
       if (i == sp.ns - 1 && edge[1]) on_edge(1, sp.s1, t, lt);

@@ -40,6 +40,7 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
   const double* q = a.q;
   const double* T = a.T;
   const Index* op = a.owner_point;
+  const double* const kn = a.kn;  // the curvature coupling's k_n per bond, or none
   for (Index k = k0; k < k1; ++k) {
     const Index P = op[k];
     const double* qk = q + kDofsPerPoint * P;
@@ -79,10 +80,9 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
       if constexpr (Thermal) ftm -= (ck.ba * Aj + cj.ba * Ak) * TT;
       const double bbc = ck.bb * Aj + cj.bb * Ak;
       double ebc = eb;
-      if (a.kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b
-        const double kn = a.kn[i];
-        ftm -= bbc * kn * eb;
-        ebc -= kn * (Thermal ? e - alpha * TT : e);
+      if (kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b
+        ftm -= bbc * kn[i] * eb;
+        ebc -= kn[i] * (Thermal ? e - alpha * TT : e);
       }
       const double ft = om * ftm;
       const double ws = om * (ck.s * Aj + cj.s * Ak) * gamma;

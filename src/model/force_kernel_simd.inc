@@ -220,6 +220,8 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
   const double* T = a.T;
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;  // field f of owner j at cf[8 j + f]
+  // The curvature coupling's k_n per bond: only stored frames can be curved.
+  const double* const kn = G == kStored ? a.kn : nullptr;
   for (Index k = k0; k < k1; ++k) {
     const Index P = op[k];
     const double* qk = q + kDofsPerPoint * P;
@@ -266,12 +268,10 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       if constexpr (Thermal) ftm -= coef_sum<Uniform>(ck.ba, cf + 2, jc, Aj_all, Ak) * TT;
       const V bbc = coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak);
       V ebc = eb;
-      if constexpr (G == kStored) {
-        if (a.kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b (the scalar kernel's)
-          const V kn = bond_values(a.kn, c, ln);
-          ftm -= bbc * kn * eb;
-          ebc -= kn * (Thermal ? e - alpha * TT : e);
-        }
+      if (kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b (the scalar kernel's)
+        const V kc = bond_values(kn, c, ln);
+        ftm -= bbc * kc * eb;
+        ebc -= kc * (Thermal ? e - alpha * TT : e);
       }
       const V ft = om * ftm;
       const V ws = om * coef_sum<Uniform>(ck.s, cf + 3, jc, Aj_all, Ak) * gamma;
