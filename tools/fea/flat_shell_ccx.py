@@ -126,14 +126,9 @@ class Mesh:
 
 
 # --------------------------------------------------------------------------- deck
-def write_deck(path, mesh, h, px, pz, E, nu, stresses=False, material="iso", e3_factor=1.0):
-    """stresses: also write the expanded (3D) nodal stresses (--resultants);
-    material, e3_factor: common.material_lines (iso: the committed references)."""
-    out = []
-    out.append("** flat_shell_ccx.py: clamped square plate, edge line load, S8R")
-    out.append(f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} px={px} pz={pz} "
-               f"nel={mesh.nx}x{mesh.ny}")
-    out.append("*NODE, NSET=NALL")
+def plate_mesh_lines(mesh):
+    """The deck's *NODE (NALL, z = 0), *ELEMENT (S8R, EALL) and the clamp's *NSET LEFT (x = 0)."""
+    out = ["*NODE, NSET=NALL"]
     for n, i, j in mesh.nodes():
         x, y = mesh.xy(i, j)
         out.append(f"{n}, {x:.15g}, {y:.15g}, 0.0")
@@ -142,6 +137,17 @@ def write_deck(path, mesh, h, px, pz, E, nu, stresses=False, material="iso", e3_
         out.append(f"{e}, " + ", ".join(str(k) for k in c))
     out.append("*NSET, NSET=LEFT")
     out.extend(str(mesh.nid(0, j)) for j in range(mesh.nj))
+    return out
+
+
+def write_deck(path, mesh, h, px, pz, E, nu, stresses=False, material="iso", e3_factor=1.0):
+    """stresses: also write the expanded (3D) nodal stresses (--resultants);
+    material, e3_factor: common.material_lines (iso: the committed references)."""
+    out = []
+    out.append("** flat_shell_ccx.py: clamped square plate, edge line load, S8R")
+    out.append(f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} px={px} pz={pz} "
+               f"nel={mesh.nx}x{mesh.ny}")
+    out.extend(plate_mesh_lines(mesh))
     out.append("*NSET, NSET=RIGHT")
     out.extend(str(mesh.nid(mesh.ni - 1, j)) for j in range(mesh.nj))
     out.append("*MATERIAL, NAME=MAT")

@@ -48,16 +48,8 @@ def temperature(x, y, T0, Tx, Ty):
 def write_deck(path, mesh, h, E, nu, alpha, T, material="iso"):
     """T(x, y): the temperature change at a shell node."""
     out = ["** heated_plate_ccx.py: clamped square plate, in-plane temperature gradient, S8R",
-           f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} alpha={alpha} nel={mesh.nx}x{mesh.ny}",
-           "*NODE, NSET=NALL"]
-    for n, i, j in mesh.nodes():
-        x, y = mesh.xy(i, j)
-        out.append(f"{n}, {x:.15g}, {y:.15g}, 0.0")
-    out.append("*ELEMENT, TYPE=S8R, ELSET=EALL")
-    for e, c in mesh.elements():
-        out.append(f"{e}, " + ", ".join(str(k) for k in c))
-    out.append("*NSET, NSET=LEFT")
-    out.extend(str(mesh.nid(0, j)) for j in range(mesh.nj))
+           f"** L={mesh.L} W={mesh.W} h={h} E={E} nu={nu} alpha={alpha} nel={mesh.nx}x{mesh.ny}"]
+    out.extend(fs.plate_mesh_lines(mesh))
     out.append("*MATERIAL, NAME=MAT")
     out.extend(common.material_lines(E, nu, material))
     out.append("*EXPANSION")
