@@ -92,7 +92,7 @@ example_test(example_01_flat_shell_thin 01_flat_shell/thin.yaml ex01thin
 example_test(example_02_curved_panel 02_curved_panel/case.yaml ex02
   shell.geometry.n_axial=30 shell.geometry.n_hoop=30)
 example_test(example_02_curved_panel_r1 02_curved_panel/r1.yaml ex02r1
-  shell.geometry.n_axial=30 shell.geometry.n_hoop=10)
+  shell.geometry.n_axial=60 shell.geometry.n_hoop=20)
 example_test(example_02_scordelis_lo 02_scordelis_lo/case.yaml ex02sl
   shell.geometry.n_axial=23 shell.geometry.n_hoop=16)
 example_test(example_03b_t_joint 03b_t_joint/case.yaml ex03b

@@ -62,17 +62,19 @@ def main(name, d):
     if static:
         balance(s)
     if name.startswith("example_01_flat_shell"):
-        # Against the CalculiX S8R reference's largest deflection; measured 1.050 (L/h 10) and
-        # 0.792 (L/h 100: δ = 7.5 h at 20 × 20 locks in shear).
+        # Against the CalculiX S8R reference's largest deflection at 20 × 20; measured 0.953
+        # (L/h 10) and 0.943 (L/h 100) with the corrected formulation, which converges from below
+        # (0.985 and 0.975 at 50 × 50); the seed's gave 1.050 and 0.792 (δ = 7.5 h locks in shear).
         ref = reference("flat_shell_L10_ccx.csv" if name.endswith("shell") else "flat_shell_L100_ccx.csv")
-        lo, hi = (0.95, 1.10) if name.endswith("shell") else (0.70, 1.05)
+        lo, hi = (0.93, 1.00) if name.endswith("shell") else (0.92, 1.00)
         ratio_check(max(abs(v) for v in p["uz"]), max(abs(v) for v in ref["uz"]), lo, hi,
                     "max |uz| against CalculiX")
     elif name.startswith("example_02_curved_panel"):
-        # Measured 1.018 (R = 3) and 1.089 (R = 1) at the coarse grids.
+        # Measured with the corrected formulation 0.967 (R = 3, 30 × 30) and 0.958 (R = 1,
+        # 60 × 20; 0.907 at 30 × 10, 0.985 at 150 × 50: from below); the seed's 1.018 and 1.089.
         r1 = name.endswith("r1")
         ref = reference("curved_panel_R1_ccx.csv" if r1 else "curved_panel_R3_ccx.csv")
-        lo, hi = (0.95, 1.15) if r1 else (0.95, 1.06)
+        lo, hi = (0.94, 1.00) if r1 else (0.95, 1.00)
         ratio_check(max(norm3(p, i) for i in range(n)), max(norm3(ref, i) for i in range(len(ref["ux"]))),
                     lo, hi, "max |u| against CalculiX")
     elif name == "example_02_scordelis_lo":

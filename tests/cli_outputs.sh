@@ -92,19 +92,19 @@ shell:
   clamped: [left]
 loads:
   - {type: pressure, value: 1.0e4}
-solver: {type: explicit, end_time: 2.0e-4, dt: 2.0e-6}
+solver: {type: explicit, end_time: 8.0e-5, dt: 8.0e-7}
 output: {plots: false, vtu: false, probe_every: 5, probes: [{name: tip, at: [0.12, 0.06, 0]}]}
 YAML
 out=$("$exe" check "$tmp/explicit.yaml" 2>&1) || { echo "FAIL: check explicit: $out"; fail=1; }
-case "$out" in *"explicit: stable step"*"dt 2e-06 s (user), 100 steps"*) echo "ok   check prints the explicit step and count" ;;
+case "$out" in *"explicit: stable step"*"dt 8e-07 s (user), 100 steps"*) echo "ok   check prints the explicit step and count" ;;
   *) echo "FAIL: check's explicit line: $out"; fail=1 ;; esac
 "$exe" run "$tmp/explicit.yaml" -o "$tmp/e" 2>"$tmp/e.log" || { echo "FAIL: explicit run"; cat "$tmp/e.log"; exit 1; }
 "$py" - "$tmp/e" <<'PY' || fail=1
 import csv, json, sys
 d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
-assert "final_residual" not in s and s["steps"] == 100 and s["dt"] == 2e-6, s
-assert abs(s["end_time"] - 2e-4) < 1e-15 and "energy" in s and s["energy"]["external_work"] != 0
+assert "final_residual" not in s and s["steps"] == 100 and s["dt"] == 8e-7, s
+assert abs(s["end_time"] - 8e-5) < 1e-15 and "energy" in s and s["energy"]["external_work"] != 0
 assert "shell.left" in s["reactions"], s["reactions"]
 p = list(csv.DictReader(open(d + "/probes.csv")))
 assert [int(float(x["step"])) for x in p] == list(range(0, 101, 5)), [x["step"] for x in p]

@@ -76,7 +76,8 @@ TEST(Curved, RigidMotionOfClosedCylinderIsForceFree) {
 // (membrane–bending coupling of curved shells, docs/model.md §6): the dilatation of an interior point.
 TEST(Curved, NormalDisplacementGivesHoopStrain) {
   const double R = 2.0, w = 1e-4;
-  auto b = test::build(panel_yaml(20, 250, R, "[0, 360]"));  // square cells: 0.05 x 0.050
+  // The seed's lattice sums (no lattice correction): θ ≈ 0.98 of the strain.
+  auto b = test::build(panel_yaml(20, 250, R, "[0, 360]"), {"model.formulation=seed"});
   const auto& m = b.model;
   auto q = field(m, [&](const Vec3& x, double* d) {
     const Vec3 n = Vec3(0, x[1], x[2]).normalized();

@@ -98,7 +98,8 @@ namespace {
 // PD solution committed before curved shells existed (tests/reference/flat_shell_pd_20x20.csv).
 TEST(FlatRegression, UnchangedByFrameMachinery) {
   auto b = test::build_file("examples/01_flat_shell/case.yaml",
-                            {"shell.geometry.nx=20", "shell.geometry.ny=20"});
+                            {"shell.geometry.nx=20", "shell.geometry.ny=20",
+                             "model.formulation=seed"});
   SolverSettings s;
   s.progress_interval_s = 0;
   s.tolerance = 1e-12;

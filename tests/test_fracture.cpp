@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "core/error.hpp"
 #include "test_util.hpp"
@@ -26,8 +27,9 @@ std::vector<HistoryRow> run_history(test::Built& b) {
 // controlled remote tension. Griffith with Feddersen's finite-width factor:
 // σc = sqrt(E Gc / (π a)) / sqrt(sec(π a / W)). The PD crack starts to grow (first bond beyond
 // the initial crack) within 10 % of σc, and nothing breaks below 0.8 σc.
-TEST(Fracture, GriffithCentreCrack) {
-  auto b = test::build_file("tests/data/griffith.yaml");
+void griffith_centre_crack(const std::string& formulation) {
+  SCOPED_TRACE(formulation);
+  auto b = test::build_file("tests/data/griffith.yaml", {"model.formulation=" + formulation});
   const double E = 200e9, Gc = 1000.0, a = 0.2, W = 1.0, h = 0.01;
   const double pi = std::acos(-1.0);
   const double sigma_c = std::sqrt(E * Gc / (pi * a)) / std::sqrt(1.0 / std::cos(pi * a / W));
@@ -48,8 +50,8 @@ TEST(Fracture, GriffithCentreCrack) {
       EXPECT_EQ(r.crack_extension, 0.0) << "bonds broke at σ/σc = " << sigma / sigma_c;
     }
   }
-  std::printf("[ griffith ] σc(LEFM) %.4g Pa; PD growth starts between %.4g and %.4g Pa "
-              "(%.3f–%.3f σc), peak %.4g Pa (%.3f σc)\n",
+  std::printf("[ griffith ] %s: σc(LEFM) %.4g Pa; PD growth starts between %.4g and %.4g Pa "
+              "(%.3f–%.3f σc), peak %.4g Pa (%.3f σc)\n", formulation.c_str(),
               sigma_c, before, onset, before / sigma_c, onset / sigma_c, peak, peak / sigma_c);
   EXPECT_GE(below, 5) << "too few steps below 0.8 σc to check (d)";
   ASSERT_GT(onset, 0.0) << "the crack never grew";
@@ -57,12 +59,19 @@ TEST(Fracture, GriffithCentreCrack) {
   EXPECT_NEAR(before / sigma_c, 1.0, 0.10);
 }
 
+// Measured at this resolution: onset 0.981–0.997 σc (corrected, the default), 0.976–0.992 σc
+// (seed); peak 1.098 and 1.049 σc.
+TEST(Fracture, GriffithCentreCrack) { griffith_centre_crack("corrected"); }
+TEST(Fracture, GriffithCentreCrackSeedFormulation) { griffith_centre_crack("seed"); }
+
 // (b) + (d): the double-torsion plate (seed §7.4) under displacement control, 30 × 90 points.
 // LEFM: P = KIc / (Wm sqrt(3 (1 + ν) / (W t³ tn ψ))), ψ = 1 − 0.6302 τ + 1.20 τ exp(−π/τ),
 // τ = 2t/W, Wm = the moment arm from the ball line to the load line of the actual points.
-TEST(Fracture, DoubleTorsionSteadyLoad) {
+void double_torsion_steady_load(const std::string& formulation) {
+  SCOPED_TRACE(formulation);
   auto b = test::build_file("tests/data/double_torsion_displacement.yaml",
-                            {"shell.geometry.nx=30", "shell.geometry.ny=90"});
+                            {"shell.geometry.nx=30", "shell.geometry.ny=90",
+                             "model.formulation=" + formulation});
   const auto& cl = b.model.cloud();
   // The load points are the ones with a prescribed non-zero uz; the balls the other uz-fixed ones.
   double x_load = 1e9, x_ball = 1e9;
@@ -100,13 +109,17 @@ TEST(Fracture, DoubleTorsionSteadyLoad) {
   ASSERT_GE(growing.size(), 2u) << "no steady growth";
   std::sort(growing.begin(), growing.end());
   const double P_pd = growing[growing.size() / 2];
-  std::printf("[ dt       ] Wm %.4g m, P(LEFM) %.4g N, PD steady load %.4g N (%+.1f %%)\n", Wm,
-              P_lefm, P_pd, 100 * (P_pd / P_lefm - 1));
+  std::printf("[ dt       ] %s: Wm %.4g m, P(LEFM) %.4g N, PD steady load %.4g N (%+.1f %%)\n",
+              formulation.c_str(), Wm, P_lefm, P_pd, 100 * (P_pd / P_lefm - 1));
   EXPECT_GE(below, 3) << "too few steps below 0.8 P to check (d)";
   EXPECT_NEAR(P_pd / P_lefm, 1.0, 0.15);
   // Steady: the load hardly changes while the crack runs along the groove.
   EXPECT_LT((growing.back() - growing.front()) / P_pd, 0.10);
 }
+
+// Measured at 30 × 90: +4.5 % (corrected, the default), +6.5 % (seed).
+TEST(Fracture, DoubleTorsionSteadyLoad) { double_torsion_steady_load("corrected"); }
+TEST(Fracture, DoubleTorsionSteadyLoadSeedFormulation) { double_torsion_steady_load("seed"); }
 
 }  // namespace
 }  // namespace pdshell

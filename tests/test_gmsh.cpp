@@ -745,6 +745,8 @@ namespace {
 // the chord-vs-arc discretisation (element centroids lie R(1 − cos(Δθ/2)) inside the arc). Both
 // use the same horizon spacing (the mesh's automatic one is sqrt(area), the generator's the
 // larger cell side: 0.3% apart here, which alone changes the stiffness ∝ 1/δ³ by 1%).
+// A mesh's clamped group is fixed layers; the generator's panel gets fixed layers too (its
+// `clamped` edge would be mirrored layers in the corrected formulation).
 TEST(GmshCase, CurvedPanelMatchesGenerator) {
   const std::string mat = "material: {E: 200.0e9, nu: 0.27}\n";
   const std::string mesh = mat +
@@ -754,7 +756,8 @@ TEST(GmshCase, CurvedPanelMatchesGenerator) {
       "loads:\n  - {type: edge_load, edge: free_edge, force_per_length: [0, 0, -1.0e7]}\n";
   const std::string gen = mat +
       "shell:\n  geometry: {type: cylinder_panel, radius: 3.0, angle: [75, 90], length: 0.7907, "
-      "n_axial: 20, n_hoop: 20}\n  thickness: 0.1\n  clamped: [angle_min]\n  horizon_spacing: 0.0394\n"
+      "n_axial: 20, n_hoop: 20}\n  thickness: 0.1\n  horizon_spacing: 0.0394\n"
+      "  supports: [{edge: angle_min, dofs: [ux, uy, uz, rx, ry, rz]}]\n"
       "loads:\n  - {type: edge_load, edge: angle_max, force_per_length: [0, 0, -1.0e7]}\n";
   auto a = test::build(mesh), b = test::build(gen);
   ASSERT_EQ(a.model.n_points(), b.model.n_points());

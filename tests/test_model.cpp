@@ -47,7 +47,8 @@ double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra
                        double py);
 
 // Energy ratio W_pd / W_ccm at the centre of a 21x21 plate for one field.
-double energy_ratio(const EnergyCase& ec, double nu, const std::string& extra = "") {
+double energy_ratio(const EnergyCase& ec, double nu,
+                    const std::string& extra = "model: {formulation: seed}\n") {
   return energy_ratio_at(ec, nu, extra, 0.5, 0.5);
 }
 
@@ -88,8 +89,8 @@ double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra
 // (θ = θb = 0 on the edge family, which is symmetric about the edge normal; k0 = 0: no drilling
 // energy from the shear's bond rotation). Without it the edge owner has about half the energy.
 TEST(SurfaceCorrection, FreeEdgeOwnerHasTheClassicalEnergy) {
-  const std::string sc = "model: {k0: 0, lattice_correction: true, surface_correction: true}\n";
-  const std::string lc = "model: {k0: 0, lattice_correction: true}\n";
+  const std::string sc = "model: {formulation: seed, k0: 0, lattice_correction: true, surface_correction: true}\n";
+  const std::string lc = "model: {formulation: seed, k0: 0, lattice_correction: true}\n";
   for (const EnergyCase& ec : {EnergyCase{"shear", 0, 0, 2e-3, 0, 0, 0, 0, 0},
                                EnergyCase{"twist", 0, 0, 0, 0, 0, 4e-2, 0, 0}}) {
     const double edge = energy_ratio_at(ec, 0.3, sc, 0.5, 0.0);      // the first row
@@ -109,7 +110,7 @@ TEST(SurfaceCorrection, FreeEdgeOwnerHasTheClassicalEnergy) {
 TEST(ShearStabilization, ScalesTheShearEnergy) {
   const EnergyCase ec{"gxz", 0, 0, 0, 0, 0, 0, 1e-3, 0};
   const double h = 0.05, delta = 3.015 / 21.0, alpha = 1.0;
-  const double r = energy_ratio(ec, 0.3, "model: {lattice_correction: true, shear_stabilization: 1.0}\n");
+  const double r = energy_ratio(ec, 0.3, "model: {formulation: seed, lattice_correction: true, shear_stabilization: 1.0}\n");
   EXPECT_NEAR(r, h * h / (h * h + alpha * delta * delta), 1e-3);
 }
 
@@ -144,7 +145,7 @@ class HomogeneousEnergyCorrected : public ::testing::TestWithParam<EnergyCase> {
 
 TEST_P(HomogeneousEnergyCorrected, LatticeCorrectionIsExactForAnyPoisson) {
   const EnergyCase ec = GetParam();
-  const std::string corr = "model: {lattice_correction: true}\n";
+  const std::string corr = "model: {formulation: seed, lattice_correction: true}\n";
   for (double nu : {0.45, 0.3, 0.0}) {
     const double r = energy_ratio(ec, nu, corr);
     EXPECT_NEAR(r, 1.0, 0.005) << ec.name << " nu " << nu;
@@ -174,7 +175,7 @@ TEST(HomogeneousEnergyLattice, FortyFiveDegreeShearMatchesLatticeMoments) {
   const double expected = (2 * S4 - 2 * S22) / (pi * m * m * m / 3.0);
   // k0 = 0: this field has an in-plane bond rotation λ that the drilling penalty would also see.
   const double ratio =
-      energy_ratio(EnergyCase{"shear45", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}, 0.3, "model: {k0: 0}\n");
+      energy_ratio(EnergyCase{"shear45", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}, 0.3, "model: {formulation: seed, k0: 0}\n");
   EXPECT_NEAR(ratio, expected, 1e-9);
   EXPECT_NEAR(expected, 1.0607, 1e-3);
 }
@@ -215,7 +216,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
-  auto b = build(plate_yaml(21, 1.0, 0.05, 0.3));
+  auto b = build(plate_yaml(21, 1.0, 0.05, 0.3, "model: {formulation: seed}\n"));
   auto q = field(b.model, [](const Vec3& x, double* d) {
     d[0] = 1e-3 * x[0];
     d[1] = 2e-3 * x[1];
@@ -231,7 +232,7 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
 // A small irregular model: jittered positions, tilted normals, random thickness and ΔT.
 Built random_model(double k0, bool corrected = false, bool coupled = false) {
   std::string yaml = plate_yaml(6, 0.6, 0.04, 0.27,
-                                "model: {k0: " + std::to_string(k0) + ", lattice_correction: " +
+                                "model: {formulation: seed, k0: " + std::to_string(k0) + ", lattice_correction: " +
                                     (corrected ? "true" : "false") + ", curvature_coupling: " +
                                     (coupled ? "true" : "false") + "}\n",
                                 "[]", 1.2e-5);
@@ -422,7 +423,11 @@ double max_relative_difference(const std::vector<double>& a, const std::vector<d
 }
 
 // The plate the kernel-path tests compare on (thermal: α = 1.2e-5, one clamped edge).
-std::string kernel_path_plate() { return plate_yaml(11, 1.0, 0.05, 0.3, "", "[left]", 1.2e-5); }
+// The seed formulation: one coefficient set for every owner (no surface correction), so every
+// fast path applies.
+std::string kernel_path_plate() {
+  return plate_yaml(11, 1.0, 0.05, 0.3, "model: {formulation: seed}\n", "[left]", 1.2e-5);
+}
 
 // The case built with a kernel fast path switched off by its environment variable (=0).
 Built build_without(const std::string& yaml, const char* variable) {

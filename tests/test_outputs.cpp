@@ -177,13 +177,28 @@ void expect_balance(const std::string& yaml, int expected_supports) {
   }
 }
 
+// The corrected formulation's drilling stiffness (drilling_factor 1) is not variational: the
+// reactions leave it out, or the moment about the normal would miss ~half the in-plane load's.
 TEST(Reactions, BalanceTheLoadsOnFixedLayers) {
   expect_balance(plate_yaml(20, 1.0, 0.05, 0.3,
+                            "  supports: [{edge: left, dofs: [ux, uy, uz, rx, ry, rz]},\n"
+                            "             {edge: right, dofs: [ux, uy, uz, rx, ry, rz]}]\n"
                             "loads:\n  - {type: pressure, value: 1.0e4}\n"
                             "  - {type: edge_load, edge: top, force_per_length: [1.0e3, 2.0e3, 0]}\n"
-                            "solver: {type: implicit}\n",
-                            "[left, right]"),
+                            "solver: {type: implicit}\n"),
                  2);
+}
+
+// The same with the corrected default's mirrored clamps, and on the seed's formulation.
+TEST(Reactions, BalanceTheLoadsOnClampsOfBothFormulations) {
+  for (const char* f : {"corrected", "seed"})
+    expect_balance(plate_yaml(20, 1.0, 0.05, 0.3,
+                              std::string("model: {formulation: ") + f + "}\n"
+                              "loads:\n  - {type: pressure, value: 1.0e4}\n"
+                              "  - {type: edge_load, edge: top, force_per_length: [1.0e3, 2.0e3, 0]}\n"
+                              "solver: {type: implicit}\n",
+                              "[left, right]"),
+                   2);
 }
 
 TEST(Reactions, BalanceTheLoadsOnMirroredLayersAndConstraints) {

@@ -57,8 +57,8 @@ def mirror(edge):
 
 
 FORMULATIONS = [
-    ("seed", "the seed's formulation (`model.formulation: seed`, today's default)", lambda c: ["model.formulation=seed"]),
-    ("corrected", "`model.formulation: corrected` (docs/model.md §12)", lambda c: ["model.formulation=corrected"]),
+    ("seed", "the seed's formulation (`model.formulation: seed`)", lambda c: ["model.formulation=seed"]),
+    ("corrected", "`model.formulation: corrected`, the default (docs/model.md §12)", lambda c: ["model.formulation=corrected"]),
     ("ks 5/6", "corrected with the transverse shear factor 5/6", lambda c: ["model.formulation=corrected", "material.ks=0.8333333333333334"]),
     ("no coupling", "corrected without the curvature coupling", lambda c: ["model.formulation=corrected", "model.curvature_coupling=false"]),
 ]

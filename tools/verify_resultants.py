@@ -10,7 +10,7 @@ Runs build/app/pdshell on examples/01_flat_shell/case.yaml (L/h = 10) and thin.y
 (L/h = 100) at N x N points (--set shell.geometry.nx=N shell.geometry.ny=N, plots and vtu
 off) with each formulation of tools/accuracy.py named in --formulations:
 
-  seed       the seed's formulation (today's default: fictitious-layer clamp);
+  seed       the seed's formulation (fictitious-layer clamp);
   lc+mirror  model.lattice_correction=true with the mirrored clamp
              (shell.clamped=[] 'shell.supports=[{edge: left, mirror: [ux, uy, uz, rx, ry, rz]}]').
 

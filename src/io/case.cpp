@@ -1158,11 +1158,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (!(r.default_m >= 1.0))
     model.fail("horizon_factor", "horizon factor m must be >= 1 (the horizon must not be smaller "
                                  "than the spacing)");
-  // The formulation sets the defaults of the keys below (docs/model.md §12): the seed's (still
-  // the default) or `corrected`.
-  const std::string formulation = model.get_string("formulation", "seed");
+  // The formulation sets the defaults of the keys below (docs/model.md §12): `corrected` (the
+  // default) or the seed's.
+  const std::string formulation = model.get_string("formulation", "corrected");
   if (formulation != "corrected" && formulation != "seed")
-    model.fail("formulation", "must be 'seed' (the default) or 'corrected', not '" + formulation + "'");
+    model.fail("formulation", "must be 'corrected' (the default) or 'seed', not '" + formulation + "'");
   r.seed = formulation == "seed";
   const bool corrected = !r.seed;
   c.model.k0 = model.get_double("k0", 1.0);

@@ -438,16 +438,29 @@ void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta
 }
 
 void ShellModel::internal_forces(const double* q, double* f) const {
+  forces_with(kernel_args(q), coef_.data(), f);
+}
+
+void ShellModel::internal_forces_without_drilling(const double* q, double* f) const {
+  // A copy of the coefficients with C = 0 (phase 2 writes its Π into the copy as well).
+  std::vector<kernel::Coefficients> coef = coef_;
+  for (auto& c : coef) c.c = 0.0;
   kernel::Args a = kernel_args(q);
+  a.coef = coef.data();
+  a.unit.c = 0.0;
+  forces_with(a, coef.data(), f);
+}
+
+void ShellModel::forces_with(kernel::Args a, kernel::Coefficients* coef, double* f) const {
   // Phase 1 with phase 2's θ-independent terms (one pass over the bonds) and the θ-dependent
   // part of phase 2's per-owner record (Π, Πb; the rest is set at construction), then the Π
   // terms. A distributed model completes θ after phase 1 and sets Π after that.
   a.a1 = c_.a1.data(), a.a2 = c_.a2.data(), a.ab = c_.ab.data();
-  if (!dilatation_exchange_) a.pi_out = coef_.data();
+  if (!dilatation_exchange_) a.pi_out = coef;
   dilatations(a, theta_.data(), theta_b_.data(), true);
   const Index n_own = cloud_.n_owners();
   if (dilatation_exchange_) {
-    a.pi_out = coef_.data();
+    a.pi_out = coef;
 #pragma omp parallel for schedule(static)
     for (Index k0 = 0; k0 < n_own; k0 += kBlock)
       kernel::pi_coefficients(a, k0, std::min(n_own, k0 + kBlock), theta_.data(), theta_b_.data());

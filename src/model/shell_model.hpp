@@ -109,6 +109,11 @@ class ShellModel {
   // Phase 2: nodal internal forces/moments f (size n_dofs), f = −∂U/∂q (drilling: see header).
   // Uses internal scratch space; not re-entrant on the same object.
   void internal_forces(const double* q, double* f) const;
+  // The same forces without the drilling penalty (Ct = 0): the variational part alone, which
+  // balances forces and moments exactly. Support reactions use it: the drilling term acts on
+  // the rotations only (its reaction on u is dropped, docs/model.md §4), so its moments on fixed
+  // rotations are not balanced by any force and are not a load the support carries.
+  void internal_forces_without_drilling(const double* q, double* f) const;
   // Strain energy per unit area W_k of every owner, including the drilling penalty [J/m²].
   std::vector<double> energy_density(const double* q) const;
   // Total strain energy U = Σ_k A_k W_k [J].
@@ -160,6 +165,8 @@ class ShellModel {
   void apply_surface_correction(const std::vector<double>& target);
   void detect_flat();
   kernel::Args kernel_args(const double* q) const;
+  // Phase 1 and 2 with the kernel arguments `a`, whose coefficient records are `coef` (written).
+  void forces_with(kernel::Args a, kernel::Coefficients* coef, double* f) const;
   kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
 
   PointCloud cloud_;

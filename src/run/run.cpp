@@ -371,6 +371,14 @@ int run_case(const std::string& file, const std::string& outdir,
                               implicit_distributed ? "explicit, adr or implicit"
                                                    : "explicit or adr (implicit needs a build "
                                                      "with PETSc: docs/cluster.md)"));
+    // Before any heavy work: the corrections' bond weights come from whole families and, for
+    // the surface correction, one solve over all the part's bonds.
+    if (c.model.lattice_correction || c.model.surface_correction)
+      throw Error(c.file.string() + ": model.formulation",
+                  "the corrected formulation (the default: lattice and surface corrections) is "
+                  "not distributed yet; run with one process, or set model.formulation: seed "
+                  "(or lattice_correction: false and surface_correction: false) to run on " +
+                      std::to_string(comm.size()) + " processes");
     part = distribute_case(c, comm, global);
   }
   // The families and constants: the longest step of the set-up on large models.

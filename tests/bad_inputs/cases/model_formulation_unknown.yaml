@@ -1,6 +1,6 @@
 # expect-rc: 2
 # expect: model.formulation
-# expect: must be 'seed' (the default) or 'corrected'
+# expect: must be 'corrected' (the default) or 'seed'
 material: {E: 200.0e9, nu: 0.3}
 model: {formulation: fancy}
 shell:
