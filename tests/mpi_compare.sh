@@ -16,8 +16,6 @@ petsc="${3:-}"
 source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/explicit.yaml" <<'YAML'
-# The corrected formulation (the default) is not distributed yet.
-model: {formulation: seed}
 material: {E: 200.0e9, nu: 0.3, rho: 7850.0, alpha: 1.2e-5, Gc: 0.2}
 shell:
   geometry: {type: plate, length: 0.12, width: 0.12, nx: 12, ny: 12}
@@ -37,8 +35,6 @@ solver: {type: explicit, end_time: 8.0e-4, output_every: 60, energy_every: 7,
 output: {plots: false}
 YAML
 cat > "$tmp/adr.yaml" <<'YAML'
-# The corrected formulation (the default) is not distributed yet.
-model: {formulation: seed}
 material: {E: 70.0e9, nu: 0.3}
 shell:
   geometry: {type: plate, length: 0.16, width: 0.08, nx: 16, ny: 8}
@@ -109,8 +105,6 @@ done
 # round-off than the whole model's stored frames. The paths are agreed over the processes
 # (ShellModel::choose_kernel_paths): the same bits on 1 and 2.
 cat > "$tmp/two.yaml" <<'YAML'
-# The corrected formulation (the default) is not distributed yet.
-model: {formulation: seed}
 material: {E: 200.0e9, nu: 0.3, rho: 7850.0}
 parts:
   - name: a
@@ -150,10 +144,6 @@ for s in $refused; do
   case "$out" in *"solver.type"*"not distributed yet"*) echo "ok   $s on 2 processes refused" ;;
     *) echo "FAIL: $s message: $out"; fail=1 ;; esac
 done
-# The corrected formulation (the default) is refused on several processes, before the build.
-out=$(run 2 "$tmp/adr.yaml" -o "$tmp/bad" --set model.formulation=corrected 2>&1) && { echo "FAIL: corrected on 2 accepted"; fail=1; }
-case "$out" in *"model.formulation"*"not distributed yet"*"formulation: seed"*) echo "ok   the corrected formulation on 2 processes refused" ;;
-  *) echo "FAIL: corrected formulation message: $out"; fail=1 ;; esac
 # An error that follows a global reduction (here the unstable time step, after the stable-step
 # estimate) is the same on every process: reported once, without a rank, and the run fails.
 out=$(run 2 "$tmp/explicit.yaml" -o "$tmp/bad" --set solver.dt=1e-3 2>&1) && { echo "FAIL: unstable dt accepted"; fail=1; }

@@ -18,8 +18,6 @@ mpiexec="${3:-mpirun}"
 source "$(dirname "${BASH_SOURCE[0]}")/mpi_common.sh"
 
 cat > "$tmp/plate.yaml" <<'YAML'
-# The corrected formulation (the default) is not distributed yet.
-model: {formulation: seed}
 material: {E: 70.0e9, nu: 0.3}
 shell:
   geometry: {type: plate, length: 0.2, width: 0.1, nx: 30, ny: 15}
@@ -36,8 +34,6 @@ YAML
 
 # Prescribed values (q0 ≠ 0) and thermal forces (f_int(0) ≠ 0): the operator's base state.
 cat > "$tmp/thermal.yaml" <<'YAML'
-# The corrected formulation (the default) is not distributed yet.
-model: {formulation: seed}
 material: {E: 70.0e9, nu: 0.3, alpha: 2.3e-5}
 shell:
   geometry: {type: plate, length: 0.2, width: 0.1, nx: 30, ny: 15}

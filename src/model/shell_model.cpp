@@ -22,7 +22,7 @@ bool fast_path_off(const char* variable) {
 }
 }  // namespace
 
-ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
+ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionSource* corrections)
     : cloud_(std::move(cloud)), options_(options) {
   if (cloud_.owner_offset.size() != static_cast<std::size_t>(cloud_.n_points()) + 1)
     cloud_.finalize();
@@ -60,7 +60,14 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options)
     c_.A_cs[o] *= h * h / (h * h + options_.shear_stabilization * delta * delta);
     c_.A_ct[o] = A * b * kT / 2.0;                // Ct = 3 E kT / (2 π δ³ (1+ν)) = b kT / 2
   }
-  if (options_.lattice_correction || options_.surface_correction) apply_lattice_correction();
+  lattice_f0_.assign(cloud_.parts.size(), 1.0);
+  lattice_f1_.assign(cloud_.parts.size(), 1.0);
+  if (options_.lattice_correction || options_.surface_correction) {
+    if (corrections)
+      copy_corrections(*corrections);
+    else
+      apply_lattice_correction();
+  }
   // A mirrored layer point only completes its partners' families: it has volume (it is a
   // neighbour) but no energy of its own — the reduced energy is that of the material points.
   for (const auto& g : cloud_.ghosts)
@@ -227,6 +234,8 @@ void ShellModel::apply_lattice_correction() {
     target[part] = m1;
     const double f0 = pi * delta * delta / best0;
     const double f1 = 2.0 * pi * delta * delta * delta / 3.0 / m1;
+    lattice_f0_[part] = f0;
+    lattice_f1_[part] = f1;
     for (Index k = 0; k < n_own; ++k) {
       if (cloud_.owner_part[k] != part) continue;
       c_.d[k] *= f0;
@@ -245,6 +254,32 @@ void ShellModel::apply_lattice_correction() {
     }
   }
   if (options_.surface_correction) apply_surface_correction(target);
+}
+
+void ShellModel::copy_corrections(const CorrectionSource& source) {
+  const ShellModel& g = *source.model;
+  const std::vector<Index>& go = *source.global_owner;
+  const Index n_own = cloud_.n_owners();
+  if (static_cast<Index>(go.size()) != n_own || g.lattice_f0_.size() != lattice_f0_.size())
+    throw Error("model", "internal: the whole model's corrections do not match this model's owners");
+  const Bonds& gb = g.bonds_;
+  for (Index k = 0; k < n_own; ++k) {
+    const Index part = cloud_.owner_part[k];
+    c_.d[k] *= g.lattice_f0_[part];
+    for (auto* v : {&c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct}) (*v)[k] *= g.lattice_f1_[part];
+    const Index K = go[k];
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      // A local family is its global one or (a halo owner's) part of it.
+      const Index J = go[bonds_.nbr[i]];
+      BondIndex found = -1;
+      for (BondIndex m = gb.offset[K]; m < gb.offset[K + 1] && found < 0; ++m)
+        if (gb.nbr[m] == J) found = m;
+      if (found < 0)
+        throw Error("model", "internal: a bond of the distributed model is not in the whole model");
+      bonds_.weight[i] = gb.weight[found];
+    }
+  }
+  corrections_copied_ = true;
 }
 
 // The surface correction (shell_model.hpp ModelOptions::surface_correction): the smallest change

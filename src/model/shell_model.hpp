@@ -82,9 +82,23 @@ struct OwnerConstants {
   std::vector<double> A_b, A_bb, A_cs, A_ct;  // A·b, A·bb, A·Cs, A·Ct
 };
 
+class ShellModel;
+
+// Where a distributed model takes its lattice and surface corrections from: the same case's
+// model of the whole cloud (`model`), whose owner global_owner[k] is this model's owner k. The
+// corrections need whole families and, for the surface correction, one solve over every bond
+// of a part; the local model copies their per-part factors and per-bond weights.
+struct CorrectionSource {
+  const ShellModel* model = nullptr;
+  const std::vector<Index>* global_owner = nullptr;
+};
+
 class ShellModel {
  public:
-  ShellModel(PointCloud cloud, ModelOptions options);
+  ShellModel(PointCloud cloud, ModelOptions options, const CorrectionSource* corrections = nullptr);
+  // True where the lattice and surface corrections came from a whole-cloud model
+  // (CorrectionSource), so that a distributed model may use them.
+  bool corrections_from_whole_model() const { return corrections_copied_; }
 
   const PointCloud& cloud() const { return cloud_; }
   PointCloud& cloud() { return cloud_; }
@@ -163,6 +177,7 @@ class ShellModel {
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();  // and, with the option, the surface correction
   void apply_surface_correction(const std::vector<double>& target);
+  void copy_corrections(const CorrectionSource& source);
   void detect_flat();
   kernel::Args kernel_args(const double* q) const;
   // Phase 1 and 2 with the kernel arguments `a`, whose coefficient records are `coef` (written).
@@ -174,6 +189,9 @@ class ShellModel {
   Bonds bonds_;
   OwnerConstants c_;
   std::vector<double> kn_;  // bond_curvature()
+  // The lattice correction's factors of d and of the bond constants, per part (1 without it).
+  std::vector<double> lattice_f0_, lattice_f1_;
+  bool corrections_copied_ = false;
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)

@@ -184,10 +184,12 @@ Partition partition_cloud(const PointCloud& global, int me, int np, PointCloud& 
 }
 
 void distribute_model(ShellModel& model, Partition& part) {
-  if (model.options().lattice_correction && part.comm.distributed())
+  const ModelOptions& o = model.options();
+  if ((o.lattice_correction || o.surface_correction) && part.comm.distributed() &&
+      !model.corrections_from_whole_model())
     throw Error("model.lattice_correction",
-                "is not distributed yet (its factors come from the fullest family of the whole "
-                "part); run with one process or switch it off");
+                "internal: a distributed model needs the corrections of the whole model "
+                "(CorrectionSource)");
   // In place, so the halo's families never coexist with a copy of the owned ones: the owned
   // owners come first, so their bonds are the front of every array; each family is reordered
   // through a small buffer, the rest cut off.

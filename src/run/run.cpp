@@ -371,14 +371,6 @@ int run_case(const std::string& file, const std::string& outdir,
                               implicit_distributed ? "explicit, adr or implicit"
                                                    : "explicit or adr (implicit needs a build "
                                                      "with PETSc: docs/cluster.md)"));
-    // Before any heavy work: the corrections' bond weights come from whole families and, for
-    // the surface correction, one solve over all the part's bonds.
-    if (c.model.lattice_correction || c.model.surface_correction)
-      throw Error(c.file.string() + ": model.formulation",
-                  "the corrected formulation (the default: lattice and surface corrections) is "
-                  "not distributed yet; run with one process, or set model.formulation: seed "
-                  "(or lattice_correction: false and surface_correction: false) to run on " +
-                      std::to_string(comm.size()) + " processes");
     part = distribute_case(c, comm, global);
   }
   // The families and constants: the longest step of the set-up on large models.
@@ -387,7 +379,17 @@ int run_case(const std::string& file, const std::string& outdir,
     log(fmt::format("building the model: families of {} points within the horizon ...",
                     n_pts_build));
   const auto t_build = std::chrono::steady_clock::now();
-  ShellModel model(std::move(c.cloud), c.model);
+  // The lattice and surface corrections need whole families and one solve over all of a part's
+  // bonds: a distributed run computes them on the whole model, on every process (the same
+  // arithmetic as a serial run), and each process copies its bonds' weights.
+  std::unique_ptr<ShellModel> whole;
+  CorrectionSource source;
+  if (part && (c.model.lattice_correction || c.model.surface_correction)) {
+    whole = std::make_unique<ShellModel>(global, c.model);
+    source = {whole.get(), &part->global_owner};
+  }
+  ShellModel model(std::move(c.cloud), c.model, whole ? &source : nullptr);
+  whole.reset();
   const double build_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   if (n_pts_build >= 100000 || build_s > 2.0)
