@@ -123,12 +123,19 @@ output: {plots: false, vtu: false}
 YAML
 for np in 1 2; do
   run $np "$tmp/two.yaml" -o "$tmp/t$np" 2>"$tmp/t$np.log" || { echo "FAIL: two plates on $np"; cat "$tmp/t$np.log"; exit 1; }
+  # The seed's formulation too (its one-coefficient fast paths are agreed over the processes).
+  run $np "$tmp/two.yaml" -o "$tmp/ts$np" --set model.formulation=seed 2>"$tmp/ts$np.log" || { echo "FAIL: two plates (seed) on $np"; cat "$tmp/ts$np.log"; exit 1; }
 done
 if grep -q "rank 0: 240 owned + 0 halo" "$tmp/t2.log" && cmp -s "$tmp/t1/points.csv" "$tmp/t2/points.csv"; then
   echo "ok   two plates, one per process: points.csv identical on 1 and 2 processes"
 else
   echo "FAIL: two plates, one per process: 1 and 2 processes differ (or not one plate each)"
   compare "$tmp/t1/points.csv" "$tmp/t2/points.csv" 1e-10 1e-10 1e-10; grep distributed "$tmp/t2.log"; fail=1
+fi
+if cmp -s "$tmp/ts1/points.csv" "$tmp/ts2/points.csv"; then
+  echo "ok   two plates, seed formulation: points.csv identical on 1 and 2 processes"
+else
+  echo "FAIL: two plates, seed formulation: 1 and 2 processes differ"; fail=1
 fi
 
 for np in 1 2; do
