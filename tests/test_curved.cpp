@@ -291,18 +291,23 @@ namespace pdshell {
 namespace {
 
 // The curvature coupling (model.curvature_coupling): the assembled stiffness equals the kernel's
-// Jacobian on a curved panel (ν = 1/3: no dilatation terms), and flat parts get no k_n at all.
+// Jacobian on a curved panel (the default, corrected formulation: ν = 1/3 has no bending
+// dilatation terms, so the rotation rows are exact; ν = 0.2 no membrane ones with the variational
+// drilling's a1 at drilling_factor 1, so the translation rows are), and flat parts get no k_n.
 TEST(CurvatureCoupling, StiffnessMatchesKernelJacobian) {
-  auto b = test::build("material: {E: 200.0e9, nu: 0.3333333333333333}\n"
-                       "model: {curvature_coupling: true, lattice_correction: true}\n"
-                       "shell:\n  geometry: {type: cylinder_panel, radius: 0.5, angle: [60, 110], "
-                       "length: 0.3, n_axial: 6, n_hoop: 7}\n  thickness: 0.05\n  clamped: [angle_min]\n");
-  const auto& m = b.model;
-  ASSERT_FALSE(m.bond_curvature().empty());
-  double kmax = 0.0;
-  for (double k : m.bond_curvature()) kmax = std::max(kmax, std::abs(k));
-  EXPECT_NEAR(kmax, 1.0 / 0.5, 0.05);  // hoop bonds: k_n = 1/R
-  EXPECT_LT(test::kernel_jacobian_error(m), 1e-12);
+  for (const auto& [nu, rows] : {std::pair{"0.3333333333333333", test::Rows::rotations},
+                                 std::pair{"0.2", test::Rows::translations}}) {
+    auto b = test::build(std::string("material: {E: 200.0e9, nu: ") + nu + "}\n"
+                         "model: {drilling_factor: 1}\n"
+                         "shell:\n  geometry: {type: cylinder_panel, radius: 0.5, angle: [60, 110], "
+                         "length: 0.3, n_axial: 6, n_hoop: 7}\n  thickness: 0.05\n  clamped: [angle_min]\n");
+    const auto& m = b.model;
+    ASSERT_FALSE(m.bond_curvature().empty());
+    double kmax = 0.0;
+    for (double k : m.bond_curvature()) kmax = std::max(kmax, std::abs(k));
+    EXPECT_NEAR(kmax, 1.0 / 0.5, 0.05);  // hoop bonds: k_n = 1/R
+    EXPECT_LT(test::kernel_jacobian_error(m, rows), 1e-12) << "nu " << nu;
+  }
   auto flat = test::build("material: {E: 200.0e9, nu: 0.3}\nmodel: {curvature_coupling: true}\n"
                           "shell:\n  geometry: {type: plate, length: 1, width: 1, nx: 5, ny: 5}\n"
                           "  thickness: 0.05\n");

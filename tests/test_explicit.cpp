@@ -350,11 +350,9 @@ TEST(Explicit, FusedStepsGiveTheSameBits) {
   EXPECT_EQ(st[0].energy.back().kinetic, st[1].energy.back().kinetic);
 }
 
-// The next two tests run the seed's formulation: they check the integrator and the Lanczos
-// estimate, which need a conservative model with a symmetric K. The corrected formulation's
-// dimensionless drilling stiffness is neither (its reaction on u is dropped, docs/model.md §4):
-// measured on these set-ups, energy balance 2.9 % instead of 0.16 % of the external work, and the
-// Lanczos step 2.5 % below the unsymmetric operator's power-iteration limit.
+// On the default formulation, whose drilling term is variational (a conservative model with a
+// symmetric K). With the earlier non-variational drilling stiffness kT = 1 these failed: energy
+// balance 2.9 % of the external work (seed 0.16 %), Lanczos 2.5 % below the power iteration.
 // The stable step of a joined structure (the T bracket of example 03b, coarse; joint points
 // with an owner in each part): the Lanczos estimate is the limit itself — 2% below it the run
 // keeps its energy, 10% above it the state blows up — and lies far above the Gershgorin bound.
@@ -364,8 +362,7 @@ TEST(Explicit, LanczosStepOfJoinedParts) {
   auto b = test::build_file("examples/03b_t_joint/case.yaml",
                             {"parts.0.geometry.nx=20", "parts.0.geometry.ny=9",
                              "parts.1.geometry.nx=20", "parts.1.geometry.ny=5",
-                             "material.rho=7850", "solver.type=explicit", "solver.end_time=1e-6",
-                             "model.formulation=seed"});
+                             "material.rho=7850", "solver.type=explicit", "solver.end_time=1e-6"});
   auto pb = b.problem();
   const StableStep est = stable_time_steps(pb, explicit_masses(pb));
   ASSERT_EQ(est.method, "Lanczos");
@@ -396,7 +393,7 @@ TEST(Explicit, LanczosStepOfJoinedParts) {
 // (e) A user time step above the stable estimate is refused, naming solver.dt and both numbers;
 // allow_unstable_dt lets it run, and it then blows up with an error naming the step.
 TEST(Explicit, UnstableTimeStepRefused) {
-  auto b = test::build(damage_plate_yaml(), {"material.rho=7850", "model.formulation=seed"});
+  auto b = test::build(damage_plate_yaml(), {"material.rho=7850"});
   auto pb = b.problem();
   const StableStep est = stable_time_steps(pb, explicit_masses(pb));
   const double dt_crit = est.dt;

@@ -59,8 +59,8 @@ void griffith_centre_crack(const std::string& formulation) {
   EXPECT_NEAR(before / sigma_c, 1.0, 0.10);
 }
 
-// Measured at this resolution: onset 0.981–0.997 σc (corrected, the default), 0.976–0.992 σc
-// (seed); peak 1.098 and 1.049 σc.
+// Measured at this resolution: onset 0.984–1.009 σc (corrected, the default), 0.976–0.992 σc
+// (seed); peak 1.130 and 1.049 σc.
 TEST(Fracture, GriffithCentreCrack) { griffith_centre_crack("corrected"); }
 TEST(Fracture, GriffithCentreCrackSeedFormulation) { griffith_centre_crack("seed"); }
 

@@ -154,6 +154,24 @@ TEST_P(HomogeneousEnergyCorrected, LatticeCorrectionIsExactForAnyPoisson) {
               energy_ratio(ec, 0.45, corr), energy_ratio(ec, 0.3, corr), energy_ratio(ec, 0.0, corr));
 }
 
+// The default (corrected) formulation at an interior point: the classical energy for every
+// homogeneous membrane and bending field and every ν, the variational drilling term included
+// (rz = the material rotation; its bonds' deviatoric λ is paid for by b (1 − kT/4) and a1);
+// transverse shear is the stabilised h²/(h² + 0.5 δ²) of the classical one with ks = 1 (the
+// reference energy uses 5/6).
+class HomogeneousEnergyDefault : public ::testing::TestWithParam<EnergyCase> {};
+
+TEST_P(HomogeneousEnergyDefault, ClassicalAtInteriorPoints) {
+  const EnergyCase ec = GetParam();
+  const double h = 0.05, delta = 3.015 / 21.0;
+  const bool shear = ec.gxz != 0.0 || ec.gyz != 0.0;
+  const double expected = shear ? 1.2 * h * h / (h * h + 0.5 * delta * delta) : 1.0;
+  for (double nu : {0.45, 0.3, 0.0}) {
+    const double r = energy_ratio(ec, nu, "model: {}\n");
+    EXPECT_NEAR(r / expected, 1.0, 1e-3) << ec.name << " nu " << nu;
+  }
+}
+
 // The square lattice at m = 3.015 is anisotropic in the deviatoric energy: its fourth bond
 // moments are Σ ξ c⁴ = 1.037 and Σ ξ c²s² = 0.990 of the isotropic integrals (hand sums over
 // the 28 neighbours), so pure shear with principal axes along the lattice (45° to γxy) carries
@@ -198,6 +216,24 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 INSTANTIATE_TEST_SUITE_P(
+    Fields, HomogeneousEnergyDefault,
+    ::testing::Values(EnergyCase{"uniaxial", 1e-3, 0, 0, 0, 0, 0, 0, 0},
+                      EnergyCase{"biaxial", 1e-3, 1e-3, 0, 0, 0, 0, 0, 0},
+                      EnergyCase{"in-plane shear", 0, 0, 1e-3, 0, 0, 0, 0, 0},
+                      EnergyCase{"cylindrical bending", 0, 0, 0, 1e-2, 0, 0, 0, 0},
+                      EnergyCase{"spherical bending", 0, 0, 0, 1e-2, 1e-2, 0, 0, 0},
+                      EnergyCase{"twist", 0, 0, 0, 0, 0, 1e-2, 0, 0},
+                      EnergyCase{"transverse shear", 0, 0, 0, 0, 0, 0, 1e-3, 5e-4},
+                      EnergyCase{"uniaxial at 45 deg", 5e-4, 5e-4, 1e-3, 0, 0, 0, 0, 0},
+                      EnergyCase{"shear at 45 deg", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}),
+    [](const auto& info) {
+      std::string s = info.param.name;
+      for (auto& ch : s)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return s;
+    });
+
+INSTANTIATE_TEST_SUITE_P(
     Fields, HomogeneousEnergyCorrected,
     ::testing::Values(EnergyCase{"uniaxial", 1e-3, 0, 0, 0, 0, 0, 0, 0},
                       EnergyCase{"biaxial", 1e-3, 1e-3, 0, 0, 0, 0, 0, 0},
@@ -230,9 +266,13 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
 }
 
 // A small irregular model: jittered positions, tilted normals, random thickness and ΔT.
-Built random_model(double k0, bool corrected = false, bool coupled = false) {
+// variational: the corrected formulation's variational drilling (drilling_factor 1, not k0).
+Built random_model(double k0, bool corrected = false, bool coupled = false,
+                   bool variational = false) {
+  const std::string drilling = variational ? "drilling_factor: 1, drilling_variational: true"
+                                           : "k0: " + std::to_string(k0);
   std::string yaml = plate_yaml(6, 0.6, 0.04, 0.27,
-                                "model: {formulation: seed, k0: " + std::to_string(k0) + ", lattice_correction: " +
+                                "model: {formulation: seed, " + drilling + ", lattice_correction: " +
                                     (corrected ? "true" : "false") + ", curvature_coupling: " +
                                     (coupled ? "true" : "false") + "}\n",
                                 "[]", 1.2e-5);
@@ -254,10 +294,12 @@ Built random_model(double k0, bool corrected = false, bool coupled = false) {
 
 // (b) f = −∂U/∂q by central differences (exact for a quadratic U up to round-off).
 TEST(Forces, AreMinusEnergyGradient) {
-  // variant 3: the curvature coupling (the tilted normals give every bond a k_n)
-  for (int variant = 0; variant < 4; ++variant) {
+  // variant 3: the curvature coupling (the tilted normals give every bond a k_n); variant 4:
+  // also the variational drilling term (every row then, u included)
+  for (int variant = 0; variant < 5; ++variant) {
     const double k0 = variant == 0 ? 0.0 : 1.0;
-    auto b = random_model(k0, variant >= 2, variant == 3);
+    const bool variational = variant == 4;
+    auto b = random_model(k0, variant >= 2, variant >= 3, variational);
     const auto& m = b.model;
     if (variant == 3) ASSERT_FALSE(m.bond_curvature().empty());
     std::mt19937 rng(7);
@@ -271,7 +313,7 @@ TEST(Forces, AreMinusEnergyGradient) {
     double err_max = 0.0;
     for (std::int64_t i = 0; i < m.n_dofs(); ++i) {
       // With drilling on, the u rows drop the drilling reaction by design: check rotations only.
-      if (k0 > 0.0 && i % 6 < 3) continue;
+      if (k0 > 0.0 && !variational && i % 6 < 3) continue;
       const double step = 1e-4;
       auto qp = q, qm = q;
       qp[i] += step;
@@ -383,9 +425,9 @@ TEST(Drilling, ConsistentRotationGivesNoMoment) {
 }
 
 // The assembled bond stiffness equals the kernel's Jacobian when the dilatation terms vanish
-// (ν = 1/3 makes a1 = ab = 0), including the unsymmetric drilling rows.
+// (ν = 1/3 makes a1 = ab = 0), including the unsymmetric drilling rows (the seed's formulation).
 TEST(Stiffness, AssembledMatchesKernelJacobian) {
-  auto b = build(plate_yaml(7, 0.7, 0.05, 1.0 / 3.0, "", "[left]"));
+  auto b = build(plate_yaml(7, 0.7, 0.05, 1.0 / 3.0, "model: {formulation: seed}\n", "[left]"));
   const auto& m = b.model;
   EXPECT_LT(test::kernel_jacobian_error(m), 1e-12);
   std::vector<std::int64_t> map(m.n_dofs());
@@ -396,6 +438,24 @@ TEST(Stiffness, AssembledMatchesKernelJacobian) {
   SparseMatrix Ks = assemble_bond_stiffness(m, map, m.n_dofs(), true);
   Eigen::MatrixXd Ksd = Eigen::MatrixXd(Ks);
   EXPECT_LT((Ksd - Ksd.transpose()).cwiseAbs().maxCoeff() / scale, 1e-14);
+}
+
+// The corrected formulation's variational drilling term (here drilling_factor 1): K is the kernel's
+// Jacobian and symmetric. Its a1 = a1_seed + kT E h / (8 (1 + ν)) vanishes at ν = (2 − kT) /
+// (6 − kT) = 0.2, where the translation rows are exact; ν = 1/3 (ab = 0) checks the rotations'.
+TEST(Stiffness, VariationalDrillingMatchesKernelJacobian) {
+  for (const auto& [nu, rows] : {std::pair{0.2, test::Rows::translations},
+                                 std::pair{1.0 / 3.0, test::Rows::rotations}}) {
+    auto b = build(plate_yaml(7, 0.7, 0.05, nu, "model: {drilling_factor: 1}\n", "[left]"));
+    const auto& m = b.model;
+    ASSERT_TRUE(m.options().drilling_variational);
+    EXPECT_LT(test::kernel_jacobian_error(m, rows), 1e-12) << "nu " << nu;
+    if (rows == test::Rows::translations) EXPECT_NEAR(m.constants().a1[0], 0.0, 1e-6 * m.constants().A_b[0]);
+    std::vector<std::int64_t> map(m.n_dofs());
+    for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
+    const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false));
+    EXPECT_LT((K - K.transpose()).cwiseAbs().maxCoeff() / K.cwiseAbs().maxCoeff(), 1e-14);
+  }
 }
 
 // The force kernel gives bitwise the same result with 1 and 2 threads (each point's loop writes

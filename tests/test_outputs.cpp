@@ -177,8 +177,9 @@ void expect_balance(const std::string& yaml, int expected_supports) {
   }
 }
 
-// The corrected formulation's drilling stiffness (drilling_factor 1) is not variational: the
-// reactions leave it out, or the moment about the normal would miss ~half the in-plane load's.
+// Reactions use the variational forces (ShellModel::internal_forces_for_reactions): all of them
+// with the corrected formulation's variational drilling term; without the seed's non-variational
+// one (counting that one with kT = 1 left 11.7 N m of the in-plane load's 25 N m unbalanced).
 TEST(Reactions, BalanceTheLoadsOnFixedLayers) {
   expect_balance(plate_yaml(20, 1.0, 0.05, 0.3,
                             "  supports: [{edge: left, dofs: [ux, uy, uz, rx, ry, rz]},\n"

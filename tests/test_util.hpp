@@ -64,9 +64,13 @@ inline Built build(const std::string& yaml, const std::vector<std::string>& over
   return Built{std::move(c), std::move(model)};
 }
 
-// max |K + ∂f/∂q| / max |K| of the assembled bond stiffness K (unsymmetric drilling rows)
-// against the force kernel's Jacobian, column by column (f is linear in q).
-inline double kernel_jacobian_error(const ShellModel& m) {
+// max |K + ∂f/∂q| / max |K| of the assembled bond stiffness K (a non-variational drilling
+// term's rows unsymmetric) against the force kernel's Jacobian, column by column (f is linear in
+// q), over the rows `rows` selects: all, the translations' (DOFs 0–2) or the rotations' (3–5).
+// The dilatation terms are not in K: a1 = 0 makes the translation rows exact, ab = 0 the rotation
+// rows.
+enum class Rows { all, translations, rotations };
+inline double kernel_jacobian_error(const ShellModel& m, Rows rows = Rows::all) {
   std::vector<std::int64_t> map(m.n_dofs());
   for (std::int64_t i = 0; i < m.n_dofs(); ++i) map[i] = i;
   const Eigen::MatrixXd K = Eigen::MatrixXd(assemble_bond_stiffness(m, map, m.n_dofs(), false));
@@ -77,8 +81,11 @@ inline double kernel_jacobian_error(const ShellModel& m) {
     q[j] = 1.0;
     m.internal_forces(q.data(), f.data());
     q[j] = 0.0;
-    for (std::int64_t i = 0; i < m.n_dofs(); ++i)
+    for (std::int64_t i = 0; i < m.n_dofs(); ++i) {
+      if ((rows == Rows::translations && i % 6 >= 3) || (rows == Rows::rotations && i % 6 < 3))
+        continue;
       err = std::max(err, std::abs(-(f[i] - f0[i]) - K(i, j)));
+    }
   }
   return err / K.cwiseAbs().maxCoeff();
 }

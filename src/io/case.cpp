@@ -1174,13 +1174,14 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
   // Corrected: a dimensionless drilling stiffness, unless the seed's k0 is given.
   c.model.drilling_factor =
-      model.get_double("drilling_factor", corrected && !model.has("k0") ? 1.0 : 0.0);
+      model.get_double("drilling_factor", corrected && !model.has("k0") ? 0.25 : 0.0);
   if (!(c.model.drilling_factor >= 0.0))
     model.fail("drilling_factor", "must not be negative (0: the seed's k0 h²/6)");
   if (model.has("drilling_factor") && model.has("k0"))
     model.fail("drilling_factor", "give k0 (the seed's kT = k0 h²/6) or drilling_factor (a "
                                   "dimensionless kT), not both");
   c.model.curvature_coupling = model.get_bool("curvature_coupling", corrected);
+  c.model.drilling_variational = model.get_bool("drilling_variational", corrected);
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   const std::string damage_strain = model.get_string("damage_strain", "mechanical");
   if (damage_strain != "mechanical" && damage_strain != "total")

@@ -92,6 +92,10 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
         fk[c] += ft * t[c] + ws * n[c];
         fk[3 + c] += fp * p[c] + fn * n[c];
       }
+      if (a.drill_u) {  // a variational drilling term's reaction on u: −∂(C ξ D²)/∂u_k = 2 fn p/ξ
+        const double fd = 2.0 * inv * fn;
+        for (int c = 0; c < 3; ++c) fk[c] += fd * p[c];
+      }
     }
     const double dh = a.d[k] * a.owner_thickness[k];
     theta[k] = Thermal ? dh * s + 2.0 * alpha * TP : dh * s;

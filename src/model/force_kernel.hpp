@@ -79,6 +79,8 @@ struct Args {
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and
   // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.
   bool uniform_coef = false;
+  // The drilling penalty's reaction on u (ModelOptions::drilling_variational): −2 ω C D p per bond.
+  bool drill_u = false;
   struct {
     double b = 0, ba = 0, s = 0, bb = 0, c = 0;
   } unit;

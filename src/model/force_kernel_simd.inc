@@ -222,6 +222,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
   const double* cf = &a.coef[0].pi;  // field f of owner j at cf[8 j + f]
   // The curvature coupling's k_n per bond: only stored frames can be curved.
   const double* const kn = G == kStored ? a.kn : nullptr;
+  const bool drill_u = a.drill_u;
   for (Index k = k0; k < k1; ++k) {
     const Index P = op[k];
     const double* qk = q + kDofsPerPoint * P;
@@ -280,6 +281,10 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       V x0, x1, x2;
       t_plus_n<G>(g, ft, ws, x0, x1, x2);
       fu0 += x0, fu1 += x1, fu2 += x2;
+      if (drill_u) {  // a variational drilling term's reaction on u (the scalar kernel's)
+        p_plus_n<G>(g, 2.0 * inv * fn, splat(0.0), x0, x1, x2);
+        fu0 += x0, fu1 += x1, fu2 += x2;
+      }
       p_plus_n<G>(g, fp, fn, x0, x1, x2);
       fr0 += x0, fr1 += x1, fr2 += x2;
     }

@@ -59,6 +59,16 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     // δ ≫ h from locking; α = 0 (the default) is the seed's shear.
     c_.A_cs[o] *= h * h / (h * h + options_.shear_stabilization * delta * delta);
     c_.A_ct[o] = A * b * kT / 2.0;                // Ct = 3 E kT / (2 π δ³ (1+ν)) = b kT / 2
+    if (options_.drilling_variational) {
+      // The penalty's share of the deviatoric in-plane energy (λ's deviatoric part has the
+      // same family sums as e's): b → b (1 − kT/4), and the volumetric part that b loses with it
+      // back through a1 (a2, a3 follow; the bending ab stays a1 h²/12 of the seed's a1).
+      c_.A_b[o] = A * b * (1.0 - kT / 4.0);
+      const double a1v = a1 + kT * E * h / (8.0 * (1.0 + nu));
+      c_.a1[o] = a1v;
+      c_.a2[o] = 4.0 * m.alpha * a1v;
+      c_.a3[o] = 4.0 * m.alpha * m.alpha * a1v;
+    }
   }
   lattice_f0_.assign(cloud_.parts.size(), 1.0);
   lattice_f1_.assign(cloud_.parts.size(), 1.0);
@@ -435,6 +445,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
+  a.drill_u = options_.drilling_variational;
   a.unit_weight = unit_weight_;
   a.uniform_coef = uniform_coef_;
   a.unit = {unit_[0], unit_[1], unit_[2], unit_[3], unit_[4]};
@@ -476,7 +487,8 @@ void ShellModel::internal_forces(const double* q, double* f) const {
   forces_with(kernel_args(q), coef_.data(), f);
 }
 
-void ShellModel::internal_forces_without_drilling(const double* q, double* f) const {
+void ShellModel::internal_forces_for_reactions(const double* q, double* f) const {
+  if (options_.drilling_variational) return internal_forces(q, f);
   // A copy of the coefficients with C = 0 (phase 2 writes its Π into the copy as well).
   std::vector<kernel::Coefficients> coef = coef_;
   for (auto& c : coef) c.c = 0.0;
@@ -567,7 +579,10 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
     const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * temp(P)) * c_.d[k] +
                             2 * om * b * xi * eps) * eps +
                      0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] + 2 * om * bb * xi * m.eb) * m.eb +
-                     0.25 * om * cs * xi * m.gamma * m.gamma - 2.0 * om * bb * xi * kn * eps * m.eb;
+                     0.25 * om * cs * xi * m.gamma * m.gamma - 2.0 * om * bb * xi * kn * eps * m.eb +
+                     (options_.drilling_variational
+                          ? 0.5 * om * (c_.A_ct[k] / Ak) * xi * m.drill * m.drill
+                          : 0.0);
     // The bond's energy is w V_j A_k with V_j = A_j h_k; the crack face it stands for is
     // Δx × h_c, h_c = the thinner end (a bond into a groove crosses the crack plane there).
     const double hk = cloud_.owner_thickness[k];

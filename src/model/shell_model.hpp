@@ -50,6 +50,13 @@ struct ModelOptions {
   // so that the drilling penalty is G h kT (r_n − ω_n)² per unit area, independent of the
   // thickness and the unit system.
   double drilling_factor = 0.0;
+  // Not in the seed (off by default): the drilling penalty made variational. Its reaction on the
+  // displacements, −∂(Ct/2 ξ D²)/∂u through D's in-plane bond rotation λ, is applied too, so the
+  // forces are −∇U, K is symmetric, moments balance and explicit runs conserve energy. A bond's
+  // λ has a deviatoric part (for any in-plane strain) that the penalty would also stiffen: the
+  // bond constant b becomes b (1 − kT/4) and a1 gains kT E h / (8 (1 + ν)), which keeps the
+  // membrane energy of every homogeneous in-plane deformation classical (docs/model.md §3).
+  bool drilling_variational = false;
   // Not in the seed (off by default): the membrane–bending coupling of a curved shell. A fibre at
   // height z along a bond is longer by the factor 1 + z k_n (k_n = (n_j − n_k)·t/ξ, the surface's
   // normal curvature along the bond), so its strain is (e + z e_b)/(1 + z k_n), and integrating
@@ -123,11 +130,13 @@ class ShellModel {
   // Phase 2: nodal internal forces/moments f (size n_dofs), f = −∂U/∂q (drilling: see header).
   // Uses internal scratch space; not re-entrant on the same object.
   void internal_forces(const double* q, double* f) const;
-  // The same forces without the drilling penalty (Ct = 0): the variational part alone, which
-  // balances forces and moments exactly. Support reactions use it: the drilling term acts on
-  // the rotations only (its reaction on u is dropped, docs/model.md §4), so its moments on fixed
-  // rotations are not balanced by any force and are not a load the support carries.
-  void internal_forces_without_drilling(const double* q, double* f) const;
+  // The forces support reactions are computed from: the variational part of the internal
+  // forces, which balances forces and moments exactly. That is all of them with a variational
+  // drilling term (ModelOptions::drilling_variational); otherwise the forces without the
+  // drilling penalty (Ct = 0): it then acts on the rotations only (its reaction on u is dropped,
+  // docs/model.md §4), so its moments on fixed rotations are balanced by no force and are no
+  // load the support carries.
+  void internal_forces_for_reactions(const double* q, double* f) const;
   // Strain energy per unit area W_k of every owner, including the drilling penalty [J/m²].
   std::vector<double> energy_density(const double* q) const;
   // Total strain energy U = Σ_k A_k W_k [J].

@@ -64,7 +64,9 @@ BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const do
   h.w[2] = 0.5 * xi * (sk * c.A_cs[k] * Vj + sj * c.A_cs[j] * Vk);
   h.w[3] = xi * (sk * c.A_ct[k] * Vj + sj * c.A_ct[j] * Vk);
   h.rotation_rows_only[0] = h.rotation_rows_only[1] = h.rotation_rows_only[2] = false;
-  h.rotation_rows_only[3] = true;
+  // The drilling term's u rows only where it is variational (the kernel applies no reaction on
+  // u otherwise).
+  h.rotation_rows_only[3] = !model.options().drilling_variational;
   if (const auto& kn = model.bond_curvature(); !kn.empty() && kn[i] != 0.0) {
     // the pair's coupling energy −2 k_n ξ (bb terms) e e_b = −k_n w[1] e e_b
     const double wc = kn[i] * h.w[1];

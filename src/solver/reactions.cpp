@@ -18,10 +18,10 @@ void add_at(const Vec3& x, const double* f, double* r) {
 std::vector<Reaction> compute_reactions(const StaticProblem& pb, const double* q,
                                         double load_factor) {
   std::vector<double> f(pb.n_dofs(), 0.0);
-  // Without the drilling penalty: it acts on the rotations only, so its moments on fixed or
-  // mirrored rotations are not balanced by forces (docs/model.md §4) and are no load a support
-  // carries. The variational rest balances the applied loads exactly.
-  pb.model->internal_forces_without_drilling(q, f.data());
+  // The variational forces (ShellModel::internal_forces_for_reactions): a non-variational
+  // drilling penalty's moments on fixed or mirrored rotations are balanced by no force
+  // (docs/model.md §4) and are no load a support carries.
+  pb.model->internal_forces_for_reactions(q, f.data());
   return reactions_from_forces(pb, f, load_factor);
 }
 
