@@ -79,13 +79,14 @@ int bench_n() {
   return env ? std::atoi(env) : 1000;
 }
 
-Built& model(const std::string& geometry) {
+// formulation: the default (corrected) or "seed", for an A/B of the two in one run.
+Built& model(const std::string& geometry, const std::string& formulation) {
   static std::unique_ptr<Built> built;
   static std::string which;
-  if (!built || which != geometry) {
+  if (!built || which != geometry + formulation) {
     built.reset();
     built = std::make_unique<Built>();
-    which = geometry;
+    which = geometry + formulation;
     const std::string n = std::to_string(bench_n());
     // Same size and spacing: a 1 m × 1 m plate, or a 1 m long cylindrical panel of radius 1 m
     // spanning 1 rad (arc length 1 m).
@@ -96,7 +97,8 @@ Built& model(const std::string& geometry) {
               "n_axial: " + n + ", n_hoop: " + n + "}";
     const std::string clamp = geometry == "plate" ? "left" : "angle_min";
     const std::string yaml = "material: {E: 200.0e9, nu: 0.3, alpha: 1.0e-5}\nshell:\n  geometry: " +
-                             geom + "\n  thickness: 0.01\n  clamped: [" + clamp + "]\n";
+                             geom + "\n  thickness: 0.01\n  clamped: [" + clamp + "]\n" +
+                             (formulation.empty() ? "" : "model: {formulation: " + formulation + "}\n");
     built->rss_before = 1024.0 * proc_status_kb("VmRSS:");
     Case c = read_case_text(yaml, "bench.yaml");
     built->model = std::make_unique<ShellModel>(std::move(c.cloud), c.model);
@@ -106,8 +108,9 @@ Built& model(const std::string& geometry) {
   return *built;
 }
 
-void run(benchmark::State& state, const std::string& geometry) {
-  Built& b = model(geometry);
+void run(benchmark::State& state, const std::string& geometry,
+         const std::string& formulation = "") {
+  Built& b = model(geometry, formulation);
   ShellModel& m = *b.model;
   omp_set_num_threads(static_cast<int>(state.range(0)));
   std::vector<double> q(m.n_dofs()), f(m.n_dofs());
@@ -138,9 +141,13 @@ void run(benchmark::State& state, const std::string& geometry) {
 
 void BM_Plate(benchmark::State& state) { run(state, "plate"); }
 void BM_Panel(benchmark::State& state) { run(state, "panel"); }
+void BM_PlateSeed(benchmark::State& state) { run(state, "plate", "seed"); }
+void BM_PanelSeed(benchmark::State& state) { run(state, "panel", "seed"); }
 
 }  // namespace
 
 BENCHMARK(BM_Plate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlateSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Panel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PanelSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

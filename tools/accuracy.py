@@ -279,8 +279,9 @@ def main():
               "free edges' layers of width δ, where the families are truncated.",
               "* What each piece does (measured on these cases): the lattice correction and the "
               "mirrored clamp remove the seed's membrane error (u1, u2); the surface correction "
-              "halves u2 and un on the plates; the dimensionless drilling stiffness makes rn follow "
-              "½ curl on the panels; the shear stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 "
+              "halves u2 and un on the plates; the variational drilling term (kT = 0.25) makes rn "
+              "follow ½ curl on the panels (to 7 % at R = 3, 21 % at R = 1) and costs the plates' "
+              "u2 0.1 % (0.54 → 0.66 % at L/h = 10; 1.09 % with kT = 1, docs/model.md §3); the shear stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 "
               "and 1 on the flat cases) removes the thin plates' locking (δ = 20 h at L/h = 1000); "
               "ks = 1 takes the thick plate's r1 from 2.4 % (the 'ks 5/6' rows) to 0.6 %, and "
               "is also closer to the C3D20R solid, not only to the one-layer S8R whose kinematics "
@@ -288,7 +289,7 @@ def main():
               "moves r1 from 1.8 to 2.2 %); the curvature coupling takes the R = 1 "
               "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.8 % to 1.9 % "
               "(the 'no coupling' rows).",
-              "* Not within the bound: the two-stringer panel (panel u1 6.4 %, stringers r2 16 %); "
+              "* Not within the bound: the two-stringer panel (panel u1 6.6 %, stringers r2 10.5 %); "
               "its PD stringers are 0.1031 m tall where the FEA's are 0.1057 m (edge_rows: "
               "[bottom] puts the last row half a cell below the top), and the clamp layers the "
               "panel's ends share with the stringers' are fixed, not mirrored."]

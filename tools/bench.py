@@ -100,7 +100,8 @@ def main():
     bw = stream([1, 2])
     loads.append(("after STREAM", load()))
     res = {}
-    for g in ("Plate", "Panel"):
+    # The default (corrected) formulation and the seed's, in one run: the A/B of the two.
+    for g in ("Plate", "PlateSeed", "Panel", "PanelSeed"):
         res[g] = kernel(g, a.min_time)
         loads.append((f"after {g}", load()))
     lmp, why = (None, "not asked (--lammps)")
@@ -122,7 +123,9 @@ def main():
         for t in sorted(rows):
             b = rows[t]
             bound = bw[t] / b["stream_B/bond"]
-            print(f"| {'plate' if g == 'Plate' else 'cylinder panel'} | {t} | {b['points']:.0f} | "
+            name = ("plate" if g.startswith("Plate") else "cylinder panel") + \
+                (" (seed)" if g.endswith("Seed") else "")
+            print(f"| {name} | {t} | {b['points']:.0f} | "
                   f"{b['bonds']:.4g} | {b['real_time']:.1f} {b['time_unit']} | "
                   f"{b['bond_evals/s'] / 1e6:.1f} M | {b['stream_B/bond']:.1f} | "
                   f"{bound / 1e6:.0f} M | {b['bond_evals/s'] / bound:.0%} | {b['model_B/bond']:.0f} | "
@@ -130,6 +133,12 @@ def main():
     for g, rows in res.items():
         if 1 in rows and 2 in rows:
             print(f"\n{g}: 2-thread speed-up {rows[2]['bond_evals/s'] / rows[1]['bond_evals/s']:.2f}x")
+    for g in ("Plate", "Panel"):
+        for t in sorted(res[g]):
+            if t in res[g + "Seed"]:
+                r = res[g][t]["real_time"] / res[g + "Seed"][t]["real_time"]
+                print(f"{g}, {t} thread(s): time per force evaluation, default (corrected) / seed "
+                      f"= {r:.3f}")
     print()
     if lmp:
         ours = res["Plate"][1]["bond_evals/s"]
