@@ -590,6 +590,25 @@ TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
   EXPECT_LT(max_relative_difference(f1, f2), 1e-13);
 }
 
+// The default (corrected) formulation: mirrored clamp layers have no energy of their own (every
+// coefficient 0), and the uniform path covers them through its bond weights ω (m_k + m_j)/2;
+// the same forces as the gathered coefficients, on a flat plate and on a curved panel.
+TEST(Forces, UniformCoefficientsWithMirroredLayersMatchGatheredOnes) {
+  for (const std::string yaml :
+       {plate_yaml(11, 1.0, 0.05, 0.3, "", "[left, bottom]", 1.2e-5),
+        std::string("material: {E: 200.0e9, nu: 0.3, alpha: 1.2e-5}\nshell:\n  geometry: {type: "
+                    "cylinder_panel, radius: 1.0, angle: [60, 110], length: 0.6, n_axial: 9, "
+                    "n_hoop: 11}\n  thickness: 0.05\n  clamped: [angle_min]\n")}) {
+    auto fast = build(yaml);
+    auto gathered = build_without(yaml, "PDSHELL_KERNEL_UNIFORM");
+    ASSERT_FALSE(fast.c.cloud.ghosts.empty());
+    ASSERT_TRUE(fast.model.uniform_coefficients());
+    ASSERT_FALSE(gathered.model.uniform_coefficients());
+    const auto [f1, f2] = heated_forces_of_both(fast, gathered, 11);
+    EXPECT_LT(max_relative_difference(f1, f2), 1e-13);
+  }
+}
+
 // A built-in plate has exact tangents, so every owner's area is the same to the last bit, and
 // the kernel uses that one value instead of gathering A_j (Args::one_area;
 // PDSHELL_KERNEL_ONE_AREA=0: gathered). A value equal to the gathered ones gives the same bits.

@@ -1182,6 +1182,10 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
                                   "dimensionless kT), not both");
   c.model.curvature_coupling = model.get_bool("curvature_coupling", corrected);
   c.model.drilling_variational = model.get_bool("drilling_variational", corrected);
+  if (c.model.drilling_variational && !(c.model.drilling_factor < 4.0))
+    model.fail(model.has("drilling_factor") ? "drilling_factor" : "drilling_variational",
+               "a variational drilling term takes kT/4 of the bond constant b (b (1 − kT/4)): "
+               "drilling_factor must be below 4");
   c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
   const std::string damage_strain = model.get_string("damage_strain", "mechanical");
   if (damage_strain != "mechanical" && damage_strain != "total")

@@ -79,6 +79,9 @@ struct Args {
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and
   // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.
   bool uniform_coef = false;
+  // The bond weights the uniform path reads: ω, or ω (m_k + m_j)/2 where owners without energy
+  // of their own (m = 0) take part (ShellModel::choose_kernel_paths).
+  const double* uniform_weight = nullptr;
   // The drilling penalty's reaction on u (ModelOptions::drilling_variational): −2 ω C D p per bond.
   bool drill_u = false;
   struct {

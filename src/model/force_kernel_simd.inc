@@ -264,7 +264,8 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       sb += eb * Aj;
       if constexpr (!Forces) continue;
       // Phase 2 without the Π terms.
-      const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(a.weight, c, ln));
+      const V om = select(ok, UnitWeight ? splat(1.0)
+                                         : bond_values(Uniform ? a.uniform_weight : a.weight, c, ln));
       V ftm = coef_sum<Uniform>(ck.b, cf + 1, jc, Aj_all, Ak) * e;
       if constexpr (Thermal) ftm -= coef_sum<Uniform>(ck.ba, cf + 2, jc, Aj_all, Ak) * TT;
       const V bbc = coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak);

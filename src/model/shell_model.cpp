@@ -59,6 +59,10 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     // δ ≫ h from locking; α = 0 (the default) is the seed's shear.
     c_.A_cs[o] *= h * h / (h * h + options_.shear_stabilization * delta * delta);
     c_.A_ct[o] = A * b * kT / 2.0;                // Ct = 3 E kT / (2 π δ³ (1+ν)) = b kT / 2
+    if (options_.drilling_variational && !(kT < 4.0))
+      throw Error("model.drilling_factor",
+                  "a variational drilling term needs kT < 4 (it takes kT/4 of the bond constant "
+                  "b); kT = " + std::to_string(kT) + (options_.drilling_factor > 0.0 ? "" : " from k0 h²/6"));
     if (options_.drilling_variational) {
       // The penalty's share of the deviatoric in-plane energy (λ's deviatoric part has the
       // same family sums as e's): b → b (1 − kT/4), and the volumetric part that b loses with it
@@ -141,19 +145,43 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
     const double x[5] = {c.b, c.ba, c.s, c.bb, c.c};
     return x[f] / c.area;
   };
+  // Owners without energy of their own (mirrored layer points, ShellModel()): every coefficient
+  // 0. Where the kernel reads bond weights anyway, the uniform path also covers them: a bond's
+  // pair coefficient x_k A_j + x_j A_k is then x A_k A_j (m_k + m_j), m = 0 for such an owner
+  // and 1 otherwise, which the kernel's weights carry (kernel_weight_, exact factors 1, ½, 0).
+  auto energyless = [](const kernel::Coefficients& c) {
+    return c.b == 0.0 && c.s == 0.0 && c.bb == 0.0 && c.ba == 0.0 && c.c == 0.0;
+  };
+  unit_weight_ = all(
+      std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; }));
+  const bool skip_energyless = !unit_weight_;
   for (int f = 0; f < 5; ++f) {
     double m = std::numeric_limits<double>::infinity();
-    for (const auto& c : coef_) m = std::min(m, per_area(c, f));
+    for (const auto& c : coef_)
+      if (!(skip_energyless && energyless(c))) m = std::min(m, per_area(c, f));
     unit_[f] = min(m);
   }
+  bool any_energyless = false;
   uniform_coef_ = uniform_wanted && n_own > 0 &&
                   std::all_of(coef_.begin(), coef_.end(), [&](const kernel::Coefficients& c) {
+                    if (skip_energyless && energyless(c)) return any_energyless = true;
                     for (int f = 0; f < 5; ++f)
                       if (!(std::abs(per_area(c, f) - unit_[f]) <= 1e-14 * std::abs(unit_[f])))
                         return false;
                     return true;
                   });
-  uniform_coef_ = all(uniform_coef_);
+  uniform_coef_ = all(uniform_coef_) && std::isfinite(unit_[0]);
+  kernel_weight_.clear();
+  if (uniform_coef_ && any_energyless) {
+    kernel_weight_.resize(bonds_.weight.size());
+    for (Index k = 0; k < n_own; ++k) {
+      const double mk = energyless(coef_[k]) ? 0.0 : 1.0;
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+        const double mj = energyless(coef_[bonds_.nbr[i]]) ? 0.0 : 1.0;
+        kernel_weight_[i] = bonds_.weight[i] * (0.5 * (mk + mj));
+      }
+    }
+  }
   // One area for every owner, bit for bit (the kernel then reads none: the same result).
   const double A0 = n_own > 0 ? cloud_.owner_area.front() : 0.0;
   one_area_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_ONE_AREA") &&
@@ -161,8 +189,6 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
                           [&](double A) { return A == A0; });
   const bool one_area = all(one_area_), same_area = same(A0);
   one_area_ = one_area && same_area;
-  unit_weight_ = all(
-      std::all_of(bonds_.weight.begin(), bonds_.weight.end(), [](double w) { return w == 1.0; }));
 }
 
 void ShellModel::detect_flat() {
@@ -444,6 +470,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.intact = bonds_.intact.data();
   a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
+  a.uniform_weight = kernel_weight_.empty() ? a.weight : kernel_weight_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
   a.drill_u = options_.drilling_variational;
   a.unit_weight = unit_weight_;
@@ -665,7 +692,7 @@ std::size_t ShellModel::memory_bytes() const {
   // (x, T, q/f/v/mass of the solvers).
   std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
                       bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
-                      bytes(bonds_.intact) + bytes(bonds_.weight);
+                      bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

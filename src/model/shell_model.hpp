@@ -208,6 +208,9 @@ class ShellModel {
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
   bool uniform_coef_ = false;     // θ-independent coefficients x A_k with one x (fast path)
   std::array<double, 5> unit_{};  // that x for b, ba, s, bb, c
+  // The uniform path's bond weights where some owners have no energy of their own (mirrored
+  // layers): ω (m_k + m_j)/2 (choose_kernel_paths); empty otherwise (the kernel reads ω).
+  std::vector<double> kernel_weight_;
   bool one_area_ = false;         // every owner has the same area (kernel fast path)
   bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
   Vec3 flat_normal_ = Vec3::Zero();

@@ -1,0 +1,12 @@
+# expect-rc: 2
+# expect: model.drilling_factor
+# expect: drilling_factor must be below 4
+material: {E: 200.0e9, nu: 0.3}
+model: {drilling_factor: 5}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 10, ny: 10}
+  thickness: 0.01
+  clamped: [left]
+loads:
+  - {type: edge_load, edge: right, force_per_length: [0, 0, -1.0e3]}
+output: {plots: false}
