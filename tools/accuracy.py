@@ -289,10 +289,12 @@ def main():
               "moves r1 from 1.8 to 2.2 %); the curvature coupling takes the R = 1 "
               "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.8 % to 1.9 % "
               "(the 'no coupling' rows).",
-              "* Not within the bound: the two-stringer panel (panel u1 6.6 %, stringers r2 10.5 %); "
-              "its PD stringers are 0.1031 m tall where the FEA's are 0.1057 m (edge_rows: "
-              "[bottom] puts the last row half a cell below the top), and the clamp layers the "
-              "panel's ends share with the stringers' are fixed, not mirrored."]
+              "* Not within the bound: the two-stringer panel (panel u1 5.5 %, stringers r2 8.8 %). "
+              "Its PD stringers now end at the FEA's height (two_stringers.yaml: a plate width of "
+              "0.1057 × 20/19.5 m, since `edge_rows: [bottom]` puts the first row on the panel's "
+              "mid-surface; with 0.1057 m the cells ended at 0.1031 m: panel u1 6.6 %, stringers "
+              "r2 10.5 %). Left: the clamp layers the panel's ends share with the stringers' are "
+              "fixed, not mirrored, and the joint of a stringer's base row with a panel row."]
     lines += ["", f"The whole script took {time.time() - t_all:.0f} s."]
     with open(a.md, "w") as f:
         f.write("\n".join(lines) + "\n")

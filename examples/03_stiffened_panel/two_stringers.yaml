@@ -2,7 +2,8 @@
 # reference (tests/reference/stiffened_panel_ccx.csv, tools/fea/stiffened_panel_ccx.py).
 # Panel R = 2 m, axis along x, θ = 75°..105°, axial length 1.0472 m, 150 × 150 points;
 # two radial stringers of height 0.1057 m (20 rows; `edge_rows: [bottom]` puts the first row on
-# the panel's mid-surface) on the outer side at θ = 85.1° and 94.9°: the panel's hoop cell
+# the panel's mid-surface, so the rows are 0.1057/19.5 apart and the top row's cells end at the
+# FEA's 0.1057 m: a plate `width` of 0.1057 × 20/19.5 = 0.10841 m) on the outer side at θ = 85.1° and 94.9°: the panel's hoop cell
 # centres 75 + (j + ½)·0.2° for j = 50 and 99, so each stringer's base row is a panel row
 # (joint points), symmetric about the crown 90°. All parts h = 0.1 m, E = 200 GPa, ν = 0.3.
 # Panel edges and stringer ends clamped. Pressure 1 MPa pushing inward (toward −normal).
@@ -16,13 +17,13 @@ parts:
     thickness: 0.1
     clamped: [axial_min, axial_max, angle_min, angle_max]
   - name: s1
-    geometry: {type: plate, length: 1.0472, width: 0.1057, nx: 150, ny: 20,
+    geometry: {type: plate, length: 1.0472, width: 0.10841, nx: 150, ny: 20,
                origin: [0.0, 0.1708338463, 1.992690592], edge_rows: [bottom], axis1: [1, 0, 0],
                axis2: [0.0, 0.08541692314, 0.9963452962]}
     thickness: 0.1
     clamped: [left, right]
   - name: s2
-    geometry: {type: plate, length: 1.0472, width: 0.1057, nx: 150, ny: 20,
+    geometry: {type: plate, length: 1.0472, width: 0.10841, nx: 150, ny: 20,
                origin: [0.0, -0.1708338463, 1.992690592], edge_rows: [bottom], axis1: [1, 0, 0],
                axis2: [0.0, -0.08541692314, 0.9963452962]}
     thickness: 0.1
