@@ -142,7 +142,7 @@ namespace pdshell {
 namespace {
 
 // Scordelis–Lo roof with mirrored-layer diaphragms: the free-edge mid-point deflection within 5%
-// of 0.3024 at 91 × 64 points (measured 0.3015; 0.989 of it at 181 × 128, examples/02_scordelis_lo).
+// of 0.3024 at 91 × 64 points (measured 0.3035; 0.996 of it at 181 × 128, examples/02_scordelis_lo).
 TEST(Curved, ScordelisLoRoofWithMirroredDiaphragms) {
   auto b = test::build_file("examples/02_scordelis_lo/case.yaml",
                             {"shell.geometry.n_axial=91", "shell.geometry.n_hoop=64"});
