@@ -78,9 +78,9 @@ double pd_probe_uz(const std::vector<std::string>& overrides, const char* label)
 // ccx's expanded-solid shell gives a local term that grows without bound under refinement:
 // README). Grids that keep the joint aligned with square cells: spacing 0.02/k m, flange
 // 50k x 21k, web 50k x 10k, k odd (flange middle row at y = 0.21, web rows at z = 0.02 i/k with
-// z = 0.18 a row, x = 0.99 a column). The case's own grid (k = 1) is about 27% too compliant
-// and k = 3 still 5.5% (both printed, not asserted); k = 5 (spacing 0.004, 38500 material
-// points, +1.9%) is asserted.
+// z = 0.18 a row, x = 0.99 a column). The case's own grid (k = 1) is about 16% too compliant
+// and k = 3 still 5.0% (both printed, not asserted); k = 5 (spacing 0.004, 38500 material
+// points, +3.6%) is asserted.
 TEST(JointFea, TBracketTipAgreesWithCalculix) {
   const CsvTable ref = read_csv(kRoot + "/tests/reference/t_bracket_ccx.csv");
   const double fea = fea_web_uz(ref, kProbe[0], kProbe[2]);
