@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "model/stiffness.hpp"
 #include "test_util.hpp"
@@ -215,41 +217,29 @@ INSTANTIATE_TEST_SUITE_P(
       return s;
     });
 
-INSTANTIATE_TEST_SUITE_P(
-    Fields, HomogeneousEnergyDefault,
-    ::testing::Values(EnergyCase{"uniaxial", 1e-3, 0, 0, 0, 0, 0, 0, 0},
-                      EnergyCase{"biaxial", 1e-3, 1e-3, 0, 0, 0, 0, 0, 0},
-                      EnergyCase{"in-plane shear", 0, 0, 1e-3, 0, 0, 0, 0, 0},
-                      EnergyCase{"cylindrical bending", 0, 0, 0, 1e-2, 0, 0, 0, 0},
-                      EnergyCase{"spherical bending", 0, 0, 0, 1e-2, 1e-2, 0, 0, 0},
-                      EnergyCase{"twist", 0, 0, 0, 0, 0, 1e-2, 0, 0},
-                      EnergyCase{"transverse shear", 0, 0, 0, 0, 0, 0, 1e-3, 5e-4},
-                      EnergyCase{"uniaxial at 45 deg", 5e-4, 5e-4, 1e-3, 0, 0, 0, 0, 0},
-                      EnergyCase{"shear at 45 deg", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}),
-    [](const auto& info) {
-      std::string s = info.param.name;
-      for (auto& ch : s)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return s;
-    });
+// Every homogeneous field of the corrected and default checks, and the test name of each.
+const std::vector<EnergyCase> kAllFields = {
+    {"uniaxial", 1e-3, 0, 0, 0, 0, 0, 0, 0},
+    {"biaxial", 1e-3, 1e-3, 0, 0, 0, 0, 0, 0},
+    {"in-plane shear", 0, 0, 1e-3, 0, 0, 0, 0, 0},
+    {"cylindrical bending", 0, 0, 0, 1e-2, 0, 0, 0, 0},
+    {"spherical bending", 0, 0, 0, 1e-2, 1e-2, 0, 0, 0},
+    {"twist", 0, 0, 0, 0, 0, 1e-2, 0, 0},
+    {"transverse shear", 0, 0, 0, 0, 0, 0, 1e-3, 5e-4},
+    {"uniaxial at 45 deg", 5e-4, 5e-4, 1e-3, 0, 0, 0, 0, 0},
+    {"shear at 45 deg", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}};
 
-INSTANTIATE_TEST_SUITE_P(
-    Fields, HomogeneousEnergyCorrected,
-    ::testing::Values(EnergyCase{"uniaxial", 1e-3, 0, 0, 0, 0, 0, 0, 0},
-                      EnergyCase{"biaxial", 1e-3, 1e-3, 0, 0, 0, 0, 0, 0},
-                      EnergyCase{"in-plane shear", 0, 0, 1e-3, 0, 0, 0, 0, 0},
-                      EnergyCase{"cylindrical bending", 0, 0, 0, 1e-2, 0, 0, 0, 0},
-                      EnergyCase{"spherical bending", 0, 0, 0, 1e-2, 1e-2, 0, 0, 0},
-                      EnergyCase{"twist", 0, 0, 0, 0, 0, 1e-2, 0, 0},
-                      EnergyCase{"transverse shear", 0, 0, 0, 0, 0, 0, 1e-3, 5e-4},
-                      EnergyCase{"uniaxial at 45 deg", 5e-4, 5e-4, 1e-3, 0, 0, 0, 0, 0},
-                      EnergyCase{"shear at 45 deg", 1e-3, -1e-3, 0, 0, 0, 0, 0, 0}),
-    [](const auto& info) {
-      std::string s = info.param.name;
-      for (auto& ch : s)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return s;
-    });
+std::string field_name(const ::testing::TestParamInfo<EnergyCase>& info) {
+  std::string s = info.param.name;
+  for (auto& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyDefault, ::testing::ValuesIn(kAllFields),
+                         field_name);
+INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyCorrected, ::testing::ValuesIn(kAllFields),
+                         field_name);
 
 TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
   auto b = build(plate_yaml(21, 1.0, 0.05, 0.3, "model: {formulation: seed}\n"));
