@@ -181,17 +181,24 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
     gh.point = g.point;
     gh.sign.fill(1.0);
     int i = g.i, j = g.j;
+    auto too_few_rows = [&] {
+      return Error("geometry", "a mirrored edge (a clamped edge of the default formulation, or "
+                               "`supports: mirror`) needs at least as many rows as layers (" +
+                                   std::to_string(std::max({layers[0], layers[1], layers[2],
+                                                            layers[3]})) +
+                                   "): refine the grid across it, or use fixed layers");
+    };
+    // A mirror image beyond the opposite edge (fewer rows than layers) has no partner; that
+    // edge may also have no support to flip by.
     auto flip = [&](int e) {
+      if (!support[e]) throw too_few_rows();
       for (int d : support[e]->dofs) gh.sign[d] = -gh.sign[d];
     };
     if (i < 0) i = -1 - i, flip(0);
     if (i >= sp.ns) i = 2 * sp.ns - 1 - i, flip(1);
     if (j < 0) j = -1 - j, flip(2);
     if (j >= sp.nt) j = 2 * sp.nt - 1 - j, flip(3);
-    if (i < 0 || i >= sp.ns || j < 0 || j >= sp.nt)
-      throw Error("geometry", "a mirrored edge needs at least as many rows as layers (" +
-                                  std::to_string(std::max({layers[0], layers[1], layers[2],
-                                                           layers[3]})) + ")");
+    if (i < 0 || i >= sp.ns || j < 0 || j >= sp.nt) throw too_few_rows();
     gh.partner = at(i, j);
     // The partner's frame turned into the point's, R = Σ_k e_k(point) e_k(partner)ᵀ: on a
     // curved surface the layer's normal is not the partner's.
