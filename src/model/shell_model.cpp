@@ -59,11 +59,12 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     // δ ≫ h from locking; α = 0 (the default) is the seed's shear.
     c_.A_cs[o] *= h * h / (h * h + options_.shear_stabilization * delta * delta);
     c_.A_ct[o] = A * b * kT / 2.0;                // Ct = 3 E kT / (2 π δ³ (1+ν)) = b kT / 2
-    if (options_.drilling_variational && !(kT < 4.0))
-      throw Error("model.drilling_factor",
-                  "a variational drilling term needs kT < 4 (it takes kT/4 of the bond constant "
-                  "b); kT = " + std::to_string(kT) + (options_.drilling_factor > 0.0 ? "" : " from k0 h²/6"));
     if (options_.drilling_variational) {
+      if (!(kT < 4.0))
+        throw Error("model.drilling_factor",
+                    "a variational drilling term needs kT < 4 (it takes kT/4 of the bond constant "
+                    "b); kT = " + std::to_string(kT) +
+                        (options_.drilling_factor > 0.0 ? "" : " from k0 h²/6"));
       // The penalty's share of the deviatoric in-plane energy (λ's deviatoric part has the
       // same family sums as e's): b → b (1 − kT/4), and the volumetric part that b loses with it
       // back through a1 (a2, a3 follow; the bending ab stays a1 h²/12 of the seed's a1).
@@ -173,14 +174,12 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
   uniform_coef_ = all(uniform_coef_) && std::isfinite(unit_[0]);
   kernel_weight_.clear();
   if (uniform_coef_ && any_energyless) {
+    std::vector<double> m(n_own);
+    for (Index k = 0; k < n_own; ++k) m[k] = energyless(coef_[k]) ? 0.0 : 1.0;
     kernel_weight_.resize(bonds_.weight.size());
-    for (Index k = 0; k < n_own; ++k) {
-      const double mk = energyless(coef_[k]) ? 0.0 : 1.0;
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-        const double mj = energyless(coef_[bonds_.nbr[i]]) ? 0.0 : 1.0;
-        kernel_weight_[i] = bonds_.weight[i] * (0.5 * (mk + mj));
-      }
-    }
+    for (Index k = 0; k < n_own; ++k)
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
+        kernel_weight_[i] = bonds_.weight[i] * (0.5 * (m[k] + m[bonds_.nbr[i]]));
   }
   // One area for every owner, bit for bit (the kernel then reads none: the same result).
   const double A0 = n_own > 0 ? cloud_.owner_area.front() : 0.0;

@@ -233,9 +233,11 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
         if (driven[i]) row.reaction[i % kDofsPerPoint] -= f[i];
         row.applied[i % kDofsPerPoint] += pb.f_ext[i];
       }
-      // The supports' from the variational forces (compute_reactions); the grips above are
-      // translations, which a non-variational drilling term does not act on.
-      model.internal_forces_for_reactions(qe.data(), f.data());
+      // The supports' from the variational forces (compute_reactions): f itself where the
+      // drilling term is variational; the grips above are translations, which a non-variational
+      // drilling term does not act on.
+      if (!model.options().drilling_variational)
+        model.internal_forces_for_reactions(qe.data(), f.data());
       row.supports = reactions_from_forces(pb, f);
       row.supports.push_back(applied_loads(pb));
     }
