@@ -8,6 +8,7 @@
 # moments weigh little in the residual norm). So two runs differ by ≤ 2 C ε: 2.6e-8 (u) and 4e-6
 # (r); measured ≤ 1.2e-9 and 2.1e-6. Checked: u ≤ 1e-7, r ≤ 1e-4. A second plate has prescribed
 # displacements and a temperature field (C ≈ 30 for u, 1.1e5 for r; measured 1.3e-9, 1.4e-5).
+# A curved panel checks the curvature coupling's per-bond k_n on the distributed families.
 # Also: solver.petsc_options reaches PETSc (point Jacobi does not converge in 5 iterations, and
 # the error says so), and quasi-static on several processes is refused.
 # Usage: mpi_implicit.sh PDSHELL PDSHELL_MPI MPIEXEC
@@ -60,6 +61,23 @@ done
 run 2 "$tmp/thermal.yaml" -o "$tmp/t2" 2>"$tmp/t2.log" || { echo "FAIL: thermal on 2"; cat "$tmp/t2.log"; exit 1; }
 echo -n "implicit thermal + prescribed, serial vs 2 processes: "
 compare "$tmp/ts/points.csv" "$tmp/t2/points.csv" 1e-7 1e-4 || fail=1
+# A curved panel (curvature coupling: a k_n per bond, which must follow the families that the
+# distribution reorders) with the default corrections (also the dilatation weights).
+cat > "$tmp/panel.yaml" <<'YAML'
+material: {E: 200.0e9, nu: 0.3}
+shell:
+  geometry: {type: cylinder_panel, radius: 1.0, angle: [75.0, 90.0], length: 0.4, n_axial: 16, n_hoop: 16}
+  thickness: 0.02
+  clamped: [angle_min]
+loads:
+  - {type: pressure, value: 1.0e5}
+solver: {type: implicit, tolerance: 1.0e-10}
+output: {plots: false}
+YAML
+"$serial" run "$tmp/panel.yaml" -o "$tmp/cs" 2>"$tmp/cs.log" || { echo "FAIL: serial panel"; cat "$tmp/cs.log"; exit 1; }
+run 2 "$tmp/panel.yaml" -o "$tmp/c2" 2>"$tmp/c2.log" || { echo "FAIL: panel on 2"; cat "$tmp/c2.log"; exit 1; }
+echo -n "implicit curved panel, serial vs 2 processes: "
+compare "$tmp/cs/points.csv" "$tmp/c2/points.csv" 1e-7 1e-4 || fail=1
 # A PETSc option reaches the solver: point Jacobi does not converge in 5 iterations.
 out=$(run 2 "$tmp/plate.yaml" -o "$tmp/bad" --set solver.max_iterations=5 \
       "solver.petsc_options=-pc_type jacobi" 2>&1) && { echo "FAIL: 5 Jacobi iterations converged"; fail=1; }

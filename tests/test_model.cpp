@@ -241,6 +241,30 @@ INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyDefault, ::testing::ValuesIn(k
 INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyCorrected, ::testing::ValuesIn(kAllFields),
                          field_name);
 
+// With the dilatation correction too, the edge owner has the classical energy of every
+// homogeneous field, also the volumetric ones (θ, θb of its half family weighted to the
+// interior's): at ν = 0 the dilatation term is a1 θ² = −W of biaxial stretch, so an edge whose
+// θ is that of half a family keeps 1.75 W.
+TEST(SurfaceCorrection, DilatationCorrectionGivesTheEdgeTheClassicalEnergyOfEveryField) {
+  const std::string dc =
+      "model: {formulation: seed, k0: 0, lattice_correction: true, surface_correction: true, "
+      "dilatation_correction: true}\n";
+  const std::string sc =
+      "model: {formulation: seed, k0: 0, lattice_correction: true, surface_correction: true}\n";
+  for (double nu : {0.0, 0.3}) {
+    for (const EnergyCase& ec : kAllFields) {
+      if (ec.gxz != 0.0) continue;  // the reference's ks = 5/6 is not the seed's
+      const double edge = energy_ratio_at(ec, nu, dc, 0.5, 0.0);
+      const double inside = energy_ratio_at(ec, nu, dc, 0.5, 0.5);
+      EXPECT_NEAR(edge, 1.0, 0.005) << ec.name << " nu " << nu;
+      EXPECT_NEAR(inside, 1.0, 0.005) << ec.name << " nu " << nu;
+      std::printf("[ surface  ] nu %.1f %-20s edge %.4f (without the dilatation correction %.4f), "
+                  "inside %.4f\n", nu, ec.name, edge, energy_ratio_at(ec, nu, sc, 0.5, 0.0), inside);
+    }
+  }
+  EXPECT_GT(energy_ratio_at(kAllFields[1], 0.0, sc, 0.5, 0.0), 1.3);  // biaxial, ν = 0
+}
+
 TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
   auto b = build(plate_yaml(21, 1.0, 0.05, 0.3, "model: {formulation: seed}\n"));
   auto q = field(b.model, [](const Vec3& x, double* d) {
@@ -257,14 +281,19 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
 
 // A small irregular model: jittered positions, tilted normals, random thickness and ΔT.
 // variational: the corrected formulation's variational drilling (drilling_factor 1, not k0).
+// surface: also the surface correction with the dilatation correction.
 Built random_model(double k0, bool corrected = false, bool coupled = false,
-                   bool variational = false) {
+                   bool variational = false, bool surface = false) {
   const std::string drilling = variational ? "drilling_factor: 1, drilling_variational: true"
                                            : "k0: " + std::to_string(k0);
   std::string yaml = plate_yaml(6, 0.6, 0.04, 0.27,
                                 "model: {formulation: seed, " + drilling + ", lattice_correction: " +
                                     (corrected ? "true" : "false") + ", curvature_coupling: " +
-                                    (coupled ? "true" : "false") + "}\n",
+                                    (coupled ? "true" : "false") +
+                                    (surface ? ", surface_correction: true, "
+                                               "dilatation_correction: true"
+                                             : "") +
+                                    "}\n",
                                 "[]", 1.2e-5);
   Case c = read_case_text(yaml, "random.yaml");
   std::mt19937 rng(42);
@@ -285,13 +314,19 @@ Built random_model(double k0, bool corrected = false, bool coupled = false,
 // (b) f = −∂U/∂q by central differences (exact for a quadratic U up to round-off).
 TEST(Forces, AreMinusEnergyGradient) {
   // variant 3: the curvature coupling (the tilted normals give every bond a k_n); variant 4:
-  // also the variational drilling term (every row then, u included)
-  for (int variant = 0; variant < 5; ++variant) {
+  // also the variational drilling term (every row then, u included); variant 5: also the
+  // surface correction with its dilatation weights
+  for (int variant = 0; variant < 6; ++variant) {
     const double k0 = variant == 0 ? 0.0 : 1.0;
-    const bool variational = variant == 4;
-    auto b = random_model(k0, variant >= 2, variant >= 3, variational);
+    const bool variational = variant >= 4;
+    auto b = random_model(k0, variant >= 2, variant >= 3, variational, variant == 5);
     const auto& m = b.model;
     if (variant == 3) ASSERT_FALSE(m.bond_curvature().empty());
+    if (variant == 5) {
+      ASSERT_FALSE(m.dilatation_weights().empty());
+      ASSERT_TRUE(std::any_of(m.dilatation_weights().begin(), m.dilatation_weights().end(),
+                              [](double v) { return std::abs(v - 1.0) > 1e-3; }));
+    }
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     std::vector<double> q(m.n_dofs());

@@ -1169,6 +1169,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
   c.model.lattice_correction = model.get_bool("lattice_correction", corrected);
   c.model.surface_correction = model.get_bool("surface_correction", c.model.lattice_correction && corrected);
+  c.model.dilatation_correction =
+      model.get_bool("dilatation_correction", c.model.surface_correction && corrected);
+  if (c.model.dilatation_correction && !c.model.surface_correction)
+    model.fail("dilatation_correction", "needs the surface correction (model.surface_correction: "
+                                        "true), whose free-edge fit it extends to the dilatations");
   c.model.shear_stabilization = model.get_double("shear_stabilization", corrected ? 0.5 : 0.0);
   if (!(c.model.shear_stabilization >= 0.0))
     model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");

@@ -72,8 +72,9 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
       const double Aj = cj.area;
       const bool ok = a.intact[i];
       const double TT = Thermal ? 0.5 * (TP + T[Q]) : 0.0;
-      s += ok ? (e - alpha * TT) * Aj : 0.0;
-      sb += ok ? eb * Aj : 0.0;
+      const double Ad = a.dil_weight ? Aj * a.dil_weight[i] : Aj;  // ν A_j
+      s += ok ? (e - alpha * TT) * Ad : 0.0;
+      sb += ok ? eb * Ad : 0.0;
       if constexpr (!Forces) continue;
       const double om = ok ? a.weight[i] : 0.0;
       double ftm = (ck.b * Aj + cj.b * Ak) * e;
@@ -125,7 +126,8 @@ void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
                              n[0] * t[1] - n[1] * t[0]};
         const Coefficients& cj = a.coef[j];
         const double Aj = cj.area;
-        const double iv = a.intact[i] ? a.inv_xi[i] : 0.0;
+        const double iv =
+            a.intact[i] ? (a.dil_weight ? a.inv_xi[i] * a.dil_weight[i] : a.inv_xi[i]) : 0.0;
         const double ft = (ck.pi * Aj + cj.pi * Ak) * iv;
         const double fp = (ck.pib * Aj + cj.pib * Ak) * iv;
         for (int c = 0; c < 3; ++c) {

@@ -223,6 +223,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
   // The curvature coupling's k_n per bond: only stored frames can be curved.
   const double* const kn = G == kStored ? a.kn : nullptr;
   const bool drill_u = a.drill_u;
+  const double* const dw = a.dil_weight;
   for (Index k = k0; k < k1; ++k) {
     const Index P = op[k];
     const double* qk = q + kDofsPerPoint * P;
@@ -256,7 +257,8 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const V gamma = dot_n<G>(g, d0, d1, d2) * inv + 0.5 * dot_p<G>(g, s0, s1, s2);
       const V drill = 0.5 * dot_n<G>(g, s0, s1, s2) - lambda;
       const V Aj_all = OneArea ? splat(a.area) : gather(cf + 7, jc);  // equal bits either way
-      const V Aj = select(ok, Aj_all);
+      V Aj = select(ok, Aj_all);
+      if (dw) Aj *= bond_values(dw, c, ln);  // ν A_j (Args::dil_weight)
       V TT = splat(0.0);
       if constexpr (Thermal) TT = 0.5 * (TP + gather(T, jt));
       // Phase 1: the mechanical strain e − α_k T_kj.
@@ -312,6 +314,7 @@ template <bool Identity, int G, bool OneArea>
 PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double* f) {
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;
+  const double* const dw = a.dil_weight;
   for (Index P = p0; P < p1; ++P) {
     const OwnerPosition xk = owner_position<G>(a, P);
     double fk[kDofsPerPoint] = {};
@@ -330,7 +333,8 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const M ok = intact_mask(a, c, ln);
         const Frame g = frame<G>(a, c, ln, jt, xk);
         const V Aj = OneArea ? splat(a.area) : gather(cf + 7, jc);
-        const V iv = select(ok, g.inv);
+        V iv = select(ok, g.inv);
+        if (dw) iv *= bond_values(dw, c, ln);  // ν/ξ (Args::dil_weight)
         const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
         const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
         add_t<G>(g, ft, fu0, fu1, fu2);

@@ -89,19 +89,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     for (Index k = cloud_.owner_offset[g.point]; k < cloud_.owner_offset[g.point + 1]; ++k)
       for (auto* v : {&c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct})
         (*v)[k] = 0.0;
-  if (options_.curvature_coupling) {
-    // k_n = (n_j − n_k)·t/ξ from the owners' normals: the same from both ends (t and n_j − n_k
-    // both change sign), 0 on flat parts (then no array: the flat paths are unchanged).
-    kn_.assign(bonds_.nbr.size(), 0.0);
-    bool any = false;
-    for (Index k = 0; k < n_own; ++k)
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-        const Vec3 t(&bonds_.t[3 * i]);
-        kn_[i] = (cloud_.owner_normal[bonds_.nbr[i]] - cloud_.owner_normal[k]).dot(t) / bonds_.xi[i];
-        any = any || kn_[i] != 0.0;
-      }
-    if (!any) kn_.clear();
-  }
+  refresh_bond_curvature();
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
   f_owner_.assign(std::size_t{kDofsPerPoint} * n_own, 0.0);
@@ -122,6 +110,23 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
+}
+
+void ShellModel::refresh_bond_curvature() {
+  kn_.clear();
+  if (!options_.curvature_coupling) return;
+  // k_n = (n_j − n_k)·t/ξ from the owners' normals: the same from both ends (t and n_j − n_k
+  // both change sign), 0 on flat parts (then no array: the flat paths are unchanged).
+  const Index n_own = cloud_.n_owners();
+  kn_.assign(bonds_.nbr.size(), 0.0);
+  bool any = false;
+  for (Index k = 0; k < n_own; ++k)
+    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      const Vec3 t(&bonds_.t[3 * i]);
+      kn_[i] = (cloud_.owner_normal[bonds_.nbr[i]] - cloud_.owner_normal[k]).dot(t) / bonds_.xi[i];
+      any = any || kn_[i] != 0.0;
+    }
+  if (!any) kn_.clear();
 }
 
 void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
@@ -235,6 +240,7 @@ void ShellModel::apply_lattice_correction() {
     return std::atan2(t.dot(t2), t.dot(t1));
   };
   std::vector<double> target(cloud_.parts.size(), 0.0);  // Σ ω ξ A_j of the fullest family
+  std::vector<double> target0(cloud_.parts.size(), 0.0);  // Σ A_j of the fullest family
   for (Index part = 0; part < static_cast<Index>(cloud_.parts.size()); ++part) {
     const double delta = cloud_.parts[part].delta();
     Index best = -1;
@@ -267,6 +273,7 @@ void ShellModel::apply_lattice_correction() {
             cloud_.owner_area[bonds_.nbr[i]];
     }
     target[part] = m1;
+    target0[part] = best0;
     const double f0 = pi * delta * delta / best0;
     const double f1 = 2.0 * pi * delta * delta * delta / 3.0 / m1;
     lattice_f0_[part] = f0;
@@ -288,7 +295,7 @@ void ShellModel::apply_lattice_correction() {
       }
     }
   }
-  if (options_.surface_correction) apply_surface_correction(target);
+  if (options_.surface_correction) apply_surface_correction(target, target0);
 }
 
 void ShellModel::copy_corrections(const CorrectionSource& source) {
@@ -312,88 +319,101 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
       if (found < 0)
         throw Error("model", "internal: a bond of the distributed model is not in the whole model");
       bonds_.weight[i] = gb.weight[found];
+      if (!gb.dil_weight.empty()) {
+        bonds_.dil_weight.resize(bonds_.nbr.size(), 1.0);
+        bonds_.dil_weight[i] = gb.dil_weight[found];
+      }
     }
   }
   corrections_copied_ = true;
 }
 
-// The surface correction (shell_model.hpp ModelOptions::surface_correction): the smallest change
-// g of the lattice-corrected bond weights ω0 (one value per bond, the same from both ends) for
-// which every material owner's family has the interior's ξ-weighted harmonic moments,
-//   Σ_j ω_kj ξ A_j h_r(φ_kj) = (m1, 0, 0, 0, 0),  h = (1, cos 2φ, sin 2φ, cos 4φ, sin 4φ):
-// min |g|² subject to B (ω0 + g) = t, so g = Bᵀ λ with B Bᵀ λ = t − B ω0, solved matrix-free by
-// Jacobi-preconditioned conjugate gradients (B Bᵀ is symmetric positive definite).
-void ShellModel::apply_surface_correction(const std::vector<double>& target) {
-  const Index n_own = cloud_.n_owners();
-  const BondIndex nb = static_cast<BondIndex>(bonds_.nbr.size());
-  constexpr int R = 5;
+namespace {
+
+// The least-squares moment fit of the surface correction (shell_model.hpp ModelOptions::
+// surface_correction): the smallest change g of the per-bond weights w (one value per bond, the
+// same from both ends) for which every material owner's family has the interior's harmonic
+// moments,
+//   Σ_j w_kj s_kj A_j h_r(φ_kj) = (target of k's part, 0, ..., 0),   r < R,
+// s = ξ (xi_weighted) or 1, h the R harmonics of `harmonics`: min |g|² subject to B (w + g) = t,
+// so g = Bᵀ λ with B Bᵀ λ = t − B w, solved matrix-free by conjugate gradients with an R × R
+// block-Jacobi preconditioner (B Bᵀ is symmetric positive definite). Weights that come out
+// negative (a few, in the corners' quarter families) are set to 0 there: such a family keeps a
+// stiffer share than the classical one.
+template <int R, class Harmonics>
+void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
+                        const std::vector<double>& target, bool xi_weighted, Harmonics harmonics,
+                        std::vector<double>& w) {
+  const Index n_own = cloud.n_owners();
+  const BondIndex nb = static_cast<BondIndex>(bonds.nbr.size());
   std::vector<std::uint8_t> material(n_own);
-  for (Index k = 0; k < n_own; ++k) material[k] = !cloud_.fictitious[cloud_.owner_point[k]];
+  for (Index k = 0; k < n_own; ++k) material[k] = !cloud.fictitious[cloud.owner_point[k]];
   // The reverse of each bond (its index in j's family), -1 where j's family lacks k.
   std::vector<BondIndex> rev(nb, -1);
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k)
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      const Index j = bonds_.nbr[i];
-      for (BondIndex r = bonds_.offset[j]; r < bonds_.offset[j + 1]; ++r)
-        if (bonds_.nbr[r] == k) {
+    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
+      const Index j = bonds.nbr[i];
+      for (BondIndex r = bonds.offset[j]; r < bonds.offset[j + 1]; ++r)
+        if (bonds.nbr[r] == k) {
           rev[i] = r;
           break;
         }
     }
-  // Row entries of B per directed bond: ξ A_j h_r(φ) in k's frame (0 for non-material owners).
-  std::vector<double> hb(std::size_t(R) * nb, 0.0);
+  // Row entries of B per directed bond: s A_j h_r(φ) in k's frame (0 for non-material owners).
+  std::vector<double> hb(static_cast<std::size_t>(R) * nb, 0.0);
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
     if (!material[k]) continue;
-    const Vec3& t1 = cloud_.owner_tangent[k];
-    const Vec3 t2 = cloud_.owner_normal[k].cross(t1);
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      const Vec3 t(&bonds_.t[3 * i]);
+    const Vec3& t1 = cloud.owner_tangent[k];
+    const Vec3 t2 = cloud.owner_normal[k].cross(t1);
+    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
+      const Vec3 t(&bonds.t[3 * i]);
       const double ph = std::atan2(t.dot(t2), t.dot(t1));
-      const double a = bonds_.xi[i] * cloud_.owner_area[bonds_.nbr[i]];
-      const double h[R] = {1.0, std::cos(2 * ph), std::sin(2 * ph), std::cos(4 * ph), std::sin(4 * ph)};
+      const double a = (xi_weighted ? bonds.xi[i] : 1.0) * cloud.owner_area[bonds.nbr[i]];
+      double h[R];
+      harmonics(ph, h);
       for (int r = 0; r < R; ++r) hb[R * i + r] = a * h[r];
     }
   }
-  const std::size_t n = std::size_t(R) * n_own;
+  const std::size_t n = static_cast<std::size_t>(R) * n_own;
   auto apply_bt = [&](const std::vector<double>& lam, std::vector<double>& g) {  // g = Bᵀ λ
 #pragma omp parallel for schedule(static)
     for (Index k = 0; k < n_own; ++k)
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
         double v = 0.0;
         for (int r = 0; r < R; ++r) v += hb[R * i + r] * lam[R * k + r];
         if (const BondIndex ri = rev[i]; ri >= 0) {
-          const Index j = bonds_.nbr[i];
+          const Index j = bonds.nbr[i];
           for (int r = 0; r < R; ++r) v += hb[R * ri + r] * lam[R * j + r];
         }
         g[i] = v;
       }
   };
-  auto apply_b = [&](const std::vector<double>& w, std::vector<double>& y) {  // y = B w
+  auto apply_b = [&](const std::vector<double>& x, std::vector<double>& y) {  // y = B x
 #pragma omp parallel for schedule(static)
     for (Index k = 0; k < n_own; ++k) {
       double acc[R] = {};
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
-        for (int r = 0; r < R; ++r) acc[r] += hb[R * i + r] * w[i];
+      for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i)
+        for (int r = 0; r < R; ++r) acc[r] += hb[R * i + r] * x[i];
       for (int r = 0; r < R; ++r) y[R * k + r] = acc[r];
     }
   };
-  std::vector<double> rhs(n), block_inv(std::size_t(R) * n), lam(n, 0.0), res(n), z(n), p(n),
+  std::vector<double> rhs(n), block_inv(static_cast<std::size_t>(R) * n), lam(n, 0.0), res(n), z(n), p(n),
       g(nb), ap(n);
   auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
     double s = 0.0;  // in index order: the same bits on any thread count
     for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
     return s;
   };
-  apply_b(bonds_.weight, rhs);
+  apply_b(w, rhs);
   for (Index k = 0; k < n_own; ++k) {
     for (int r = 0; r < R; ++r)
       rhs[R * k + r] =
-          material[k] ? (r == 0 ? target[cloud_.owner_part[k]] : 0.0) - rhs[R * k + r] : 0.0;
-    // Block Jacobi: the inverse of the owner's own 5 x 5 block Σ_i h_i h_iᵀ.
+          material[k] ? (r == 0 ? target[cloud.owner_part[k]] : 0.0) - rhs[R * k + r] : 0.0;
+    // Block Jacobi: the inverse of the owner's own R x R block Σ_i h_i h_iᵀ.
     Eigen::Matrix<double, R, R> blk = Eigen::Matrix<double, R, R>::Zero();
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
       const Eigen::Map<const Eigen::Matrix<double, R, 1>> h(&hb[R * i]);
       blk += h * h.transpose();
     }
@@ -403,14 +423,14 @@ void ShellModel::apply_surface_correction(const std::vector<double>& target) {
         blk.diagonal().minCoeff() > 0.0)
       inv = ldlt.solve(Eigen::Matrix<double, R, R>::Identity());
     for (int r = 0; r < R; ++r)
-      for (int c = 0; c < R; ++c) block_inv[std::size_t(R) * R * k + R * r + c] = inv(r, c);
+      for (int c = 0; c < R; ++c) block_inv[static_cast<std::size_t>(R * R) * k + R * r + c] = inv(r, c);
   }
   auto precondition = [&](const std::vector<double>& x, std::vector<double>& y) {
 #pragma omp parallel for schedule(static)
     for (Index k = 0; k < n_own; ++k)
       for (int r = 0; r < R; ++r) {
         double v = 0.0;
-        for (int c = 0; c < R; ++c) v += block_inv[std::size_t(R) * R * k + R * r + c] * x[R * k + c];
+        for (int c = 0; c < R; ++c) v += block_inv[static_cast<std::size_t>(R * R) * k + R * r + c] * x[R * k + c];
         y[R * k + r] = v;
       }
   };
@@ -432,11 +452,31 @@ void ShellModel::apply_surface_correction(const std::vector<double>& target) {
     for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + (rz_new / rz) * p[i];
     rz = rz_new;
   }
-  // Weights that come out negative (a few, in the corners' quarter families) are set to 0 there:
-  // such a family keeps a stiffer share than the classical one.
   apply_bt(lam, g);
-  for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] += g[i];
-  for (BondIndex i = 0; i < nb; ++i) bonds_.weight[i] = std::max(0.0, bonds_.weight[i]);
+  for (BondIndex i = 0; i < nb; ++i) w[i] += g[i];
+  for (BondIndex i = 0; i < nb; ++i) w[i] = std::max(0.0, w[i]);
+}
+
+}  // namespace
+
+// The surface correction of the bond terms: ξ-weighted moments (1, cos 2φ, sin 2φ, cos 4φ,
+// sin 4φ) of the lattice-corrected weights, and, with ModelOptions::dilatation_correction, of
+// the dilatation sums: unweighted moments (1, cos 2φ, sin 2φ) of ν, starting from 1.
+void ShellModel::apply_surface_correction(const std::vector<double>& target,
+                                          const std::vector<double>& target0) {
+  fit_family_moments<5>(cloud_, bonds_, target, true,
+                        [](double ph, double* h) {
+                          h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
+                          h[3] = std::cos(4 * ph), h[4] = std::sin(4 * ph);
+                        },
+                        bonds_.weight);
+  if (!options_.dilatation_correction) return;
+  bonds_.dil_weight.assign(bonds_.nbr.size(), 1.0);
+  fit_family_moments<3>(cloud_, bonds_, target0, false,
+                        [](double ph, double* h) {
+                          h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
+                        },
+                        bonds_.dil_weight);
 }
 
 kernel::Args ShellModel::kernel_args(const double* q) const {
@@ -469,6 +509,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.intact = bonds_.intact.data();
   a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
+  a.dil_weight = bonds_.dil_weight.empty() ? nullptr : bonds_.dil_weight.data();
   a.uniform_weight = kernel_weight_.empty() ? a.weight : kernel_weight_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
   a.drill_u = options_.drilling_variational;
@@ -597,14 +638,14 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   // One-sided micropotential of bond i seen from owner k (per unit area of k, per unit
   // neighbour volume), times A_j A_k / Δx: ĝ_kj; Tkj is the bond's temperature.
   auto g_hat = [&](Index k, Index j, const BondMeasures& m, double xi, double om, double Tkj,
-                   double kn) {
+                   double kn, double nu) {
     const double Ak = cloud_.owner_area[k], Aj = cloud_.owner_area[j];
     const Index P = op[k];
     const double eps = m.e - c_.alpha[k] * Tkj;
     const double b = c_.A_b[k] / Ak, bb = c_.A_bb[k] / Ak, cs = c_.A_cs[k] / Ak;
-    const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * temp(P)) * c_.d[k] +
+    const double w = 0.5 * ((2 * c_.a1[k] * theta[k] - c_.a2[k] * temp(P)) * c_.d[k] * nu +
                             2 * om * b * xi * eps) * eps +
-                     0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] + 2 * om * bb * xi * m.eb) * m.eb +
+                     0.5 * (2 * c_.ab[k] * theta_b[k] * c_.d[k] * nu + 2 * om * bb * xi * m.eb) * m.eb +
                      0.25 * om * cs * xi * m.gamma * m.gamma - 2.0 * om * bb * xi * kn * eps * m.eb +
                      (options_.drilling_variational
                           ? 0.5 * om * (c_.A_ct[k] / Ak) * xi * m.drill * m.drill
@@ -629,7 +670,9 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
       const double Tkj = 0.5 * (temp(P) + temp(op[j]));
       const double om = bonds_.weight[i];
       const double kn = kn_.empty() ? 0.0 : kn_[i];
-      fn(k, i, j, 0.5 * (g_hat(k, j, m, xi, om, Tkj, kn) + g_hat(j, k, m, xi, om, Tkj, kn)), m,
+      const double nu = bonds_.dil_weight.empty() ? 1.0 : bonds_.dil_weight[i];
+      fn(k, i, j,
+         0.5 * (g_hat(k, j, m, xi, om, Tkj, kn, nu) + g_hat(j, k, m, xi, om, Tkj, kn, nu)), m,
          Tkj);
     }
   }
@@ -691,7 +734,8 @@ std::size_t ShellModel::memory_bytes() const {
   // (x, T, q/f/v/mass of the solvers).
   std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
                       bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
-                      bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_);
+                      bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_) +
+                      bytes(bonds_.dil_weight);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

@@ -39,9 +39,15 @@ struct ModelOptions {
   // (m1, 0, 0, 0, 0): the bond terms then give the classical energy of a homogeneous deformation
   // also where a free edge (or a hole, or the face of a pre-existing crack, whose bonds count as
   // present) truncates the family. Fictitious owners are not constrained; weights that would
-  // turn negative are set to 0. The dilatation sums are not re-weighted. Forces stay the exact
-  // gradient of the energy.
+  // turn negative are set to 0. The dilatation sums: dilatation_correction. Forces stay the
+  // exact gradient of the energy.
   bool surface_correction = false;
+  // Not in the seed (off by default; with the surface correction only): the dilatation sums
+  // corrected alike. Per bond a weight ν (least squares, the same from both ends, starting from
+  // 1) so that every material owner's family has the interior's unweighted moments
+  // Σ_j ν A_j (1, cos 2φ, sin 2φ) = (Σ A_j of the fullest family, 0, 0): θ and θb of a
+  // homogeneous deformation then equal the interior's at a free edge too.
+  bool dilatation_correction = false;
   // Not in the seed (0 by default): transverse shear stabilisation, Cs → Cs h²/(h² + α δ²)
   // (Lyly, Stenberg & Vihinen): the bond-averaged rotation makes a linearly varying curvature
   // carry a spurious shear ∝ ξ², which locks thin shells when δ ≫ h.
@@ -113,6 +119,12 @@ class ShellModel {
   // Per bond: the normal curvature k_n of the curvature coupling (ModelOptions::
   // curvature_coupling); empty when it is off or every bond is flat.
   const std::vector<double>& bond_curvature() const { return kn_; }
+  // Per bond: the dilatation weight ν of the surface correction (ModelOptions::
+  // dilatation_correction), the same from both ends; empty when it is off (every ν = 1).
+  const std::vector<double>& dilatation_weights() const { return bonds_.dil_weight; }
+  // Recomputes bond_curvature() from the current families (distribute_model reorders and cuts
+  // them).
+  void refresh_bond_curvature();
   Bonds& bonds() { return bonds_; }
   const OwnerConstants& constants() const { return c_; }
   const ModelOptions& options() const { return options_; }
@@ -185,7 +197,9 @@ class ShellModel {
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();  // and, with the option, the surface correction
-  void apply_surface_correction(const std::vector<double>& target);
+  // target: the fullest family's Σ ω ξ A_j per part; target0: its Σ A_j.
+  void apply_surface_correction(const std::vector<double>& target,
+                                const std::vector<double>& target0);
   void copy_corrections(const CorrectionSource& source);
   void detect_flat();
   kernel::Args kernel_args(const double* q) const;

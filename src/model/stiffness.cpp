@@ -276,7 +276,8 @@ std::vector<double> stiffness_row_abs_sums(const ShellModel& model) {
         } else {
           cross3(&b.n[3 * i], &b.t[3 * i], dir);
         }
-        const double s = c.d[k] * cloud.owner_thickness[k] * cloud.owner_area[j] / b.xi[i];
+        const double nu = model.dilatation_weights().empty() ? 1.0 : model.dilatation_weights()[i];
+        const double s = c.d[k] * cloud.owner_thickness[k] * cloud.owner_area[j] * nu / b.xi[i];
         pts.push_back(cloud.owner_point[j]);
         for (int a = 0; a < 3; ++a) {
           g.push_back(s * dir[a]);
