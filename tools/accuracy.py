@@ -39,7 +39,7 @@ CASES = [
          kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     # parts in the case's order; the CSV's part column: 0 panel, 1 s1, 2 s2
     dict(key="stiffened 2 stringers", yaml="examples/03_stiffened_panel/two_stringers.yaml",
-         ref="stiffened_panel_ccx.csv", kind="stiffened",
+         ref="stiffened_panel_ccx.csv", solid="stiffened_panel_solid_ccx.csv", kind="stiffened",
          parts=["panel", "s1", "s2"], groups=[("panel", [0]), ("stringers", [1, 2])], n=None),
 ]
 # A group whose reference norm is negligible is not judged: (un) or (r1, r2) below NEGLIGIBLE
@@ -233,7 +233,13 @@ def main():
     for case in CASES:
         if "solid" in case:
             ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
-            res = errors(ref, read(os.path.join(ROOT, "tests", "reference", case["solid"])), case["kind"])
+            solid = read(os.path.join(ROOT, "tests", "reference", case["solid"]))
+            if case["kind"] == "stiffened":   # one row per group (panel, stringers)
+                for label, res in errors_stiffened(ref, solid, case).items():
+                    lines.append(f"| {case['key']}: {label}, shell vs solid | {fmt(res)} | {worst(res):.2f} |")
+                    print(lines[-1], flush=True)
+                continue
+            res = errors(ref, solid, case["kind"])
             lines.append(f"| {case['key']}: shell vs solid | {fmt(res)} | {worst(res):.2f} |")
             print(lines[-1], flush=True)
     lines += ["", "| case | formulation | " + " | ".join(NAMES) + " | worst judged | wall s |",
@@ -248,6 +254,11 @@ def main():
                 for label, res in errors_stiffened(pts, ref, case).items():
                     lines.append(f"| {case['key']}: {label} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
                     print(lines[-1], flush=True)
+                if "solid" in case:  # the same PD result against the 3-D solid, per group
+                    solid = read(os.path.join(ROOT, "tests", "reference", case["solid"]))
+                    for label, res in errors_stiffened(pts, solid, case).items():
+                        lines.append(f"| {case['key']}: {label}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
+                        print(lines[-1], flush=True)
                 continue
             res = errors(pts, ref, case["kind"])
             lines.append(f"| {case['key']} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")

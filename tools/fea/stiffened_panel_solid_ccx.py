@@ -425,10 +425,11 @@ def evaluate(mesh, disp, pts):
         if dev > 1e-8:
             raise RuntimeError(f"part {part}: output point coordinates off by {dev:.2e}")
         U = sample(mesh, disp, X)
-        D = sample(mesh, disp, Xt) - sample(mesh, disp, Xb)
+        Ut, Ub = sample(mesh, disp, Xt), sample(mesh, disp, Xb)
+        D = Ut - Ub
         Rp = np.cross(n, D) / h
         rn, nn = sp.drilling(fm, part, s, t, U)
-        out.append(dict(s=s, t=t, X=G["X"], U=U, r=Rp + rn[..., None] * nn, D=D))
+        out.append(dict(s=s, t=t, X=G["X"], U=U, r=Rp + rn[..., None] * nn, D=D, Umean=0.5 * (Ut + Ub)))
     return out
 
 
@@ -551,6 +552,22 @@ def compare(res, path):
     print("\nsolid S against shell R at the output points: rel L2 ||S - R||/||R|| and <S, R>/<R, R>:")
     print("| group | measure | " + " | ".join(NAMES) + " |\n|---|---|" + "---|" * 6)
     for lab, (rl, ra) in group_diff(So, Sh).items():
+        print(f"| {lab} | rel L2 | " + " | ".join(f"{v:.2e}" for v in rl) + " |")
+        print(f"| {lab} | ratio | " + " | ".join(f"{v:.5f}" for v in ra) + " |")
+    # diagnostic: the solid's face mean (u_top + u_bot)/2 instead of u at the mid-surface (the
+    # shell tool's u is its fibre mean)
+    alt = [dict(P, U=P["Umean"]) for P in res["parts"]]
+    So2 = [sp.local(P, k, fm) for k, P in enumerate(alt)]
+    print("\n(diagnostic) the same with the solid's u = (u(+) + u(-))/2 of the two faces:")
+    for lab, (rl, ra) in group_diff(So2, Sh).items():
+        print(f"| {lab} | rel L2 | " + " | ".join(f"{v:.2e}" for v in rl[:3]) + " |")
+    for lab, (rl, ra) in group_diff(So2, So).items():
+        print(f"| {lab} | face mean vs mid, rel L2 (of mid) | " + " | ".join(f"{v:.2e}" for v in rl[:3]) + " |")
+    # the stringer rows above the panel (t >= h/2) only
+    up = [P["t"] >= 0.5 * res["mesh"].h for P in res["parts"]]
+    d = group_diff([So[k][up[k]] for k in (1, 2)], [Sh[k][up[k]] for k in (1, 2)],
+                   groups=(("stringers, t >= h/2", [0, 1]),))
+    for lab, (rl, ra) in d.items():
         print(f"| {lab} | rel L2 | " + " | ".join(f"{v:.2e}" for v in rl) + " |")
         print(f"| {lab} | ratio | " + " | ".join(f"{v:.5f}" for v in ra) + " |")
     P = res["parts"][0]
