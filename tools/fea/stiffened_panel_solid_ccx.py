@@ -54,7 +54,8 @@ displacements.
 Usage (numpy only, /usr/bin/python3):
     # mesh study (entries NAX[xNHO][sNST][lLAYERS][wNLAT][gGRADE][e20]; differences against the
     # last entry at the output points; with --out the last entry's CSV)
-    /usr/bin/python3 tools/fea/stiffened_panel_solid_ccx.py --convergence 30,60 \
+    # the committed reference (tools/fea/README.md): 60g6 = 60 axial elements, 6 grading levels
+    /usr/bin/python3 tools/fea/stiffened_panel_solid_ccx.py --convergence 30g3,30g6,45g6,60g3,60g6 \
         --compare tests/reference/stiffened_panel_ccx.csv \
         --out tests/reference/stiffened_panel_solid_ccx.csv
 It imports, unchanged: common (ccx driver, .frd reader, reaction totals, CSV writer),
@@ -527,7 +528,7 @@ def compare(res, path):
     """The shell reference against this solid: tools/accuracy.py's errors_stiffened (shell CSV as
     the points, the solid as the reference: its first table's convention), and rel L2 / ratios
     <S, R>/<R, R> with S = solid, R = shell at the common output points."""
-    tmp = os.path.join(os.path.dirname(path) if False else "/tmp", f"stiff_solid_cmp_{os.getpid()}.csv")
+    tmp = os.path.join("/tmp", f"stiff_solid_cmp_{os.getpid()}.csv")
     write_csv(tmp, res["parts"])
     sys.path.insert(0, os.path.join(HERE, ".."))
     import accuracy  # noqa: E402
