@@ -39,7 +39,7 @@ CASES = [
          kind="flat", n=("shell.geometry.nx", "shell.geometry.ny")),
     # parts in the case's order; the CSV's part column: 0 panel, 1 s1, 2 s2
     dict(key="stiffened 2 stringers", yaml="examples/03_stiffened_panel/two_stringers.yaml",
-         ref="stiffened_panel_ccx.csv", kind="stiffened",
+         ref="stiffened_panel_ccx.csv", solid="stiffened_panel_solid_ccx.csv", kind="stiffened",
          parts=["panel", "s1", "s2"], groups=[("panel", [0]), ("stringers", [1, 2])], n=None),
 ]
 # A group whose reference norm is negligible is not judged: (un) or (r1, r2) below NEGLIGIBLE
@@ -216,7 +216,9 @@ def main():
              "thickness, welded clamp: every node of the clamped face fixed): the plates "
              "`tools/fea/flat_shell_solid_ccx.py`, `tests/reference/flat_shell_L*_solid_ccx.csv`, the "
              "panels `tools/fea/curved_panel_solid_ccx.py` (edge load as a uniform traction over the "
-             "thickness), `tests/reference/curved_panel_R*_solid_ccx.csv`. The first table gives the "
+             "thickness), `tests/reference/curved_panel_R*_solid_ccx.csv`, the two-stringer panel "
+             "`tools/fea/stiffened_panel_solid_ccx.py` (the pressure as a traction on the inner face, "
+             "stringers standing on the outer face), `tests/reference/stiffened_panel_solid_ccx.csv`. The first table gives the "
              "shell references against the solids, i.e. the references' own uncertainty: on the flat "
              "plates mostly the clamp's idealisation; on the panels at R = 1 (arc 2.6 h) the solid is "
              "softer than the one-layer shell, 3 % in u2 (tools/fea/README.md). N = 150 (panels: the "
@@ -233,7 +235,13 @@ def main():
     for case in CASES:
         if "solid" in case:
             ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
-            res = errors(ref, read(os.path.join(ROOT, "tests", "reference", case["solid"])), case["kind"])
+            solid = read(os.path.join(ROOT, "tests", "reference", case["solid"]))
+            if case["kind"] == "stiffened":   # one row per group (panel, stringers)
+                for label, res in errors_stiffened(ref, solid, case).items():
+                    lines.append(f"| {case['key']}: {label}, shell vs solid | {fmt(res)} | {worst(res):.2f} |")
+                    print(lines[-1], flush=True)
+                continue
+            res = errors(ref, solid, case["kind"])
             lines.append(f"| {case['key']}: shell vs solid | {fmt(res)} | {worst(res):.2f} |")
             print(lines[-1], flush=True)
     lines += ["", "| case | formulation | " + " | ".join(NAMES) + " | worst judged | wall s |",
@@ -248,6 +256,11 @@ def main():
                 for label, res in errors_stiffened(pts, ref, case).items():
                     lines.append(f"| {case['key']}: {label} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
                     print(lines[-1], flush=True)
+                if "solid" in case:  # the same PD result against the 3-D solid, per group
+                    solid = read(os.path.join(ROOT, "tests", "reference", case["solid"]))
+                    for label, res in errors_stiffened(pts, solid, case).items():
+                        lines.append(f"| {case['key']}: {label}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
+                        print(lines[-1], flush=True)
                 continue
             res = errors(pts, ref, case["kind"])
             lines.append(f"| {case['key']} | {tag} | {fmt(res)} | {worst(res):.2f} | {wall:.1f} |")
