@@ -143,11 +143,20 @@ void BM_Plate(benchmark::State& state) { run(state, "plate"); }
 void BM_Panel(benchmark::State& state) { run(state, "panel"); }
 void BM_PlateSeed(benchmark::State& state) { run(state, "plate", "seed"); }
 void BM_PanelSeed(benchmark::State& state) { run(state, "panel", "seed"); }
+// The default without its dilatation weights (model.dilatation_correction: false): their cost.
+void BM_PlateNoDilatation(benchmark::State& state) {
+  run(state, "plate", "corrected, dilatation_correction: false");
+}
+void BM_PanelNoDilatation(benchmark::State& state) {
+  run(state, "panel", "corrected, dilatation_correction: false");
+}
 
 }  // namespace
 
 BENCHMARK(BM_Plate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PlateSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlateNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Panel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PanelSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PanelNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -4,7 +4,9 @@ CalculiX references of tools/accuracy.py, at the cases' own resolution (N = 150,
 
 Every judged local component must be within 1 % plus the reference's own uncertainty: the
 relative L2 difference of the shell reference from its C3D20R solid in that component, where the
-case has a solid (0 otherwise). Exit 0 when every case passes, 1 otherwise (each failure listed).
+case has a solid (0 otherwise); the stiffened panel group by group (panel, stringers), each with
+its own group's shell-vs-solid difference. Exit 0 when every case passes, 1 otherwise (each
+failure listed).
 
 usage: tests/check_accuracy.py PDSHELL WORKDIR [CASE_KEY ...]
        tests/check_accuracy.py PDSHELL WORKDIR --convergence N1,N2,...
@@ -30,28 +32,35 @@ def main():
     if len(sys.argv) == 5 and sys.argv[3] == "--convergence":
         return convergence(exe, work, [int(n) for n in sys.argv[4].split(",")])
     keys = sys.argv[3:] or ["flat L/h=10", "flat L/h=100", "flat L/h=1000", "heated plate",
-                            "panel R=3", "panel R=1"]
+                            "panel R=3", "panel R=1", "stiffened 2 stringers"]
     sets = dict((t, s) for t, _, s in A.FORMULATIONS)["corrected"]
     refdir = os.path.join(A.ROOT, "tests", "reference")
     failed = []
     for key in keys:
         case = next(c for c in A.CASES if c["key"] == key)
         ref = A.read(os.path.join(refdir, case["ref"]))
-        unc = {k: 0.0 for k in A.NAMES}
-        if "solid" in case:
-            r = A.errors(ref, A.read(os.path.join(refdir, case["solid"])), case["kind"])
-            unc = {k: r[k][0] for k in A.NAMES}
+        # The stiffened panel is judged group by group (panel, stringers), like tools/accuracy.py.
+        def errors(points, reference):
+            if case["kind"] == "stiffened":
+                return A.errors_stiffened(points, reference, case)
+            return {"": A.errors(points, reference, case["kind"])}
         pts, wall = A.run(exe, case, sets(case), work, key.replace(" ", "_").replace("/", ""))
-        res = A.errors(pts, ref, case["kind"])
-        for k in A.NAMES:
-            e, judged = res[k]
-            if not judged:
-                continue
-            bound = BOUND + unc[k]
-            ok = e <= bound
-            print(f"{'ok  ' if ok else 'FAIL'} {key:14s} {k}: {e:.2f} % (bound {bound:.2f} %)")
-            if not ok:
-                failed.append(f"{key} {k}: {e:.2f} % > {bound:.2f} %")
+        res = errors(pts, ref)
+        unc = {g: {k: 0.0 for k in A.NAMES} for g in res}
+        if "solid" in case:
+            r = errors(ref, A.read(os.path.join(refdir, case["solid"])))
+            unc = {g: {k: r[g][k][0] for k in A.NAMES} for g in r}
+        for g, rg in res.items():
+            label = f"{key}: {g}" if g else key
+            for k in A.NAMES:
+                e, judged = rg[k]
+                if not judged:
+                    continue
+                bound = BOUND + unc[g][k]
+                ok = e <= bound
+                print(f"{'ok  ' if ok else 'FAIL'} {label:14s} {k}: {e:.2f} % (bound {bound:.2f} %)")
+                if not ok:
+                    failed.append(f"{label} {k}: {e:.2f} % > {bound:.2f} %")
     if failed:
         print("FAILED:\n  " + "\n  ".join(failed))
         return 1

@@ -284,30 +284,43 @@ def main():
     lines += ["", "## What the tables say (read with the numbers above)", "",
               "* `corrected` is within 1 % of the CalculiX shell references in every judged "
               "component of the flat plates (L/h = 10, 100, 1000), the heated plate and the R = 3 "
-              "panel; on the R = 1 panel r2 is 2.0 % (the shell reference itself differs from the "
+              "panel; on the R = 1 panel r2 is 1.9 % (the shell reference itself differs from the "
               "C3D20R solid by 1.6 % in r2 and 3.2 % in u2). tests/check_accuracy.py (ctest "
-              "accuracy_corrected) asserts 1 % plus each reference's own difference from its solid.",
-              "* It converges with refinement at fixed m (the convergence table: first order, "
-              "ctest accuracy_convergence), but its r1 still grows with the horizon factor m: the "
-              "free edges' layers of width δ, where the families are truncated.",
+              "accuracy_corrected) asserts 1 % plus each reference's own difference from its solid, "
+              "the stiffened panel group by group.",
+              "* The two-stringer panel: against the S8 shell reference panel u1 5.5 % and stringers "
+              "r2 8.8 %, but that reference is itself far from its C3D20R solid "
+              "(tools/fea/stiffened_panel_solid_ccx.py): panel u1 14.3 %, r2 7.2 %, stringers r2 "
+              "128 % (the first table). The stringer is a stubby rib (free height 0.0557 m above "
+              "the panel, thickness 0.1 m): the knot that joins the S8 shells and the joint points "
+              "of PD are both idealisations of a joint whose 3-D stiffness neither has; the solid's "
+              "stringer r2 nearly vanishes at the root. PD is as far from the solid as the shell "
+              "reference is (the 'vs solid' rows). So the case is within its bound, 1 % plus the "
+              "reference's own uncertainty, in every judged component, but the bound is loose: "
+              "u1 of the panel and r2 of the stringers are not resolved by any reference here.",
+              "* It converges with refinement at fixed m (the convergence table: worst 1.74, 0.62, "
+              "0.22 % at N = 75, 150, 300; ctest accuracy_convergence), but its r1 still grows "
+              "with the horizon factor m (0.62, 0.93, 1.20 % at m = 3.015, 4.015, 5.015). The "
+              "error sits in the free edges' layers of width δ (at m = 5.015, 53 % of r1's squared "
+              "error in the rows 5–8 from the free edges y = 0, W, an oscillation of period about "
+              "δ): the surface and dilatation corrections make an edge family's energy classical "
+              "for homogeneous fields, but a truncated family's odd moments (Σ ω ξ² A_j sin φ ≠ 0 "
+              "on one side only) couple the strain to its gradient, an O(δ) error no non-negative "
+              "weights can remove. Part of the growth is the shear stabilisation's δ² (without "
+              "it r1 is 0.50 % at m = 3.015 and 0.88 % at 5.015, before the dilatation correction).",
               "* What each piece does (measured on these cases): the lattice correction and the "
               "mirrored clamp remove the seed's membrane error (u1, u2); the surface correction "
-              "halves u2 and un on the plates; the variational drilling term (kT = 0.25) makes rn "
-              "follow ½ curl on the panels (to 7 % at R = 3, 21 % at R = 1) and costs the plates' "
-              "u2 0.1 % (0.54 → 0.66 % at L/h = 10; 1.09 % with kT = 1, docs/model.md §3); the shear stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 "
-              "and 1 on the flat cases) removes the thin plates' locking (δ = 20 h at L/h = 1000); "
-              "ks = 1 takes the thick plate's r1 from 2.4 % (the 'ks 5/6' rows) to 0.6 %, and "
-              "is also closer to the C3D20R solid, not only to the one-layer S8R whose kinematics "
-              "give ks = 1; the edge load on the edge line helps only with it (with ks = 5/6 it "
-              "moves r1 from 1.8 to 2.2 %); the curvature coupling takes the R = 1 "
-              "panel's u2 from 8 % to 0.9 % and the stiffened panel's u2 from 4.8 % to 1.9 % "
-              "(the 'no coupling' rows).",
-              "* Not within the bound: the two-stringer panel (panel u1 5.5 %, stringers r2 8.8 %). "
-              "Its PD stringers now end at the FEA's height (two_stringers.yaml: a plate width of "
-              "0.1057 × 20/19.5 m, since `edge_rows: [bottom]` puts the first row on the panel's "
-              "mid-surface; with 0.1057 m the cells ended at 0.1031 m: panel u1 6.6 %, stringers "
-              "r2 10.5 %). Left: the clamp layers the panel's ends share with the stringers' are "
-              "fixed, not mirrored, and the joint of a stringer's base row with a panel row."]
+              "halves u2 and un on the plates, and its dilatation correction halves u2 again "
+              "(L/h = 10: 0.66 → 0.38 %, L/h = 100: 0.64 → 0.35 %, r1 + 0.04 %); the variational "
+              "drilling term (kT = 0.25) makes rn follow ½ curl on the panels (to 7 % at R = 3, "
+              "21 % at R = 1) and costs the plates' u2 0.1 % (before the dilatation correction: "
+              "0.54 → 0.66 % at L/h = 10; 1.09 % with kT = 1, docs/model.md §3); the shear "
+              "stabilisation (α = 0.5, chosen from 0.25, 0.35, 0.5 and 1 on the flat cases) removes "
+              "the thin plates' locking (δ = 20 h at L/h = 1000); ks = 1 takes the thick plate's r1 "
+              "from 2.4 % (the 'ks 5/6' rows) to 0.6 %, and is also closer to the C3D20R solid, not "
+              "only to the one-layer S8R whose kinematics give ks = 1; the edge load on the edge "
+              "line helps only with it; the curvature coupling takes the R = 1 panel's u2 from 8 % "
+              "to 0.9 % and the stiffened panel's u2 from 3.2 % to 0.7 % (the 'no coupling' rows)."]
     lines += ["", f"The whole script took {time.time() - t_all:.0f} s."]
     with open(a.md, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -48,6 +48,7 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
     const double alpha = a.alpha[k];
     const Coefficients& ck = a.coef[k];
     const double Ak = ck.area;
+    const double* const dw = a.dil_weight && a.dil_owner[k] ? a.dil_weight : nullptr;
     double s = 0.0, sb = 0.0, fk[kDofsPerPoint] = {};
     for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
       const Index j = a.nbr[i];
@@ -72,7 +73,7 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
       const double Aj = cj.area;
       const bool ok = a.intact[i];
       const double TT = Thermal ? 0.5 * (TP + T[Q]) : 0.0;
-      const double Ad = a.dil_weight ? Aj * a.dil_weight[i] : Aj;  // ν A_j
+      const double Ad = dw ? Aj * dw[i] : Aj;  // ν A_j
       s += ok ? (e - alpha * TT) * Ad : 0.0;
       sb += ok ? eb * Ad : 0.0;
       if constexpr (!Forces) continue;
@@ -118,6 +119,7 @@ void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
         fk[c] += a.f_owner[kDofsPerPoint * std::int64_t{k} + c];
       const Coefficients& ck = a.coef[k];
       const double Ak = ck.area;
+      const double* const dw = a.dil_weight && a.dil_owner[k] ? a.dil_weight : nullptr;
       for (BondIndex i = a.offset[k]; i < a.offset[k + 1]; ++i) {
         const Index j = a.nbr[i];
         const double* t = a.t + 3 * i;
@@ -126,8 +128,7 @@ void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
                              n[0] * t[1] - n[1] * t[0]};
         const Coefficients& cj = a.coef[j];
         const double Aj = cj.area;
-        const double iv =
-            a.intact[i] ? (a.dil_weight ? a.inv_xi[i] * a.dil_weight[i] : a.inv_xi[i]) : 0.0;
+        const double iv = a.intact[i] ? (dw ? a.inv_xi[i] * dw[i] : a.inv_xi[i]) : 0.0;
         const double ft = (ck.pi * Aj + cj.pi * Ak) * iv;
         const double fp = (ck.pib * Aj + cj.pib * Ak) * iv;
         for (int c = 0; c < 3; ++c) {

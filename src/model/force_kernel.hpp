@@ -79,6 +79,8 @@ struct Args {
   // θ_k = d_k h_k Σ_j μ ν (e − α_k T_kj) A_j + 2 α_k T_k, likewise θb_k, and the Π terms of phase
   // 2 get the factor ν. nullptr: every ν = 1 (the seed's sums).
   const double* dil_weight = nullptr;
+  // Per owner: 1 where its family has a ν ≠ 1 (the kernels read ν only there), with dil_weight.
+  const std::uint8_t* dil_owner = nullptr;
   const Coefficients* coef = nullptr;  // per owner
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and
   // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.

@@ -213,7 +213,7 @@ PDSHELL_SIMD_FN void add_p(const Frame& f, V x, V& r0, V& r1, V& r2) {
 // and moments of the B, Bα, S, Bb and C terms (a.f_owner[6k..6k+5]); only the Π terms are left
 // for the pass after θ is known.
 template <bool Forces, bool Thermal, bool Identity, bool UnitWeight, int G, bool Uniform,
-          bool OneArea>
+          bool OneArea, bool Dil>
 PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1, double* theta,
                                                double* theta_b) {
   const double* q = a.q;
@@ -258,7 +258,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const V drill = 0.5 * dot_n<G>(g, s0, s1, s2) - lambda;
       const V Aj_all = OneArea ? splat(a.area) : gather(cf + 7, jc);  // equal bits either way
       V Aj = select(ok, Aj_all);
-      if (dw) Aj *= bond_values(dw, c, ln);  // ν A_j (Args::dil_weight)
+      if constexpr (Dil) Aj *= bond_values(dw, c, ln);  // ν A_j (Args::dil_weight)
       V TT = splat(0.0);
       if constexpr (Thermal) TT = 0.5 * (TP + gather(T, jt));
       // Phase 1: the mechanical strain e − α_k T_kj.
@@ -310,11 +310,10 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
 }
 
 // Phase 2 after dilatation_force_body: the Π terms, added to the owners' f_owner.
-template <bool Identity, int G, bool OneArea>
+template <bool Identity, int G, bool OneArea, bool Dil>
 PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double* f) {
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;
-  const double* const dw = a.dil_weight;
   for (Index P = p0; P < p1; ++P) {
     const OwnerPosition xk = owner_position<G>(a, P);
     double fk[kDofsPerPoint] = {};
@@ -323,6 +322,7 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
       for (int c = 0; c < kDofsPerPoint; ++c) fk[c] += fo[c];
       const Coefficients ck = a.coef[k];
       const double Ak = ck.area;
+      const double* const dw = Dil && a.dil_owner[k] ? a.dil_weight : nullptr;
       V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
       const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
       for (BondIndex c = b0; c < b1; c += W) {
@@ -334,7 +334,7 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const Frame g = frame<G>(a, c, ln, jt, xk);
         const V Aj = OneArea ? splat(a.area) : gather(cf + 7, jc);
         V iv = select(ok, g.inv);
-        if (dw) iv *= bond_values(dw, c, ln);  // ν/ξ (Args::dil_weight)
+        if (Dil && dw) iv *= bond_values(dw, c, ln);  // ν/ξ (Args::dil_weight)
         const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
         const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
         add_t<G>(g, ft, fu0, fu1, fu2);
@@ -347,17 +347,41 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
   }
 }
 
+// Calls fn(r0, r1, dil) for the runs of owners [k0, k1) with and without dilatation weights
+// (Args::dil_owner), in order: the families far from an edge read no ν at all.
+template <class Fn>
+PDSHELL_SIMD_FN void dilatation_runs(const Args& a, Index k0, Index k1, Fn&& fn) {
+  if (!a.dil_weight) return fn(k0, k1, false);
+  for (Index r0 = k0; r0 < k1;) {
+    const bool dil = a.dil_owner[r0] != 0;
+    Index r1 = r0 + 1;
+    while (r1 < k1 && (a.dil_owner[r1] != 0) == dil) ++r1;
+    fn(r0, r1, dil);
+    r0 = r1;
+  }
+}
+
+template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea, bool Dil>
+PDSHELL_SIMD_TARGET void dilatations_run(const Args& a, Index k0, Index k1, double* th,
+                                         double* thb) {
+  // One owner per point (a single part, no joints): the neighbour's point is its owner index.
+  if (a.thermal)
+    dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1, th,
+                                                                                     thb);
+  else if (a.one_owner_per_point)
+    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1, th,
+                                                                                     thb);
+  else
+    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1,
+                                                                                      th, thb);
+}
 template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea = false>
 PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
                                         double* thb) {
-  // One owner per point (a single part, no joints): the neighbour's point is its owner index.
-  if (a.thermal)
-    dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th, thb);
-  else if (a.one_owner_per_point)
-    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th, thb);
-  else
-    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform, OneArea>(a, k0, k1, th,
-                                                                                 thb);
+  dilatation_runs(a, k0, k1, [&](Index r0, Index r1, bool dil) {
+    dil ? dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, true>(a, r0, r1, th, thb)
+        : dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, r0, r1, th, thb);
+  });
 }
 // With uniform coefficients, also the one-area case (Args::one_area: no coefficient gathered at
 // all in phase 1).
@@ -394,18 +418,35 @@ PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k
                 : dilatations_geometry<true, false>(a, k0, k1, th, thb);
 }
 
-template <bool OneArea>
-PDSHELL_SIMD_TARGET void theta_forces_of(const Args& a, Index p0, Index p1, double* f) {
+template <bool OneArea, bool Dil>
+PDSHELL_SIMD_TARGET void theta_forces_run(const Args& a, Index p0, Index p1, double* f) {
   const bool id = a.one_owner_per_point;
   if (a.planar)
-    id ? pi_force_body<true, kPlanar, OneArea>(a, p0, p1, f)
-       : pi_force_body<false, kPlanar, OneArea>(a, p0, p1, f);
+    id ? pi_force_body<true, kPlanar, OneArea, Dil>(a, p0, p1, f)
+       : pi_force_body<false, kPlanar, OneArea, Dil>(a, p0, p1, f);
   else if (a.flat)
-    id ? pi_force_body<true, kFlat, OneArea>(a, p0, p1, f)
-       : pi_force_body<false, kFlat, OneArea>(a, p0, p1, f);
+    id ? pi_force_body<true, kFlat, OneArea, Dil>(a, p0, p1, f)
+       : pi_force_body<false, kFlat, OneArea, Dil>(a, p0, p1, f);
   else
-    id ? pi_force_body<true, kStored, OneArea>(a, p0, p1, f)
-       : pi_force_body<false, kStored, OneArea>(a, p0, p1, f);
+    id ? pi_force_body<true, kStored, OneArea, Dil>(a, p0, p1, f)
+       : pi_force_body<false, kStored, OneArea, Dil>(a, p0, p1, f);
+}
+// Runs of points with and without an owner that has dilatation weights (dilatation_runs).
+template <bool OneArea>
+PDSHELL_SIMD_TARGET void theta_forces_of(const Args& a, Index p0, Index p1, double* f) {
+  if (!a.dil_weight) return theta_forces_run<OneArea, false>(a, p0, p1, f);
+  auto dil = [&](Index P) {
+    for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k)
+      if (a.dil_owner[k]) return true;
+    return false;
+  };
+  for (Index r0 = p0; r0 < p1;) {
+    const bool d = dil(r0);
+    Index r1 = r0 + 1;
+    while (r1 < p1 && dil(r1) == d) ++r1;
+    d ? theta_forces_run<OneArea, true>(a, r0, r1, f) : theta_forces_run<OneArea, false>(a, r0, r1, f);
+    r0 = r1;
+  }
 }
 
 PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {

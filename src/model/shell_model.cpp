@@ -15,6 +15,8 @@
 namespace pdshell {
 
 namespace {
+// Dilatation weights within this of 1 are set to 1 (apply_surface_correction).
+constexpr double kDilatationSnap = 1e-9;
 // A kernel fast path switched off by its environment variable set to 0 (for tests).
 bool fast_path_off(const char* variable) {
   const char* v = std::getenv(variable);
@@ -113,6 +115,14 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
 }
 
 void ShellModel::refresh_bond_curvature() {
+  // The owners whose families have a dilatation weight ν ≠ 1 (kernel::Args::dil_owner).
+  dil_owner_.clear();
+  if (!bonds_.dil_weight.empty()) {
+    dil_owner_.assign(cloud_.n_owners(), 0);
+    for (Index k = 0; k < cloud_.n_owners(); ++k)
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
+        if (bonds_.dil_weight[i] != 1.0) dil_owner_[k] = 1;
+  }
   kn_.clear();
   if (!options_.curvature_coupling) return;
   // k_n = (n_j − n_k)·t/ξ from the owners' normals: the same from both ends (t and n_j − n_k
@@ -477,6 +487,13 @@ void ShellModel::apply_surface_correction(const std::vector<double>& target,
                           h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
                         },
                         bonds_.dil_weight);
+  // Deep inside, the fit leaves ν within round-off of 1 (its λ decays away from the edges): 1
+  // exactly there, so that the kernels read ν only for the families near an edge.
+  for (double& v : bonds_.dil_weight)
+    if (std::abs(v - 1.0) <= kDilatationSnap) v = 1.0;
+  if (std::all_of(bonds_.dil_weight.begin(), bonds_.dil_weight.end(),
+                  [](double v) { return v == 1.0; }))
+    bonds_.dil_weight.clear();
 }
 
 kernel::Args ShellModel::kernel_args(const double* q) const {
@@ -510,6 +527,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.n_bonds = static_cast<BondIndex>(bonds_.intact.size());
   a.weight = bonds_.weight.data();
   a.dil_weight = bonds_.dil_weight.empty() ? nullptr : bonds_.dil_weight.data();
+  a.dil_owner = dil_owner_.empty() ? nullptr : dil_owner_.data();
   a.uniform_weight = kernel_weight_.empty() ? a.weight : kernel_weight_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
   a.drill_u = options_.drilling_variational;
@@ -735,7 +753,7 @@ std::size_t ShellModel::memory_bytes() const {
   std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
                       bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
                       bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_) +
-                      bytes(bonds_.dil_weight);
+                      bytes(bonds_.dil_weight) + bytes(dil_owner_);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

@@ -122,8 +122,8 @@ class ShellModel {
   // Per bond: the dilatation weight ν of the surface correction (ModelOptions::
   // dilatation_correction), the same from both ends; empty when it is off (every ν = 1).
   const std::vector<double>& dilatation_weights() const { return bonds_.dil_weight; }
-  // Recomputes bond_curvature() from the current families (distribute_model reorders and cuts
-  // them).
+  // Recomputes bond_curvature() and the owners with dilatation weights from the current
+  // families (distribute_model reorders and cuts them).
   void refresh_bond_curvature();
   Bonds& bonds() { return bonds_; }
   const OwnerConstants& constants() const { return c_; }
@@ -212,6 +212,7 @@ class ShellModel {
   Bonds bonds_;
   OwnerConstants c_;
   std::vector<double> kn_;  // bond_curvature()
+  std::vector<std::uint8_t> dil_owner_;  // per owner: a ν ≠ 1 in its family (kernel::Args)
   // The lattice correction's factors of d and of the bond constants, per part (1 without it).
   std::vector<double> lattice_f0_, lattice_f1_;
   bool corrections_copied_ = false;
