@@ -57,10 +57,14 @@ for np in 2 3; do
   echo -n "implicit serial vs $np processes ($(summary_field "$tmp/s/summary.json" iterations) vs $(summary_field "$tmp/p$np/summary.json" iterations) GMRES iterations): "
   compare "$tmp/s/points.csv" "$tmp/p$np/points.csv" 1e-7 1e-4 || fail=1
 done
-"$serial" run "$tmp/thermal.yaml" -o "$tmp/ts" 2>"$tmp/ts.log" || { echo "FAIL: serial thermal"; cat "$tmp/ts.log"; exit 1; }
-run 2 "$tmp/thermal.yaml" -o "$tmp/t2" 2>"$tmp/t2.log" || { echo "FAIL: thermal on 2"; cat "$tmp/t2.log"; exit 1; }
-echo -n "implicit thermal + prescribed, serial vs 2 processes: "
-compare "$tmp/ts/points.csv" "$tmp/t2/points.csv" 1e-7 1e-4 || fail=1
+# serial_vs_2 NAME LABEL: $tmp/NAME.yaml serially and on 2 processes, points.csv compared.
+serial_vs_2() {
+  "$serial" run "$tmp/$1.yaml" -o "$tmp/$1_s" 2>"$tmp/$1_s.log" || { echo "FAIL: serial $1"; cat "$tmp/$1_s.log"; exit 1; }
+  run 2 "$tmp/$1.yaml" -o "$tmp/$1_2" 2>"$tmp/$1_2.log" || { echo "FAIL: $1 on 2"; cat "$tmp/$1_2.log"; exit 1; }
+  echo -n "implicit $2, serial vs 2 processes: "
+  compare "$tmp/$1_s/points.csv" "$tmp/$1_2/points.csv" 1e-7 1e-4 || fail=1
+}
+serial_vs_2 thermal "thermal + prescribed"
 # A curved panel (curvature coupling: a k_n per bond, which must follow the families that the
 # distribution reorders) with the default corrections (also the dilatation weights).
 cat > "$tmp/panel.yaml" <<'YAML'
@@ -74,10 +78,7 @@ loads:
 solver: {type: implicit, tolerance: 1.0e-10}
 output: {plots: false}
 YAML
-"$serial" run "$tmp/panel.yaml" -o "$tmp/cs" 2>"$tmp/cs.log" || { echo "FAIL: serial panel"; cat "$tmp/cs.log"; exit 1; }
-run 2 "$tmp/panel.yaml" -o "$tmp/c2" 2>"$tmp/c2.log" || { echo "FAIL: panel on 2"; cat "$tmp/c2.log"; exit 1; }
-echo -n "implicit curved panel, serial vs 2 processes: "
-compare "$tmp/cs/points.csv" "$tmp/c2/points.csv" 1e-7 1e-4 || fail=1
+serial_vs_2 panel "curved panel"
 # A PETSc option reaches the solver: point Jacobi does not converge in 5 iterations.
 out=$(run 2 "$tmp/plate.yaml" -o "$tmp/bad" --set solver.max_iterations=5 \
       "solver.petsc_options=-pc_type jacobi" 2>&1) && { echo "FAIL: 5 Jacobi iterations converged"; fail=1; }

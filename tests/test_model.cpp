@@ -323,8 +323,8 @@ TEST(Forces, AreMinusEnergyGradient) {
     const auto& m = b.model;
     if (variant == 3) ASSERT_FALSE(m.bond_curvature().empty());
     if (variant == 5) {
-      ASSERT_FALSE(m.dilatation_weights().empty());
-      ASSERT_TRUE(std::any_of(m.dilatation_weights().begin(), m.dilatation_weights().end(),
+      ASSERT_FALSE(m.bonds().dil_weight.empty());
+      ASSERT_TRUE(std::any_of(m.bonds().dil_weight.begin(), m.bonds().dil_weight.end(),
                               [](double v) { return std::abs(v - 1.0) > 1e-3; }));
     }
     std::mt19937 rng(7);

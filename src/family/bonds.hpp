@@ -21,7 +21,7 @@ struct Bonds {
   std::vector<std::uint8_t> intact;  // mu: 1 intact, 0 broken (irreversible)
   std::vector<double> weight;        // bond-sum weight ω (1; lattice correction, symmetric)
   // Dilatation weight ν of the surface correction's dilatation fit (symmetric); empty: every
-  // ν = 1 (ShellModel::dilatation_weights).
+  // ν = 1 (ModelOptions::dilatation_correction).
   std::vector<double> dil_weight;
 
   BondIndex n_bonds() const { return static_cast<BondIndex>(nbr.size()); }

@@ -75,7 +75,7 @@ struct Args {
   // the stored-frame paths only (a flat model has none).
   const double* kn = nullptr;
   bool unit_weight = false;            // true: every weight is 1 (the array is not read)
-  // Per bond the dilatation weight ν of the surface correction (ShellModel::dilatation_weights):
+  // Per bond the dilatation weight ν of the surface correction (Bonds::dil_weight):
   // θ_k = d_k h_k Σ_j μ ν (e − α_k T_kj) A_j + 2 α_k T_k, likewise θb_k, and the Π terms of phase
   // 2 get the factor ν. nullptr: every ν = 1 (the seed's sums).
   const double* dil_weight = nullptr;

@@ -347,16 +347,16 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
   }
 }
 
-// Calls fn(r0, r1, dil) for the runs of owners [k0, k1) with and without dilatation weights
-// (Args::dil_owner), in order: the families far from an edge read no ν at all.
-template <class Fn>
-PDSHELL_SIMD_FN void dilatation_runs(const Args& a, Index k0, Index k1, Fn&& fn) {
-  if (!a.dil_weight) return fn(k0, k1, false);
-  for (Index r0 = k0; r0 < k1;) {
-    const bool dil = a.dil_owner[r0] != 0;
+// Calls fn(r0, r1, dil) for the maximal runs [r0, r1) of [i0, i1) on which dil(i) is constant,
+// in order (owners or points with and without dilatation weights, Args::dil_owner: the families
+// far from an edge then read no ν at all).
+template <class Pred, class Fn>
+PDSHELL_SIMD_FN void dilatation_runs(Index i0, Index i1, Pred&& dil, Fn&& fn) {
+  for (Index r0 = i0; r0 < i1;) {
+    const bool d = dil(r0);
     Index r1 = r0 + 1;
-    while (r1 < k1 && (a.dil_owner[r1] != 0) == dil) ++r1;
-    fn(r0, r1, dil);
+    while (r1 < i1 && dil(r1) == d) ++r1;
+    fn(r0, r1, d);
     r0 = r1;
   }
 }
@@ -378,10 +378,15 @@ PDSHELL_SIMD_TARGET void dilatations_run(const Args& a, Index k0, Index k1, doub
 template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea = false>
 PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
                                         double* thb) {
-  dilatation_runs(a, k0, k1, [&](Index r0, Index r1, bool dil) {
-    dil ? dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, true>(a, r0, r1, th, thb)
-        : dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, r0, r1, th, thb);
-  });
+  if (!a.dil_weight)
+    return dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, k0, k1, th, thb);
+  dilatation_runs(k0, k1, [&](Index k) { return a.dil_owner[k] != 0; },
+                  [&](Index r0, Index r1, bool dil) {
+                    dil ? dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, true>(a, r0, r1,
+                                                                                        th, thb)
+                        : dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, r0, r1,
+                                                                                         th, thb);
+                  });
 }
 // With uniform coefficients, also the one-area case (Args::one_area: no coefficient gathered at
 // all in phase 1).
@@ -440,13 +445,9 @@ PDSHELL_SIMD_TARGET void theta_forces_of(const Args& a, Index p0, Index p1, doub
       if (a.dil_owner[k]) return true;
     return false;
   };
-  for (Index r0 = p0; r0 < p1;) {
-    const bool d = dil(r0);
-    Index r1 = r0 + 1;
-    while (r1 < p1 && dil(r1) == d) ++r1;
+  dilatation_runs(p0, p1, dil, [&](Index r0, Index r1, bool d) {
     d ? theta_forces_run<OneArea, true>(a, r0, r1, f) : theta_forces_run<OneArea, false>(a, r0, r1, f);
-    r0 = r1;
-  }
+  });
 }
 
 PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {

@@ -91,7 +91,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     for (Index k = cloud_.owner_offset[g.point]; k < cloud_.owner_offset[g.point + 1]; ++k)
       for (auto* v : {&c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct})
         (*v)[k] = 0.0;
-  refresh_bond_curvature();
+  refresh_bond_state();
   theta_.assign(n_own, 0.0);
   theta_b_.assign(n_own, 0.0);
   f_owner_.assign(std::size_t{kDofsPerPoint} * n_own, 0.0);
@@ -114,7 +114,7 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     one_owner_per_point_ = cloud_.owner_point[k] == k;
 }
 
-void ShellModel::refresh_bond_curvature() {
+void ShellModel::refresh_bond_state() {
   // The owners whose families have a dilatation weight ν ≠ 1 (kernel::Args::dil_owner).
   dil_owner_.clear();
   if (!bonds_.dil_weight.empty()) {
@@ -320,6 +320,8 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
     c_.d[k] *= g.lattice_f0_[part];
     for (auto* v : {&c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct}) (*v)[k] *= g.lattice_f1_[part];
     const Index K = go[k];
+    if (!gb.dil_weight.empty() && bonds_.dil_weight.empty())
+      bonds_.dil_weight.assign(bonds_.nbr.size(), 1.0);
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
       // A local family is its global one or (a halo owner's) part of it.
       const Index J = go[bonds_.nbr[i]];
@@ -329,10 +331,7 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
       if (found < 0)
         throw Error("model", "internal: a bond of the distributed model is not in the whole model");
       bonds_.weight[i] = gb.weight[found];
-      if (!gb.dil_weight.empty()) {
-        bonds_.dil_weight.resize(bonds_.nbr.size(), 1.0);
-        bonds_.dil_weight[i] = gb.dil_weight[found];
-      }
+      if (!gb.dil_weight.empty()) bonds_.dil_weight[i] = gb.dil_weight[found];
     }
   }
   corrections_copied_ = true;
@@ -350,16 +349,10 @@ namespace {
 // block-Jacobi preconditioner (B Bᵀ is symmetric positive definite). Weights that come out
 // negative (a few, in the corners' quarter families) are set to 0 there: such a family keeps a
 // stiffer share than the classical one.
-template <int R, class Harmonics>
-void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
-                        const std::vector<double>& target, bool xi_weighted, Harmonics harmonics,
-                        std::vector<double>& w) {
-  const Index n_own = cloud.n_owners();
-  const BondIndex nb = static_cast<BondIndex>(bonds.nbr.size());
-  std::vector<std::uint8_t> material(n_own);
-  for (Index k = 0; k < n_own; ++k) material[k] = !cloud.fictitious[cloud.owner_point[k]];
-  // The reverse of each bond (its index in j's family), -1 where j's family lacks k.
-  std::vector<BondIndex> rev(nb, -1);
+// The reverse of each bond (its index in j's family), -1 where j's family lacks k.
+std::vector<BondIndex> reverse_bonds(const Bonds& bonds) {
+  const Index n_own = static_cast<Index>(bonds.offset.size()) - 1;
+  std::vector<BondIndex> rev(bonds.nbr.size(), -1);
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k)
     for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
@@ -370,6 +363,18 @@ void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
           break;
         }
     }
+  return rev;
+}
+
+// material[k]: owner k's point is a material point (fictitious owners are not constrained);
+// rev: reverse_bonds(bonds).
+template <int R, class Harmonics>
+void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
+                        const std::vector<std::uint8_t>& material,
+                        const std::vector<BondIndex>& rev, const std::vector<double>& target,
+                        bool xi_weighted, Harmonics harmonics, std::vector<double>& w) {
+  const Index n_own = cloud.n_owners();
+  const BondIndex nb = static_cast<BondIndex>(bonds.nbr.size());
   // Row entries of B per directed bond: s A_j h_r(φ) in k's frame (0 for non-material owners).
   std::vector<double> hb(static_cast<std::size_t>(R) * nb, 0.0);
 #pragma omp parallel for schedule(static)
@@ -474,7 +479,11 @@ void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
 // the dilatation sums: unweighted moments (1, cos 2φ, sin 2φ) of ν, starting from 1.
 void ShellModel::apply_surface_correction(const std::vector<double>& target,
                                           const std::vector<double>& target0) {
-  fit_family_moments<5>(cloud_, bonds_, target, true,
+  const Index n_own = cloud_.n_owners();
+  std::vector<std::uint8_t> material(n_own);
+  for (Index k = 0; k < n_own; ++k) material[k] = !cloud_.fictitious[cloud_.owner_point[k]];
+  const std::vector<BondIndex> rev = reverse_bonds(bonds_);
+  fit_family_moments<5>(cloud_, bonds_, material, rev, target, true,
                         [](double ph, double* h) {
                           h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
                           h[3] = std::cos(4 * ph), h[4] = std::sin(4 * ph);
@@ -482,7 +491,7 @@ void ShellModel::apply_surface_correction(const std::vector<double>& target,
                         bonds_.weight);
   if (!options_.dilatation_correction) return;
   bonds_.dil_weight.assign(bonds_.nbr.size(), 1.0);
-  fit_family_moments<3>(cloud_, bonds_, target0, false,
+  fit_family_moments<3>(cloud_, bonds_, material, rev, target0, false,
                         [](double ph, double* h) {
                           h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
                         },

@@ -119,12 +119,9 @@ class ShellModel {
   // Per bond: the normal curvature k_n of the curvature coupling (ModelOptions::
   // curvature_coupling); empty when it is off or every bond is flat.
   const std::vector<double>& bond_curvature() const { return kn_; }
-  // Per bond: the dilatation weight ν of the surface correction (ModelOptions::
-  // dilatation_correction), the same from both ends; empty when it is off (every ν = 1).
-  const std::vector<double>& dilatation_weights() const { return bonds_.dil_weight; }
-  // Recomputes bond_curvature() and the owners with dilatation weights from the current
-  // families (distribute_model reorders and cuts them).
-  void refresh_bond_curvature();
+  // Recomputes what derives from the families: bond_curvature() and the owners whose families
+  // have dilatation weights (Bonds::dil_weight ≠ 1); distribute_model reorders and cuts them.
+  void refresh_bond_state();
   Bonds& bonds() { return bonds_; }
   const OwnerConstants& constants() const { return c_; }
   const ModelOptions& options() const { return options_; }

@@ -257,6 +257,7 @@ std::vector<double> stiffness_row_abs_sums(const ShellModel& model) {
   // Dilatation terms: Hessian 2 A_k a1_k g g^T with g = ∂θ_k/∂q (and ab_k with ∂θb_k/∂q).
   // Row i gets |2 A_k a1_k| |g_i| ||g||_1. Serial: it scatters to neighbours.
   const Index n_own = cloud.n_owners();
+  const std::vector<double>& nus = b.dil_weight;  // dilatation weights ν (empty: all 1)
   std::vector<double> g;
   std::vector<Index> pts;
   for (Index k = 0; k < n_own; ++k) {
@@ -276,7 +277,7 @@ std::vector<double> stiffness_row_abs_sums(const ShellModel& model) {
         } else {
           cross3(&b.n[3 * i], &b.t[3 * i], dir);
         }
-        const double nu = model.dilatation_weights().empty() ? 1.0 : model.dilatation_weights()[i];
+        const double nu = nus.empty() ? 1.0 : nus[i];
         const double s = c.d[k] * cloud.owner_thickness[k] * cloud.owner_area[j] * nu / b.xi[i];
         pts.push_back(cloud.owner_point[j]);
         for (int a = 0; a < 3; ++a) {

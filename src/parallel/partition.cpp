@@ -234,7 +234,7 @@ void distribute_model(ShellModel& model, Partition& part) {
   };
   cut(b.nbr, m), cut(b.xi, m), cut(b.inv_xi, m), cut(b.intact, m), cut(b.weight, m);
   if (!b.dil_weight.empty()) cut(b.dil_weight, m);
-  model.refresh_bond_curvature();  // k_n per bond follows the reordered families
+  model.refresh_bond_state();  // k_n and the ν owners follow the reordered families
   cut(b.t, 3 * m), cut(b.n, 3 * m);
   auto& gh = model.cloud().ghosts;  // the halo's mirrored points: see partition_cloud
   gh.erase(
