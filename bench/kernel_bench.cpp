@@ -132,6 +132,10 @@ void run(benchmark::State& state, const std::string& geometry,
   state.counters["bond_evals/s"] =
       benchmark::Counter(bonds * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["stream_B/bond"] = streamed_bytes_per_bond(m);
+  // The share of owners whose families read dilatation weights (Args::dil_owner).
+  double dil = 0.0;
+  for (std::uint8_t d : m.dilatation_owners()) dil += d;
+  state.counters["dil_owners"] = dil / static_cast<double>(m.cloud().n_owners());
   state.counters["model_B/bond"] = static_cast<double>(m.memory_bytes()) / bonds;
   // Model's resident memory: RSS after the build minus RSS before it (the process baseline).
   state.counters["rss_B/bond"] = (b.rss - b.rss_before) / bonds;

@@ -50,6 +50,11 @@ endif()
 # references: flat L/h = 10, 100, 1000, the heated plate, the R = 3 and R = 1 panels (N = 150).
 add_test(NAME accuracy_corrected COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_corrected)
+# ... the flat plates already at N = 100, the coarsest grid where the bound holds (measured
+# 0.86, 0.86, 0.82 %; at N = 75 1.14, 1.20, 1.41 %) ...
+add_test(NAME accuracy_coarsest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
+         $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_coarsest --n 100
+         "flat L/h=10" "flat L/h=100" "flat L/h=1000")
 # ... and converging with refinement at fixed m (flat L/h = 10, N = 50, 100, 150).
 add_test(NAME accuracy_convergence COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_convergence --convergence 50,100,150)
@@ -57,6 +62,13 @@ add_test(NAME resultants_fea COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tool
          --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations lc+mirror
          --check N11=1.2,M11=1.2,Q1=1.3 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea)
 set_tests_properties(resultants_fea PROPERTIES SKIP_RETURN_CODE 77)
+# The same with the default formulation (corrected): measured N11 0.16 %, M11 0.36 %, M22 1.69 %,
+# Q1 1.35 % at 40 x 40 (interior Q2 is 9.2 %: the FEA's free-edge shear layer, about h wide,
+# reaches into the 2-delta interior at this resolution; docs/verification.md).
+add_test(NAME resultants_fea_default COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
+         --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations corrected
+         --check N11=0.3,M11=0.5,M22=2.0,Q1=1.5 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_default)
+set_tests_properties(resultants_fea_default PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

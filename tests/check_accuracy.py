@@ -8,8 +8,11 @@ case has a solid (0 otherwise); the stiffened panel group by group (panel, strin
 its own group's shell-vs-solid difference. Exit 0 when every case passes, 1 otherwise (each
 failure listed).
 
-usage: tests/check_accuracy.py PDSHELL WORKDIR [CASE_KEY ...]
+usage: tests/check_accuracy.py PDSHELL WORKDIR [--n N] [CASE_KEY ...]
        tests/check_accuracy.py PDSHELL WORKDIR --convergence N1,N2,...
+--n N: the flat cases at N x N points instead (the coarsest N at which the bound holds is the
+sharper check: flat L/h = 10, 100, 1000 measure 0.86, 0.86, 0.82 % at N = 100, and 1.14, 1.20,
+1.41 % at N = 75; docs/accuracy.md).
 The second form runs flat L/h = 10 at N x N points for each N (fixed m = 3.015) and requires
 every judged component's error to fall from each N to the next, unless it is below FLOOR at both
 (the references are converged to about 0.1-0.3 %, tools/fea/README.md: below that a PD error is
@@ -31,7 +34,11 @@ def main():
     exe, work = sys.argv[1], sys.argv[2]
     if len(sys.argv) == 5 and sys.argv[3] == "--convergence":
         return convergence(exe, work, [int(n) for n in sys.argv[4].split(",")])
-    keys = sys.argv[3:] or ["flat L/h=10", "flat L/h=100", "flat L/h=1000", "heated plate",
+    args = sys.argv[3:]
+    n = None
+    if args[:1] == ["--n"]:
+        n, args = int(args[1]), args[2:]
+    keys = args or ["flat L/h=10", "flat L/h=100", "flat L/h=1000", "heated plate",
                             "panel R=3", "panel R=1", "stiffened 2 stringers"]
     sets = dict((t, s) for t, _, s in A.FORMULATIONS)["corrected"]
     refdir = os.path.join(A.ROOT, "tests", "reference")
@@ -44,7 +51,12 @@ def main():
             if case["kind"] == "stiffened":
                 return A.errors_stiffened(points, reference, case)
             return {"": A.errors(points, reference, case["kind"])}
-        pts, wall = A.run(exe, case, sets(case), work, key.replace(" ", "_").replace("/", ""))
+        grid = []
+        if n is not None:
+            if not case.get("n"):
+                sys.exit(f"check_accuracy.py: --n needs a case with a grid, not '{key}'")
+            grid = [f"{case['n'][0]}={n}", f"{case['n'][1]}={n}"]
+        pts, wall = A.run(exe, case, sets(case) + grid, work, key.replace(" ", "_").replace("/", ""))
         res = errors(pts, ref)
         unc = {g: {k: 0.0 for k in A.NAMES} for g in res}
         if "solid" in case:

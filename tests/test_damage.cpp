@@ -93,7 +93,7 @@ TEST(Damage, MicropotentialsSumToPointEnergy) {
 
 // Below Gc/Nc nothing breaks; scaling the same field up breaks bonds, irreversibly. The seed's
 // formulation: with the corrected one's surface correction the free edges' bonds are stiffer
-// and carry more energy, and 48 of them break already at the small field (1e-5, half the
+// and carry more energy, and 16 of them break already at the small field (1e-5, half the
 // interior's critical strain; the edge calibration of Gc/Nc is open work).
 TEST(Damage, BondsBreakAboveCriticalEnergyReleaseRate) {
   auto b = test::build("model: {formulation: seed}\n"

@@ -59,8 +59,8 @@ void griffith_centre_crack(const std::string& formulation) {
   EXPECT_NEAR(before / sigma_c, 1.0, 0.10);
 }
 
-// Measured at this resolution: onset 0.984–1.009 σc (corrected, the default), 0.976–0.992 σc
-// (seed); peak 1.130 and 1.049 σc.
+// Measured at this resolution: onset 0.986–1.012 σc (corrected, the default), 0.976–0.992 σc
+// (seed); peak 1.133 and 1.049 σc.
 TEST(Fracture, GriffithCentreCrack) { griffith_centre_crack("corrected"); }
 TEST(Fracture, GriffithCentreCrackSeedFormulation) { griffith_centre_crack("seed"); }
 
@@ -117,7 +117,7 @@ void double_torsion_steady_load(const std::string& formulation) {
   EXPECT_LT((growing.back() - growing.front()) / P_pd, 0.10);
 }
 
-// Measured at 30 × 90: +4.5 % (corrected, the default), +6.5 % (seed).
+// Measured at 30 × 90: +7.8 % (corrected, the default), +6.5 % (seed).
 TEST(Fracture, DoubleTorsionSteadyLoad) { double_torsion_steady_load("corrected"); }
 TEST(Fracture, DoubleTorsionSteadyLoadSeedFormulation) { double_torsion_steady_load("seed"); }
 

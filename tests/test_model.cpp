@@ -44,7 +44,8 @@ struct EnergyCase {
   double exx, eyy, gxy, kx, ky, kxy, gxz, gyz;
 };
 
-// Energy ratio W_pd / W_ccm at the owner nearest (px, py) of a 21x21 plate for one field.
+// Energy ratio W_pd / W_ccm at the owner nearest (px, py) of a 21x21 plate for one field; py < 0:
+// of the column of owners at px (the area-weighted mean over all y).
 double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra, double px,
                        double py);
 
@@ -82,28 +83,42 @@ double energy_ratio_at(const EnergyCase& ec, double nu, const std::string& extra
   const double Ws = 0.5 * (5.0 / 6.0) * G * h * (ec.gxz * ec.gxz + ec.gyz * ec.gyz);
   const double W_ccm = Wm + Wb + Ws;
   const auto W = b.model.energy_density(q.data());
+  if (py < 0) {  // py < 0: the mean over the column of material points at px (all y)
+    const PointCloud& cl = b.model.cloud();
+    const double x0 = cl.x[nearest(b.model, px, 0.5)][0];
+    double s = 0, a = 0;
+    for (Index p = 0; p < cl.n_points(); ++p) {
+      if (cl.fictitious[p] || std::abs(cl.x[p][0] - x0) > 1e-9) continue;
+      const Index k = cl.owner_offset[p];
+      s += W[k] * cl.owner_area[k], a += cl.owner_area[k];
+    }
+    return s / a / W_ccm;
+  }
   const Index k = b.model.cloud().owner_offset[nearest(b.model, px, py)];
   return W[k] / W_ccm;
 }
 
-// The surface correction gives an owner on a free edge (half a family) the classical energy of
-// a homogeneous deformation, as the lattice correction does inside. In-plane shear and twist
-// (θ = θb = 0 on the edge family, which is symmetric about the edge normal; k0 = 0: no drilling
-// energy from the shear's bond rotation). Without it the edge owner has about half the energy.
-TEST(SurfaceCorrection, FreeEdgeOwnerHasTheClassicalEnergy) {
+// The surface correction gives the free edge the classical energy of a homogeneous deformation,
+// as the lattice correction does inside: every material family's own (directed) weights have the
+// interior's moments, and the one weight per bond the kernels use is the mean of its two ends',
+// which moves energy between the owners of a bond but keeps the sum. So the energy of a column of
+// owners across the plate (x = 0.5, both free edges, y = 0 … 1) is the classical one. In-plane
+// shear and twist (θ = θb = 0; k0 = 0: no drilling energy from the shear's bond rotation).
+// Without the correction the column misses the truncated families' share.
+TEST(SurfaceCorrection, FreeEdgeColumnHasTheClassicalEnergy) {
   const std::string sc = "model: {formulation: seed, k0: 0, lattice_correction: true, surface_correction: true}\n";
   const std::string lc = "model: {formulation: seed, k0: 0, lattice_correction: true}\n";
   for (const EnergyCase& ec : {EnergyCase{"shear", 0, 0, 2e-3, 0, 0, 0, 0, 0},
                                EnergyCase{"twist", 0, 0, 0, 0, 0, 4e-2, 0, 0}}) {
-    const double edge = energy_ratio_at(ec, 0.3, sc, 0.5, 0.0);      // the first row
-    const double corner = energy_ratio_at(ec, 0.3, sc, 0.0, 0.0);    // a quarter family
+    const double column = energy_ratio_at(ec, 0.3, sc, 0.5, -1.0);
     const double inside = energy_ratio_at(ec, 0.3, sc, 0.5, 0.5);
-    const double uncorrected = energy_ratio_at(ec, 0.3, lc, 0.5, 0.0);
-    EXPECT_NEAR(edge, 1.0, 0.005) << ec.name;
-    EXPECT_NEAR(inside, 1.0, 0.005) << ec.name;
-    EXPECT_LT(uncorrected, 0.8) << ec.name;
-    std::printf("[ surface  ] %s: edge %.4f, corner %.4f, inside %.4f; lattice correction alone at "
-                "the edge %.4f\n", ec.name, edge, corner, inside, uncorrected);
+    const double uncorrected = energy_ratio_at(ec, 0.3, lc, 0.5, -1.0);
+    EXPECT_NEAR(column, 1.0, 1e-9) << ec.name;
+    EXPECT_NEAR(inside, 1.0, 1e-9) << ec.name;
+    EXPECT_LT(uncorrected, 0.95) << ec.name;  // 0.92 on this plate
+    std::printf("[ surface  ] %s: column %.10f, inside %.10f, edge owner %.4f; lattice correction "
+                "alone: column %.4f\n", ec.name, column, inside, energy_ratio_at(ec, 0.3, sc, 0.5, 0.0),
+                uncorrected);
   }
 }
 
@@ -241,11 +256,11 @@ INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyDefault, ::testing::ValuesIn(k
 INSTANTIATE_TEST_SUITE_P(Fields, HomogeneousEnergyCorrected, ::testing::ValuesIn(kAllFields),
                          field_name);
 
-// With the dilatation correction too, the edge owner has the classical energy of every
-// homogeneous field, also the volumetric ones (θ, θb of its half family weighted to the
-// interior's): at ν = 0 the dilatation term is a1 θ² = −W of biaxial stretch, so an edge whose
-// θ is that of half a family keeps 1.75 W.
-TEST(SurfaceCorrection, DilatationCorrectionGivesTheEdgeTheClassicalEnergyOfEveryField) {
+// With the dilatation correction too, the column across the plate has the classical energy of
+// every homogeneous field, also the volumetric ones: each family's θ, θb are weighted (ν, its
+// own, directed) to the interior's. At ν = 0 the dilatation term is a1 θ² = −W of biaxial stretch,
+// so edge families whose θ is that of half a family add energy.
+TEST(SurfaceCorrection, DilatationCorrectionGivesTheColumnTheClassicalEnergyOfEveryField) {
   const std::string dc =
       "model: {formulation: seed, k0: 0, lattice_correction: true, surface_correction: true, "
       "dilatation_correction: true}\n";
@@ -254,15 +269,16 @@ TEST(SurfaceCorrection, DilatationCorrectionGivesTheEdgeTheClassicalEnergyOfEver
   for (double nu : {0.0, 0.3}) {
     for (const EnergyCase& ec : kAllFields) {
       if (ec.gxz != 0.0) continue;  // the reference's ks = 5/6 is not the seed's
-      const double edge = energy_ratio_at(ec, nu, dc, 0.5, 0.0);
+      const double column = energy_ratio_at(ec, nu, dc, 0.5, -1.0);
       const double inside = energy_ratio_at(ec, nu, dc, 0.5, 0.5);
-      EXPECT_NEAR(edge, 1.0, 0.005) << ec.name << " nu " << nu;
-      EXPECT_NEAR(inside, 1.0, 0.005) << ec.name << " nu " << nu;
-      std::printf("[ surface  ] nu %.1f %-20s edge %.4f (without the dilatation correction %.4f), "
-                  "inside %.4f\n", nu, ec.name, edge, energy_ratio_at(ec, nu, sc, 0.5, 0.0), inside);
+      EXPECT_NEAR(column, 1.0, 1e-9) << ec.name << " nu " << nu;
+      EXPECT_NEAR(inside, 1.0, 1e-9) << ec.name << " nu " << nu;
+      std::printf("[ surface  ] nu %.1f %-20s column %.10f (without the dilatation correction "
+                  "%.4f), inside %.10f\n", nu, ec.name, column, energy_ratio_at(ec, nu, sc, 0.5, -1.0),
+                  inside);
     }
   }
-  EXPECT_GT(energy_ratio_at(kAllFields[1], 0.0, sc, 0.5, 0.0), 1.3);  // biaxial, ν = 0
+  EXPECT_GT(energy_ratio_at(kAllFields[1], 0.0, sc, 0.5, -1.0), 1.02);  // biaxial, ν = 0
 }
 
 TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {

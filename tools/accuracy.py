@@ -270,26 +270,36 @@ def main():
                 lines.append(f"| {case['key']}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
                 print(lines[-1], flush=True)
     if not a.quick:
-        case = CASES[0]
-        ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
         best = next(f for f in FORMULATIONS if f[0] == "corrected")
-        lines += ["", f"## Convergence, {case['key']}, formulation {best[0]}", "",
-                  "| N | m | " + " | ".join(NAMES) + " | worst judged |", "|---|---|" + "---|" * (len(NAMES) + 1)]
-        for n, m in [(75, 3.015), (150, 3.015), (300, 3.015), (150, 4.015), (150, 5.015)]:
-            sets = best[2](case) + [f"{case['n'][0]}={n}", f"{case['n'][1]}={n}", f"model.horizon_factor={m}"]
-            pts, _ = run(a.pdshell, case, sets, a.work, f"conv_{n}_{m}")
-            res = errors(pts, ref, case["kind"])
-            lines.append(f"| {n} | {m} | {fmt(res)} | {worst(res):.2f} |")
-            print(lines[-1], flush=True)
+        lines += ["", f"## Convergence of the flat plates, formulation {best[0]}", "",
+                  "Refinement at fixed m = 3.015 (N = 50 … 300), the horizon factor at N = 150 "
+                  "(m = 3.015, 4.015, 5.015: δ grows with m), and the horizon factor at a fixed "
+                  "horizon δ ≈ 0.0201 (N = 150, 200, 250 with m = 3.015, 4.015, 5.015: more "
+                  "neighbours in the same δ).", "",
+                  "| case | N | m | " + " | ".join(NAMES) + " | worst judged |",
+                  "|---|---|---|" + "---|" * (len(NAMES) + 1)]
+        for case in CASES[:5]:
+            if case["kind"] != "flat":
+                continue
+            ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
+            for n, m in [(50, 3.015), (75, 3.015), (100, 3.015), (150, 3.015), (300, 3.015),
+                         (150, 4.015), (150, 5.015), (200, 4.015), (250, 5.015)]:
+                sets = best[2](case) + [f"{case['n'][0]}={n}", f"{case['n'][1]}={n}", f"model.horizon_factor={m}"]
+                tag = case["key"].replace(" ", "_").replace("/", "")
+                pts, _ = run(a.pdshell, case, sets, a.work, f"conv_{tag}_{n}_{m}")
+                res = errors(pts, ref, case["kind"])
+                lines.append(f"| {case['key']} | {n} | {m} | {fmt(res)} | {worst(res):.2f} |")
+                print(lines[-1], flush=True)
     lines += ["", "## What the tables say (read with the numbers above)", "",
               "* `corrected` is within 1 % of the CalculiX shell references in every judged "
-              "component of the flat plates (L/h = 10, 100, 1000), the heated plate and the R = 3 "
-              "panel; on the R = 1 panel r2 is 1.9 % (the shell reference itself differs from the "
-              "C3D20R solid by 1.6 % in r2 and 3.2 % in u2). tests/check_accuracy.py (ctest "
-              "accuracy_corrected) asserts 1 % plus each reference's own difference from its solid, "
-              "the stiffened panel group by group.",
-              "* The two-stringer panel: against the S8 shell reference panel u1 5.5 % and stringers "
-              "r2 8.8 %, but that reference is itself far from its C3D20R solid "
+              "component of the flat plates (L/h = 10, 100, 1000: worst 0.59, 0.58, 0.58 %), the "
+              "heated plate (0.18 %) and the R = 3 panel (0.36 %); on the R = 1 panel r2 is 1.01 % "
+              "(the shell reference itself differs from the C3D20R solid by 1.6 % in r2 and 3.2 % "
+              "in u2). tests/check_accuracy.py (ctest accuracy_corrected) asserts 1 % plus each "
+              "reference's own difference from its solid, the stiffened panel group by group; "
+              "ctest accuracy_coarsest the flat plates at N = 100 already.",
+              "* The two-stringer panel: against the S8 shell reference panel u1 5.1 % and stringers "
+              "r2 8.2 %, but that reference is itself far from its C3D20R solid "
               "(tools/fea/stiffened_panel_solid_ccx.py): panel u1 14.3 %, r2 7.2 %, stringers r2 "
               "128 % (the first table). The stringer is a stubby rib (free height 0.0557 m above "
               "the panel, thickness 0.1 m): the knot that joins the S8 shells and the joint points "
@@ -298,20 +308,29 @@ def main():
               "reference is (the 'vs solid' rows). So the case is within its bound, 1 % plus the "
               "reference's own uncertainty, in every judged component, but the bound is loose: "
               "u1 of the panel and r2 of the stringers are not resolved by any reference here.",
-              "* It converges with refinement at fixed m (the convergence table: worst 1.74, 0.62, "
-              "0.22 % at N = 75, 150, 300; ctest accuracy_convergence), but its r1 still grows "
-              "with the horizon factor m (0.62, 0.93, 1.20 % at m = 3.015, 4.015, 5.015). The "
-              "error sits in the free edges' layers of width δ (at m = 5.015, 53 % of r1's squared "
-              "error in the rows 5–8 from the free edges y = 0, W, an oscillation of period about "
-              "δ): the surface and dilatation corrections make an edge family's energy classical "
-              "for homogeneous fields, but a truncated family's odd moments (Σ ω ξ² A_j sin φ ≠ 0 "
-              "on one side only) couple the strain to its gradient, an O(δ) error no non-negative "
-              "weights can remove. Part of the growth is the shear stabilisation's δ² (without "
-              "it r1 is 0.50 % at m = 3.015 and 0.88 % at 5.015, before the dilatation correction).",
+              "* Refinement at fixed m: the flat plates converge at about first order, monotonically "
+              "(worst 1.89, 1.14, 0.86, 0.59, 0.32 % at N = 50, 75, 100, 150, 300 for L/h = 10; "
+              "2.83 → 0.29 % for L/h = 100 and 3.12 → 0.30 % for L/h = 1000; ctest "
+              "accuracy_convergence). The horizon factor at fixed N: every case stays within 1 % up "
+              "to m = 5.015, but the error grows with m (worst 0.59, 0.51, 0.68 % at m = 3.015, "
+              "4.015, 5.015 for L/h = 10; 0.58, 0.60, 0.84 % for L/h = 100; 0.58, 0.73, 0.95 % for "
+              "L/h = 1000), because δ = m Δx grows with it: at a fixed δ (N = 150, 200, 250 with "
+              "m = 3.015, 4.015, 5.015) the worst error falls or stays (0.59, 0.33, 0.32 %; 0.58, "
+              "0.40, 0.43 %; 0.58, 0.56, 0.60 %). The growth at fixed N is the nonlocal model's own "
+              "O(δ²) and the shear stabilisation's softening α δ²/h² (L/h = 10, r1 without it: "
+              "0.24 % at m = 3.015, 0.48 % at 5.015; with it 0.33, 0.68 %), no longer the free "
+              "edges' lattice error: more neighbours in the same horizon do not make it worse.",
+              "* The surface and dilatation corrections are fitted family by family (docs/model.md "
+              "§3.2). The earlier global fit of one symmetric weight per bond made every family "
+              "exact but rippled into the interior with a period of about δ: with it L/h = 10 had "
+              "r1 0.62 % (now 0.33) and grew to 1.20 % at m = 5.015 (now 0.68), R = 1 had r2 1.90 % "
+              "(now 1.01), R = 3 0.68 % (now 0.36), and the interior Q2 of the stress resultants was "
+              "34 % (now 11 %; docs/verification.md).",
               "* What each piece does (measured on these cases): the lattice correction and the "
               "mirrored clamp remove the seed's membrane error (u1, u2); the surface correction "
               "halves u2 and un on the plates, and its dilatation correction halves u2 again "
-              "(L/h = 10: 0.66 → 0.38 %, L/h = 100: 0.64 → 0.35 %, r1 + 0.04 %); the variational "
+              "(measured with the earlier global fit: L/h = 10: 0.66 → 0.38 %, L/h = 100: 0.64 → "
+              "0.35 %, r1 + 0.04 %); the variational "
               "drilling term (kT = 0.25) makes rn follow ½ curl on the panels (to 7 % at R = 3, "
               "21 % at R = 1) and costs the plates' u2 0.1 % (before the dilatation correction: "
               "0.54 → 0.66 % at L/h = 10; 1.09 % with kT = 1, docs/model.md §3); the shear "

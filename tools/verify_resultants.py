@@ -2,8 +2,9 @@
 """pdshell's stress resultants (points.csv) against the CalculiX section forces (seed §7.1).
 
 usage: tools/verify_resultants.py [--pdshell build/app/pdshell] [--work DIR] [--n 150]
-                                  [--cases L10,L100] [--formulations seed,lc+mirror]
-                                  [--convergence 75,150,300] [--ref-alt L10=CSV,L100=CSV]
+                                  [--cases L10,L100] [--formulations seed,corrected]
+                                  [--convergence 75,150,300] [--convergence-formulation corrected]
+                                  [--ref-alt L10=CSV,L100=CSV]
                                   [--md FILE] [--check NAME=BOUND,...]
 
 Runs build/app/pdshell on examples/01_flat_shell/case.yaml (L/h = 10) and thin.yaml
@@ -11,7 +12,8 @@ Runs build/app/pdshell on examples/01_flat_shell/case.yaml (L/h = 10) and thin.y
 off) with each formulation of tools/accuracy.py named in --formulations:
 
   seed       the seed's formulation (fictitious-layer clamp);
-  lc+mirror  model.lattice_correction=true with the mirrored clamp
+  corrected  the default formulation (docs/model.md §12);
+  lc+mirror  the seed's with model.lattice_correction=true and the mirrored clamp
              (shell.clamped=[] 'shell.supports=[{edge: left, mirror: [ux, uy, uz, rx, ry, rz]}]').
 
 It interpolates the FEA resultants (tests/reference/flat_shell_L10_ccx_resultants.csv,
@@ -27,7 +29,7 @@ plane: 1 = x, 2 = y, normal +z) over
 A component is judged (no *) where its FEA norm over the same points is at least 5 % of its
 group's largest ((N11, N22, N12), (M11, M22, M12), (Q1, Q2)), as in docs/accuracy.md.
 
---convergence LIST: also the L/h = 10 case with lc+mirror at these N (interior mask 2 delta
+--convergence LIST: also the L/h = 10 case with --convergence-formulation (corrected) at these N (interior mask 2 delta
 of each N).  --ref-alt CASE=CSV,...: the difference between the committed reference and
 another FEA resultant CSV (a coarser mesh), with the same interpolation and masks at the
 first --n: the reference's own uncertainty.  --md FILE: also write the tables there.
@@ -135,8 +137,9 @@ def main():
     ap.add_argument("--work", help="output directory of the runs (default: a temp dir, deleted)")
     ap.add_argument("--n", type=int, default=150)
     ap.add_argument("--cases", default="L10,L100")
-    ap.add_argument("--formulations", default="seed,lc+mirror")
-    ap.add_argument("--convergence", default="", help="e.g. 75,150,300 (L10, lc+mirror)")
+    ap.add_argument("--formulations", default="seed,corrected")
+    ap.add_argument("--convergence", default="", help="e.g. 75,150,300 (L10, corrected)")
+    ap.add_argument("--convergence-formulation", default="corrected")
     ap.add_argument("--ref-alt", default="", help="CASE=CSV,...: reference uncertainty")
     ap.add_argument("--md")
     ap.add_argument("--check", default="", help="NAME=BOUND,...: test mode")
@@ -180,15 +183,16 @@ def main():
         if a.convergence:
             ns = [int(v) for v in a.convergence.split(",")]
             fixed = 2 * M_HORIZON / min(ns)
-            lines += ["", f"Convergence, {CASES['L10']['label']}, lc+mirror: interior "
+            cf = a.convergence_formulation
+            lines += ["", f"Convergence, {CASES['L10']['label']}, {cf}: interior "
                       f"(≥ 2δ of each N from the edges), the fixed region ≥ {fixed:.4g} "
                       f"(2δ at N = {min(ns)}) and all points:", ""] + head
             ref = refs.get("L10") or read(os.path.join(ROOT, CASES["L10"]["ref"]))
             for n in ns:
-                P, wall = run_pdshell(a.pdshell, "L10", n, "lc+mirror", work)
+                P, wall = run_pdshell(a.pdshell, "L10", n, cf, work)
                 F = interp(ref, P["x"], P["y"])
                 for lab, m in masks(P["x"], P["y"], n, fixed=fixed).items():
-                    lines.append(f"| {CASES['L10']['label']} N = {n} | lc+mirror | "
+                    lines.append(f"| {CASES['L10']['label']} N = {n} | {cf} | "
                                  f"{lab} ({m.sum()}) | {fmt(errors(P, F, m))} | {wall:.1f} |")
                     print(lines[-1], flush=True)
         if a.ref_alt:

@@ -30,7 +30,7 @@ struct CellList {
 Bonds build_bonds(const PointCloud& cloud, double join_angle_deg) {
   const Index n_own = cloud.n_owners();
   std::vector<std::vector<Index>> family(n_own);
-  if (n_own == 0) return Bonds{std::vector<BondIndex>(1, 0), {}, {}, {}, {}, {}, {}, {}, {}};
+  if (n_own == 0) return Bonds{std::vector<BondIndex>(1, 0), {}, {}, {}, {}, {}, {}, {}, {}, {}};
   double delta_max = 0.0;
   for (const auto& part : cloud.parts) {
     if (!(part.delta() > 0.0)) throw Error("part " + part.name, "horizon must be positive");

@@ -20,9 +20,11 @@ struct Bonds {
   std::vector<double> n;
   std::vector<std::uint8_t> intact;  // mu: 1 intact, 0 broken (irreversible)
   std::vector<double> weight;        // bond-sum weight ω (1; lattice correction, symmetric)
-  // Dilatation weight ν of the surface correction's dilatation fit (symmetric); empty: every
-  // ν = 1 (ModelOptions::dilatation_correction).
+  // Dilatation weight ν_kj of the surface correction's dilatation fit, directed: bond i of k's
+  // family weighs j in k's own θ_k; dil_weight_rev[i] is the reverse bond's ν_jk (j's θ_j, read
+  // by the Π forces). Both empty: every ν = 1 (ModelOptions::dilatation_correction).
   std::vector<double> dil_weight;
+  std::vector<double> dil_weight_rev;
 
   BondIndex n_bonds() const { return static_cast<BondIndex>(nbr.size()); }
 };

@@ -128,9 +128,11 @@ void pi_force_scalar(const Args& a, Index p0, Index p1, double* f) {
                              n[0] * t[1] - n[1] * t[0]};
         const Coefficients& cj = a.coef[j];
         const double Aj = cj.area;
-        const double iv = a.intact[i] ? (dw ? a.inv_xi[i] * dw[i] : a.inv_xi[i]) : 0.0;
-        const double ft = (ck.pi * Aj + cj.pi * Ak) * iv;
-        const double fp = (ck.pib * Aj + cj.pib * Ak) * iv;
+        const double iv = a.intact[i] ? a.inv_xi[i] : 0.0;
+        // ν_kj A_j weighs j in θ_k, ν_jk A_k weighs k in θ_j
+        const double Ajd = dw ? Aj * dw[i] : Aj, Akd = dw ? Ak * a.dil_weight_rev[i] : Ak;
+        const double ft = (ck.pi * Ajd + cj.pi * Akd) * iv;
+        const double fp = (ck.pib * Ajd + cj.pib * Akd) * iv;
         for (int c = 0; c < 3; ++c) {
           fk[c] += ft * t[c];
           fk[3 + c] += fp * p[c];

@@ -81,6 +81,8 @@ struct Args {
   const double* dil_weight = nullptr;
   // Per owner: 1 where its family has a ν ≠ 1 (the kernels read ν only there), with dil_weight.
   const std::uint8_t* dil_owner = nullptr;
+  // Per bond the reverse bond's ν_jk (Bonds::dil_weight_rev), with dil_weight.
+  const double* dil_weight_rev = nullptr;
   const Coefficients* coef = nullptr;  // per owner
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and
   // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.

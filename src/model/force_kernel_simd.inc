@@ -333,10 +333,16 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const M ok = intact_mask(a, c, ln);
         const Frame g = frame<G>(a, c, ln, jt, xk);
         const V Aj = OneArea ? splat(a.area) : gather(cf + 7, jc);
-        V iv = select(ok, g.inv);
-        if (Dil && dw) iv *= bond_values(dw, c, ln);  // ν/ξ (Args::dil_weight)
-        const V ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
-        const V fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
+        const V iv = select(ok, g.inv);
+        V ft, fp;
+        if (Dil && dw) {  // ν_kj A_j weighs j in θ_k, ν_jk A_k weighs k in θ_j (Args::dil_weight)
+          const V Ajd = Aj * bond_values(dw, c, ln), Akd = Ak * bond_values(a.dil_weight_rev, c, ln);
+          ft = (ck.pi * Ajd + gather(cf + 0, jc) * Akd) * iv;
+          fp = (ck.pib * Ajd + gather(cf + 4, jc) * Akd) * iv;
+        } else {
+          ft = (ck.pi * Aj + gather(cf + 0, jc) * Ak) * iv;
+          fp = (ck.pib * Aj + gather(cf + 4, jc) * Ak) * iv;
+        }
         add_t<G>(g, ft, fu0, fu1, fu2);
         add_p<G>(g, fp, fr0, fr1, fr2);
       }

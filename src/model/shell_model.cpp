@@ -8,6 +8,8 @@
 #include <numbers>
 #include <string_view>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/error.hpp"
 #include "model/bond_measures.hpp"
 #include "model/damage.hpp"
@@ -15,8 +17,10 @@
 namespace pdshell {
 
 namespace {
-// Dilatation weights within this of 1 are set to 1 (apply_surface_correction).
-constexpr double kDilatationSnap = 1e-9;
+// A family whose dilatation moments are within this (relative) of the interior's keeps ν = 1
+// (apply_surface_correction): a curved square lattice's chords leave about 1e-5, which is not
+// worth a ν stream for every family; a rectangular lattice's 3e-3 is corrected.
+constexpr double kDilatationTolerance = 1e-4;
 // A kernel fast path switched off by its environment variable set to 0 (for tests).
 bool fast_path_off(const char* variable) {
   const char* v = std::getenv(variable);
@@ -121,7 +125,7 @@ void ShellModel::refresh_bond_state() {
     dil_owner_.assign(cloud_.n_owners(), 0);
     for (Index k = 0; k < cloud_.n_owners(); ++k)
       for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
-        if (bonds_.dil_weight[i] != 1.0) dil_owner_[k] = 1;
+        if (bonds_.dil_weight[i] != 1.0 || bonds_.dil_weight_rev[i] != 1.0) dil_owner_[k] = 1;
   }
   kn_.clear();
   if (!options_.curvature_coupling) return;
@@ -320,8 +324,10 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
     c_.d[k] *= g.lattice_f0_[part];
     for (auto* v : {&c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct}) (*v)[k] *= g.lattice_f1_[part];
     const Index K = go[k];
-    if (!gb.dil_weight.empty() && bonds_.dil_weight.empty())
+    if (!gb.dil_weight.empty() && bonds_.dil_weight.empty()) {
       bonds_.dil_weight.assign(bonds_.nbr.size(), 1.0);
+      bonds_.dil_weight_rev.assign(bonds_.nbr.size(), 1.0);
+    }
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
       // A local family is its global one or (a halo owner's) part of it.
       const Index J = go[bonds_.nbr[i]];
@@ -331,7 +337,8 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
       if (found < 0)
         throw Error("model", "internal: a bond of the distributed model is not in the whole model");
       bonds_.weight[i] = gb.weight[found];
-      if (!gb.dil_weight.empty()) bonds_.dil_weight[i] = gb.dil_weight[found];
+      if (!gb.dil_weight.empty())
+        bonds_.dil_weight[i] = gb.dil_weight[found], bonds_.dil_weight_rev[i] = gb.dil_weight_rev[found];
     }
   }
   corrections_copied_ = true;
@@ -339,16 +346,6 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
 
 namespace {
 
-// The least-squares moment fit of the surface correction (shell_model.hpp ModelOptions::
-// surface_correction): the smallest change g of the per-bond weights w (one value per bond, the
-// same from both ends) for which every material owner's family has the interior's harmonic
-// moments,
-//   Σ_j w_kj s_kj A_j h_r(φ_kj) = (target of k's part, 0, ..., 0),   r < R,
-// s = ξ (xi_weighted) or 1, h the R harmonics of `harmonics`: min |g|² subject to B (w + g) = t,
-// so g = Bᵀ λ with B Bᵀ λ = t − B w, solved matrix-free by conjugate gradients with an R × R
-// block-Jacobi preconditioner (B Bᵀ is symmetric positive definite). Weights that come out
-// negative (a few, in the corners' quarter families) are set to 0 there: such a family keeps a
-// stiffer share than the classical one.
 // The reverse of each bond (its index in j's family), -1 where j's family lacks k.
 std::vector<BondIndex> reverse_bonds(const Bonds& bonds) {
   const Index n_own = static_cast<Index>(bonds.offset.size()) - 1;
@@ -366,110 +363,76 @@ std::vector<BondIndex> reverse_bonds(const Bonds& bonds) {
   return rev;
 }
 
-// material[k]: owner k's point is a material point (fictitious owners are not constrained);
-// rev: reverse_bonds(bonds).
+// The least-squares moment fit of the surface correction (shell_model.hpp ModelOptions::
+// surface_correction), family by family: for every material owner k the smallest change g_k of
+// its own (directed) weights w_kj for which its family has the interior's harmonic moments,
+//   Σ_j (w_kj + g_kj) s_kj A_j h_r(φ_kj) = (target of k's part, 0, ..., 0),   r < R,
+// s = ξ (xi_weighted) or 1, h the R harmonics of `harmonics`: g_kj = h(φ_kj)·λ_k with the R × R
+// system (Σ_j s² A_j² h hᵀ) λ_k = t − Σ_j w_kj s A_j h (a pseudo-inverse where a small family,
+// a corner's, leaves it singular). Families already complete (the interior) get g = 0: no
+// correction reaches past the owners whose families an edge truncates.
+// directed: w_kj += g_kj (the dilatation weights, read in k's own θ_k). Otherwise the weight
+// stays one per bond, the mean of the corrections of its material ends (the bond weights: the
+// kernels use one ω per bond; on a part of one thickness and material the bond terms' energy
+// only depends on that mean, so the total energy of a homogeneous deformation is that of the
+// directed weights, which every material family has exactly). Fictitious owners are not
+// constrained. Weights that come out negative (a few, in the corners' quarter families) are set
+// to 0: such a family keeps a stiffer share than the classical one.
+// material[k]: owner k's point is a material point; rev: reverse_bonds(bonds).
+// target: R values per part (target[R * part + r]).
 template <int R, class Harmonics>
 void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
                         const std::vector<std::uint8_t>& material,
                         const std::vector<BondIndex>& rev, const std::vector<double>& target,
-                        bool xi_weighted, Harmonics harmonics, std::vector<double>& w) {
+                        bool xi_weighted, bool directed, double tolerance,
+                        Harmonics harmonics, std::vector<double>& w) {
+  using VecR = Eigen::Matrix<double, R, 1>;
+  using MatR = Eigen::Matrix<double, R, R>;
   const Index n_own = cloud.n_owners();
   const BondIndex nb = static_cast<BondIndex>(bonds.nbr.size());
-  // Row entries of B per directed bond: s A_j h_r(φ) in k's frame (0 for non-material owners).
-  std::vector<double> hb(static_cast<std::size_t>(R) * nb, 0.0);
-#pragma omp parallel for schedule(static)
+  std::vector<double> g(nb, 0.0);  // g_kj, directed
+#pragma omp parallel for schedule(dynamic, 256)
   for (Index k = 0; k < n_own; ++k) {
     if (!material[k]) continue;
     const Vec3& t1 = cloud.owner_tangent[k];
     const Vec3 t2 = cloud.owner_normal[k].cross(t1);
-    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
+    const BondIndex b0 = bonds.offset[k], b1 = bonds.offset[k + 1];
+    std::vector<VecR> hb(static_cast<std::size_t>(b1 - b0));
+    MatR A = MatR::Zero();
+    const Index part = cloud.owner_part[k];
+    VecR r = Eigen::Map<const VecR>(&target[static_cast<std::size_t>(R) * part]);
+    for (BondIndex i = b0; i < b1; ++i) {
       const Vec3 t(&bonds.t[3 * i]);
       const double ph = std::atan2(t.dot(t2), t.dot(t1));
-      const double a = (xi_weighted ? bonds.xi[i] : 1.0) * cloud.owner_area[bonds.nbr[i]];
+      const double s = (xi_weighted ? bonds.xi[i] : 1.0) * cloud.owner_area[bonds.nbr[i]];
       double h[R];
       harmonics(ph, h);
-      for (int r = 0; r < R; ++r) hb[R * i + r] = a * h[r];
+      VecR& v = hb[static_cast<std::size_t>(i - b0)];
+      for (int c = 0; c < R; ++c) v(c) = s * h[c];
+      A += v * v.transpose();
+      r -= w[i] * v;
     }
+    const double scale = std::abs(target[static_cast<std::size_t>(R) * part]);
+    if (!(scale > 0.0) || r.norm() <= tolerance * scale) continue;  // complete: nothing to do
+    const Eigen::SelfAdjointEigenSolver<MatR> es(A);
+    const VecR ev = es.eigenvalues();
+    if (!(ev(R - 1) > 0.0)) continue;
+    VecR y = es.eigenvectors().transpose() * r;
+    for (int c = 0; c < R; ++c) y(c) = ev(c) > 1e-12 * ev(R - 1) ? y(c) / ev(c) : 0.0;
+    const VecR lam = es.eigenvectors() * y;
+    for (BondIndex i = b0; i < b1; ++i) g[i] = hb[static_cast<std::size_t>(i - b0)].dot(lam);
   }
-  const std::size_t n = static_cast<std::size_t>(R) * n_own;
-  auto apply_bt = [&](const std::vector<double>& lam, std::vector<double>& g) {  // g = Bᵀ λ
 #pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n_own; ++k)
-      for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
-        double v = 0.0;
-        for (int r = 0; r < R; ++r) v += hb[R * i + r] * lam[R * k + r];
-        if (const BondIndex ri = rev[i]; ri >= 0) {
-          const Index j = bonds.nbr[i];
-          for (int r = 0; r < R; ++r) v += hb[R * ri + r] * lam[R * j + r];
-        }
-        g[i] = v;
-      }
-  };
-  auto apply_b = [&](const std::vector<double>& x, std::vector<double>& y) {  // y = B x
-#pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n_own; ++k) {
-      double acc[R] = {};
-      for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i)
-        for (int r = 0; r < R; ++r) acc[r] += hb[R * i + r] * x[i];
-      for (int r = 0; r < R; ++r) y[R * k + r] = acc[r];
-    }
-  };
-  std::vector<double> rhs(n), block_inv(static_cast<std::size_t>(R) * n), lam(n, 0.0), res(n), z(n), p(n),
-      g(nb), ap(n);
-  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
-    double s = 0.0;  // in index order: the same bits on any thread count
-    for (std::size_t i = 0; i < n; ++i) s += a[i] * b[i];
-    return s;
-  };
-  apply_b(w, rhs);
-  for (Index k = 0; k < n_own; ++k) {
-    for (int r = 0; r < R; ++r)
-      rhs[R * k + r] =
-          material[k] ? (r == 0 ? target[cloud.owner_part[k]] : 0.0) - rhs[R * k + r] : 0.0;
-    // Block Jacobi: the inverse of the owner's own R x R block Σ_i h_i h_iᵀ.
-    Eigen::Matrix<double, R, R> blk = Eigen::Matrix<double, R, R>::Zero();
+  for (Index k = 0; k < n_own; ++k)
     for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
-      const Eigen::Map<const Eigen::Matrix<double, R, 1>> h(&hb[R * i]);
-      blk += h * h.transpose();
-    }
-    const Eigen::LDLT<Eigen::Matrix<double, R, R>> ldlt(blk);
-    Eigen::Matrix<double, R, R> inv = Eigen::Matrix<double, R, R>::Zero();
-    if (material[k] && ldlt.info() == Eigen::Success && ldlt.isPositive() &&
-        blk.diagonal().minCoeff() > 0.0)
-      inv = ldlt.solve(Eigen::Matrix<double, R, R>::Identity());
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < R; ++c) block_inv[static_cast<std::size_t>(R * R) * k + R * r + c] = inv(r, c);
-  }
-  auto precondition = [&](const std::vector<double>& x, std::vector<double>& y) {
-#pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n_own; ++k)
-      for (int r = 0; r < R; ++r) {
-        double v = 0.0;
-        for (int c = 0; c < R; ++c) v += block_inv[static_cast<std::size_t>(R * R) * k + R * r + c] * x[R * k + c];
-        y[R * k + r] = v;
+      double gi = g[i];
+      if (!directed) {  // the mean over the bond's material ends
+        const BondIndex ri = rev[i];
+        const bool mk = material[k], mj = ri >= 0 && material[bonds.nbr[i]];
+        gi = mk && mj ? 0.5 * (g[i] + g[ri]) : mj ? g[ri] : g[i];
       }
-  };
-  // Conjugate gradients on B Bᵀ λ = rhs (rows of non-material owners are zero: λ stays 0 there).
-  res = rhs;
-  precondition(res, z);
-  p = z;
-  double rz = dot(res, z);
-  const double r0 = std::sqrt(dot(rhs, rhs));
-  for (int it = 0; it < 20000 && r0 > 0.0 && std::sqrt(dot(res, res)) > 1e-9 * r0; ++it) {
-    apply_bt(p, g);
-    apply_b(g, ap);
-    const double pap = dot(p, ap);
-    if (!(pap > 0.0)) break;
-    const double alpha = rz / pap;
-    for (std::size_t i = 0; i < n; ++i) lam[i] += alpha * p[i], res[i] -= alpha * ap[i];
-    precondition(res, z);
-    const double rz_new = dot(res, z);
-    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + (rz_new / rz) * p[i];
-    rz = rz_new;
-  }
-  apply_bt(lam, g);
-  for (BondIndex i = 0; i < nb; ++i) w[i] += g[i];
-  for (BondIndex i = 0; i < nb; ++i) w[i] = std::max(0.0, w[i]);
+      w[i] = std::max(0.0, w[i] + gi);
+    }
 }
 
 }  // namespace
@@ -477,32 +440,41 @@ void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
 // The surface correction of the bond terms: ξ-weighted moments (1, cos 2φ, sin 2φ, cos 4φ,
 // sin 4φ) of the lattice-corrected weights, and, with ModelOptions::dilatation_correction, of
 // the dilatation sums: unweighted moments (1, cos 2φ, sin 2φ) of ν, starting from 1.
-void ShellModel::apply_surface_correction(const std::vector<double>& target,
-                                          const std::vector<double>& target0) {
+void ShellModel::apply_surface_correction(const std::vector<double>& m1,
+                                          const std::vector<double>& area_sum) {
   const Index n_own = cloud_.n_owners();
   std::vector<std::uint8_t> material(n_own);
   for (Index k = 0; k < n_own; ++k) material[k] = !cloud_.fictitious[cloud_.owner_point[k]];
   const std::vector<BondIndex> rev = reverse_bonds(bonds_);
-  fit_family_moments<5>(cloud_, bonds_, material, rev, target, true,
+  const std::size_t n_parts = cloud_.parts.size();
+  // The bond terms: isotropic, (m1, 0, 0, 0, 0).
+  std::vector<double> target(5 * n_parts, 0.0);
+  for (std::size_t p = 0; p < n_parts; ++p) target[5 * p] = m1[p];
+  fit_family_moments<5>(cloud_, bonds_, material, rev, target, true, false, 1e-13,
                         [](double ph, double* h) {
                           h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
                           h[3] = std::cos(4 * ph), h[4] = std::sin(4 * ph);
                         },
                         bonds_.weight);
   if (!options_.dilatation_correction) return;
+  // The dilatation sums: isotropic, (Σ A_j of the fullest family, 0, 0).
+  std::vector<double> target0(3 * n_parts, 0.0);
+  for (std::size_t p = 0; p < n_parts; ++p) target0[3 * p] = area_sum[p];
   bonds_.dil_weight.assign(bonds_.nbr.size(), 1.0);
-  fit_family_moments<3>(cloud_, bonds_, material, rev, target0, false,
+  fit_family_moments<3>(cloud_, bonds_, material, rev, target0, false, true,
+                        kDilatationTolerance,
                         [](double ph, double* h) {
                           h[0] = 1.0, h[1] = std::cos(2 * ph), h[2] = std::sin(2 * ph);
                         },
                         bonds_.dil_weight);
-  // Deep inside, the fit leaves ν within round-off of 1 (its λ decays away from the edges): 1
-  // exactly there, so that the kernels read ν only for the families near an edge.
-  for (double& v : bonds_.dil_weight)
-    if (std::abs(v - 1.0) <= kDilatationSnap) v = 1.0;
   if (std::all_of(bonds_.dil_weight.begin(), bonds_.dil_weight.end(),
-                  [](double v) { return v == 1.0; }))
+                  [](double v) { return v == 1.0; })) {
     bonds_.dil_weight.clear();
+    return;
+  }
+  bonds_.dil_weight_rev.assign(bonds_.nbr.size(), 1.0);
+  for (std::size_t i = 0; i < rev.size(); ++i)
+    if (rev[i] >= 0) bonds_.dil_weight_rev[i] = bonds_.dil_weight[rev[i]];
 }
 
 kernel::Args ShellModel::kernel_args(const double* q) const {
@@ -537,6 +509,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.weight = bonds_.weight.data();
   a.dil_weight = bonds_.dil_weight.empty() ? nullptr : bonds_.dil_weight.data();
   a.dil_owner = dil_owner_.empty() ? nullptr : dil_owner_.data();
+  a.dil_weight_rev = bonds_.dil_weight_rev.empty() ? nullptr : bonds_.dil_weight_rev.data();
   a.uniform_weight = kernel_weight_.empty() ? a.weight : kernel_weight_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
   a.drill_u = options_.drilling_variational;
@@ -697,10 +670,11 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
       const double Tkj = 0.5 * (temp(P) + temp(op[j]));
       const double om = bonds_.weight[i];
       const double kn = kn_.empty() ? 0.0 : kn_[i];
-      const double nu = bonds_.dil_weight.empty() ? 1.0 : bonds_.dil_weight[i];
+      const bool dil = !bonds_.dil_weight.empty();  // ν_kj in θ_k, ν_jk in θ_j
+      const double nu_kj = dil ? bonds_.dil_weight[i] : 1.0, nu_jk = dil ? bonds_.dil_weight_rev[i] : 1.0;
       fn(k, i, j,
-         0.5 * (g_hat(k, j, m, xi, om, Tkj, kn, nu) + g_hat(j, k, m, xi, om, Tkj, kn, nu)), m,
-         Tkj);
+         0.5 * (g_hat(k, j, m, xi, om, Tkj, kn, nu_kj) + g_hat(j, k, m, xi, om, Tkj, kn, nu_jk)),
+         m, Tkj);
     }
   }
 }
@@ -762,7 +736,7 @@ std::size_t ShellModel::memory_bytes() const {
   std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
                       bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
                       bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_) +
-                      bytes(bonds_.dil_weight) + bytes(dil_owner_);
+                      bytes(bonds_.dil_weight) + bytes(bonds_.dil_weight_rev) + bytes(dil_owner_);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

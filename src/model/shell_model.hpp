@@ -33,20 +33,22 @@ struct ModelOptions {
   // exactly at interior points, in every direction. Applied uniformly to all owners of the part.
   bool lattice_correction = false;
   // Not in the seed (off by default; implies the lattice correction): the surface (partial-
-  // family) correction. The bond weights are changed as little as possible (least squares, one
-  // weight per bond, the same from both ends) so that every material owner's family has the
-  // interior's ξ-weighted harmonic moments Σ_j ω ξ A_j (1, cos 2φ, sin 2φ, cos 4φ, sin 4φ) =
-  // (m1, 0, 0, 0, 0): the bond terms then give the classical energy of a homogeneous deformation
-  // also where a free edge (or a hole, or the face of a pre-existing crack, whose bonds count as
-  // present) truncates the family. Fictitious owners are not constrained; weights that would
-  // turn negative are set to 0. The dilatation sums: dilatation_correction. Forces stay the
-  // exact gradient of the energy.
+  // family) correction. Each material owner's own bond weights are changed as little as
+  // possible (least squares, family by family) so that its family has the interior's
+  // ξ-weighted harmonic moments Σ_j ω ξ A_j (1, cos 2φ, sin 2φ, cos 4φ, sin 4φ) =
+  // (m1, 0, 0, 0, 0); a bond's weight is the mean of its two material ends' (docs/model.md
+  // §3.2). The bond terms then give the classical energy of a homogeneous deformation also where
+  // a free edge (or a hole, or the face of a pre-existing crack, whose bonds count as present)
+  // truncates the families; complete families are not changed. Fictitious owners are not
+  // constrained; weights that would turn negative are set to 0. The dilatation sums:
+  // dilatation_correction. Forces stay the exact gradient of the energy.
   bool surface_correction = false;
   // Not in the seed (off by default; with the surface correction only): the dilatation sums
-  // corrected alike. Per bond a weight ν (least squares, the same from both ends, starting from
-  // 1) so that every material owner's family has the interior's unweighted moments
-  // Σ_j ν A_j (1, cos 2φ, sin 2φ) = (Σ A_j of the fullest family, 0, 0): θ and θb of a
-  // homogeneous deformation then equal the interior's at a free edge too.
+  // corrected alike, with directed weights ν_kj (Bonds::dil_weight; least squares, family by
+  // family, starting from 1) so that every material owner's family has the interior's
+  // unweighted moments Σ_j ν_kj A_j (1, cos 2φ, sin 2φ) = (Σ A_j of the fullest family, 0, 0):
+  // θ and θb of a homogeneous deformation then equal the interior's in every family. Families
+  // already within 1e-4 of it keep ν = 1.
   bool dilatation_correction = false;
   // Not in the seed (0 by default): transverse shear stabilisation, Cs → Cs h²/(h² + α δ²)
   // (Lyly, Stenberg & Vihinen): the bond-averaged rotation makes a linearly varying curvature
@@ -116,6 +118,8 @@ class ShellModel {
   const PointCloud& cloud() const { return cloud_; }
   PointCloud& cloud() { return cloud_; }
   const Bonds& bonds() const { return bonds_; }
+  // Per owner: 1 where its family reads dilatation weights (kernel::Args::dil_owner); empty: none.
+  const std::vector<std::uint8_t>& dilatation_owners() const { return dil_owner_; }
   // Per bond: the normal curvature k_n of the curvature coupling (ModelOptions::
   // curvature_coupling); empty when it is off or every bond is flat.
   const std::vector<double>& bond_curvature() const { return kn_; }
@@ -194,9 +198,8 @@ class ShellModel {
   template <class Fn>
   void visit_energy_release_rates(const double* q, Fn&& fn) const;
   void apply_lattice_correction();  // and, with the option, the surface correction
-  // target: the fullest family's Σ ω ξ A_j per part; target0: its Σ A_j.
-  void apply_surface_correction(const std::vector<double>& target,
-                                const std::vector<double>& target0);
+  // m1: the fullest family's Σ ω ξ A_j per part; area_sum: its Σ A_j.
+  void apply_surface_correction(const std::vector<double>& m1, const std::vector<double>& area_sum);
   void copy_corrections(const CorrectionSource& source);
   void detect_flat();
   kernel::Args kernel_args(const double* q) const;

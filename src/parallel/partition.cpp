@@ -207,14 +207,15 @@ void distribute_model(ShellModel& model, Partition& part) {
     });
     const bool dil = !b.dil_weight.empty();
     fam.nbr.resize(nk), fam.xi.resize(nk), fam.inv_xi.resize(nk), fam.intact.resize(nk),
-        fam.weight.resize(nk), fam.dil_weight.resize(dil ? nk : 0);
+        fam.weight.resize(nk), fam.dil_weight.resize(dil ? nk : 0),
+        fam.dil_weight_rev.resize(dil ? nk : 0);
     fam.t.resize(3 * nk), fam.n.resize(3 * nk);
     for (BondIndex a = 0; a < nk; ++a) {
       const BondIndex i = idx[a];
       fam.nbr[a] = b.nbr[i], fam.xi[a] = b.xi[i], fam.inv_xi[a] = b.inv_xi[i],
       fam.intact[a] = b.intact[i];
       fam.weight[a] = b.weight[i];
-      if (dil) fam.dil_weight[a] = b.dil_weight[i];
+      if (dil) fam.dil_weight[a] = b.dil_weight[i], fam.dil_weight_rev[a] = b.dil_weight_rev[i];
       for (int c = 0; c < 3; ++c)
         fam.t[3 * a + c] = b.t[3 * i + c], fam.n[3 * a + c] = b.n[3 * i + c];
     }
@@ -223,7 +224,10 @@ void distribute_model(ShellModel& model, Partition& part) {
     std::copy(fam.inv_xi.begin(), fam.inv_xi.end(), b.inv_xi.begin() + b0);
     std::copy(fam.intact.begin(), fam.intact.end(), b.intact.begin() + b0);
     std::copy(fam.weight.begin(), fam.weight.end(), b.weight.begin() + b0);
-    if (dil) std::copy(fam.dil_weight.begin(), fam.dil_weight.end(), b.dil_weight.begin() + b0);
+    if (dil) {
+      std::copy(fam.dil_weight.begin(), fam.dil_weight.end(), b.dil_weight.begin() + b0);
+      std::copy(fam.dil_weight_rev.begin(), fam.dil_weight_rev.end(), b.dil_weight_rev.begin() + b0);
+    }
     std::copy(fam.t.begin(), fam.t.end(), b.t.begin() + 3 * b0);
     std::copy(fam.n.begin(), fam.n.end(), b.n.begin() + 3 * b0);
   }
@@ -233,7 +237,10 @@ void distribute_model(ShellModel& model, Partition& part) {
     v.shrink_to_fit();
   };
   cut(b.nbr, m), cut(b.xi, m), cut(b.inv_xi, m), cut(b.intact, m), cut(b.weight, m);
-  if (!b.dil_weight.empty()) cut(b.dil_weight, m);
+  if (!b.dil_weight.empty()) {
+    cut(b.dil_weight, m);
+    cut(b.dil_weight_rev, m);
+  }
   model.refresh_bond_state();  // k_n and the ν owners follow the reordered families
   cut(b.t, 3 * m), cut(b.n, 3 * m);
   auto& gh = model.cloud().ghosts;  // the halo's mirrored points: see partition_cloud
