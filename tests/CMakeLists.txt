@@ -20,6 +20,15 @@ add_executable(pdshell_tests
 target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
+# The kernel's other instruction sets (PDSHELL_KERNEL_ISA, read once per process): the tests
+# that check forces against the energy, the corrections and the breaking, on the scalar and
+# the AVX2 kernels (the run above uses the best the CPU has; avx2 falls back to the scalar
+# kernel on a CPU without it).
+foreach(isa baseline avx2)
+  add_test(NAME kernel_isa_${isa} COMMAND pdshell_tests
+           "--gtest_filter=Forces.*:SurfaceCorrection.*:Damage.*:Stiffness.*:*HomogeneousEnergy*:Curved.*:CurvatureCoupling.*:Drilling.*:Thermal.*:ShearStabilization.*:Fracture.GriffithCentreCrack")
+  set_tests_properties(kernel_isa_${isa} PROPERTIES ENVIRONMENT PDSHELL_KERNEL_ISA=${isa})
+endforeach()
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:pdshell>)
 add_test(NAME cli_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:pdshell>)

@@ -336,7 +336,8 @@ PDSHELL_SIMD_TARGET void pi_force_body(const Args& a, Index p0, Index p1, double
         const V iv = select(ok, g.inv);
         V ft, fp;
         if (Dil && dw) {  // ν_kj A_j weighs j in θ_k, ν_jk A_k weighs k in θ_j (Args::dil_weight)
-          const V Ajd = Aj * bond_values(dw, c, ln), Akd = Ak * bond_values(a.dil_weight_rev, c, ln);
+          const V Ajd = Aj * bond_values(dw, c, ln);
+          const V Akd = Ak * bond_values(a.dil_weight_rev, c, ln);
           ft = (ck.pi * Ajd + gather(cf + 0, jc) * Akd) * iv;
           fp = (ck.pib * Ajd + gather(cf + 4, jc) * Akd) * iv;
         } else {

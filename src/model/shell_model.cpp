@@ -337,8 +337,10 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
       if (found < 0)
         throw Error("model", "internal: a bond of the distributed model is not in the whole model");
       bonds_.weight[i] = gb.weight[found];
-      if (!gb.dil_weight.empty())
-        bonds_.dil_weight[i] = gb.dil_weight[found], bonds_.dil_weight_rev[i] = gb.dil_weight_rev[found];
+      if (!gb.dil_weight.empty()) {
+        bonds_.dil_weight[i] = gb.dil_weight[found];
+        bonds_.dil_weight_rev[i] = gb.dil_weight_rev[found];
+      }
     }
   }
   corrections_copied_ = true;
@@ -671,7 +673,8 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
       const double om = bonds_.weight[i];
       const double kn = kn_.empty() ? 0.0 : kn_[i];
       const bool dil = !bonds_.dil_weight.empty();  // ν_kj in θ_k, ν_jk in θ_j
-      const double nu_kj = dil ? bonds_.dil_weight[i] : 1.0, nu_jk = dil ? bonds_.dil_weight_rev[i] : 1.0;
+      const double nu_kj = dil ? bonds_.dil_weight[i] : 1.0;
+      const double nu_jk = dil ? bonds_.dil_weight_rev[i] : 1.0;
       fn(k, i, j,
          0.5 * (g_hat(k, j, m, xi, om, Tkj, kn, nu_kj) + g_hat(j, k, m, xi, om, Tkj, kn, nu_jk)),
          m, Tkj);

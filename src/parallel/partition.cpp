@@ -226,7 +226,8 @@ void distribute_model(ShellModel& model, Partition& part) {
     std::copy(fam.weight.begin(), fam.weight.end(), b.weight.begin() + b0);
     if (dil) {
       std::copy(fam.dil_weight.begin(), fam.dil_weight.end(), b.dil_weight.begin() + b0);
-      std::copy(fam.dil_weight_rev.begin(), fam.dil_weight_rev.end(), b.dil_weight_rev.begin() + b0);
+      std::copy(fam.dil_weight_rev.begin(), fam.dil_weight_rev.end(),
+                b.dil_weight_rev.begin() + b0);
     }
     std::copy(fam.t.begin(), fam.t.end(), b.t.begin() + 3 * b0);
     std::copy(fam.n.begin(), fam.n.end(), b.n.begin() + 3 * b0);
