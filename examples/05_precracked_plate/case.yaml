@@ -11,7 +11,7 @@ shell:
 regions:
   # Not in the seed: at this spacing the lattice's bending strength (∝ sqrt(E Gc / Δx)) is
   # reached at the clamp (w ≈ 0.165 m) before the crack's energy release rate reaches Gc
-  # (w ≈ 0.19 m at 90°, 0.23 m at 45°), and at a free edge near x = −0.05 m at w ≈ 0.25 m. Bonds
+  # (w ≈ 0.19 m at 90°, 0.23 m at 45°), and at a free edge near x = −0.05 m at w ≈ 0.26 m. Bonds
   # may therefore break only in the strip |x| < 0.05 m around the crack (README.md).
   - {where: "abs(x) >= 0.05", breakable: false}
 cracks:
