@@ -29,7 +29,7 @@ temperature:
 solver:
   type: explicit
   end_time: 4.5e-6
-  dt: 1.0e-8          # the seed's step (the automatic one would be 9.39e-8 s: README.md)
+  dt: 1.0e-8          # the seed's step (the automatic one would be 9.68e-8 s: README.md)
   output_every: {time: 2.5e-7}
   energy_every: 10
 output:

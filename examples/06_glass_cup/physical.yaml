@@ -28,7 +28,7 @@ temperature:
   - {value: 80.0, where: "z < -0.0255"}
 solver:
   type: explicit
-  end_time: 6.0e-5    # damage needs ~9 μs here; the automatic step (9.39e-8 s) keeps it cheap
+  end_time: 6.0e-5    # damage needs ~9 μs here; the automatic step (9.68e-8 s) keeps it cheap
   output_every: {time: 2.0e-6}
   energy_every: 10
 output:
