@@ -21,6 +21,12 @@ namespace {
 // (apply_surface_correction): a curved square lattice's chords leave about 1e-5, which is not
 // worth a ν stream for every family; a rectangular lattice's 3e-3 is corrected.
 constexpr double kDilatationTolerance = 1e-4;
+// The angle of bond i in owner k's tangent frame (t1, n × t1).
+double bond_angle(const PointCloud& cloud, const Bonds& bonds, Index k, BondIndex i) {
+  const Vec3 t(&bonds.t[3 * i]);
+  const Vec3& t1 = cloud.owner_tangent[k];
+  return std::atan2(t.dot(cloud.owner_normal[k].cross(t1)), t.dot(t1));
+}
 // A kernel fast path switched off by its environment variable set to 0 (for tests).
 bool fast_path_off(const char* variable) {
   const char* v = std::getenv(variable);
@@ -246,13 +252,7 @@ void ShellModel::detect_flat() {
 void ShellModel::apply_lattice_correction() {
   const double pi = std::numbers::pi;
   const Index n_own = cloud_.n_owners();
-  // Angle of bond i in owner k's tangent frame.
-  auto angle = [&](Index k, BondIndex i) {
-    const Vec3 t(&bonds_.t[3 * i]);
-    const Vec3& t1 = cloud_.owner_tangent[k];
-    const Vec3 t2 = cloud_.owner_normal[k].cross(t1);
-    return std::atan2(t.dot(t2), t.dot(t1));
-  };
+  auto angle = [&](Index k, BondIndex i) { return bond_angle(cloud_, bonds_, k, i); };
   std::vector<double> target(cloud_.parts.size(), 0.0);  // Σ ω ξ A_j of the fullest family
   std::vector<double> target0(cloud_.parts.size(), 0.0);  // Σ A_j of the fullest family
   for (Index part = 0; part < static_cast<Index>(cloud_.parts.size()); ++part) {
@@ -396,21 +396,21 @@ void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
 #pragma omp parallel for schedule(dynamic, 256)
   for (Index k = 0; k < n_own; ++k) {
     if (!material[k]) continue;
-    const Vec3& t1 = cloud.owner_tangent[k];
-    const Vec3 t2 = cloud.owner_normal[k].cross(t1);
+    // Bond i's row of the family's moment conditions: s A_j h(φ).
+    auto row = [&](BondIndex i) {
+      const double s = (xi_weighted ? bonds.xi[i] : 1.0) * cloud.owner_area[bonds.nbr[i]];
+      double h[R];
+      harmonics(bond_angle(cloud, bonds, k, i), h);
+      VecR v;
+      for (int c = 0; c < R; ++c) v(c) = s * h[c];
+      return v;
+    };
     const BondIndex b0 = bonds.offset[k], b1 = bonds.offset[k + 1];
-    std::vector<VecR> hb(static_cast<std::size_t>(b1 - b0));
     MatR A = MatR::Zero();
     const Index part = cloud.owner_part[k];
     VecR r = Eigen::Map<const VecR>(&target[static_cast<std::size_t>(R) * part]);
     for (BondIndex i = b0; i < b1; ++i) {
-      const Vec3 t(&bonds.t[3 * i]);
-      const double ph = std::atan2(t.dot(t2), t.dot(t1));
-      const double s = (xi_weighted ? bonds.xi[i] : 1.0) * cloud.owner_area[bonds.nbr[i]];
-      double h[R];
-      harmonics(ph, h);
-      VecR& v = hb[static_cast<std::size_t>(i - b0)];
-      for (int c = 0; c < R; ++c) v(c) = s * h[c];
+      const VecR v = row(i);
       A += v * v.transpose();
       r -= w[i] * v;
     }
@@ -422,7 +422,7 @@ void fit_family_moments(const PointCloud& cloud, const Bonds& bonds,
     VecR y = es.eigenvectors().transpose() * r;
     for (int c = 0; c < R; ++c) y(c) = ev(c) > 1e-12 * ev(R - 1) ? y(c) / ev(c) : 0.0;
     const VecR lam = es.eigenvectors() * y;
-    for (BondIndex i = b0; i < b1; ++i) g[i] = hb[static_cast<std::size_t>(i - b0)].dot(lam);
+    for (BondIndex i = b0; i < b1; ++i) g[i] = row(i).dot(lam);
   }
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k)
