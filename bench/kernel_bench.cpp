@@ -45,8 +45,9 @@ constexpr double bytes_of(const std::vector<T>&) {
 // Bytes one internal-force evaluation streams from memory per directed bond, from the element
 // types of the arrays the two passes read (force_kernel_simd.inc): both passes read nbr, intact,
 // 1/ξ and, unless the model is flat, t and n; the first (dilatations with the θ-independent
-// forces) also ξ (not flat) and ω (unless every ω = 1). Per-owner and per-point arrays (read and written once
-// per pass) are spread over the bonds per owner. Neighbour data (q_j, x_j, A_j, the j
+// forces) also ξ (not flat), ω (unless every ω = 1 or the families share them) and the curved
+// model's k_n (unless shared). Per-owner and per-point arrays (read and written once per pass)
+// are spread over the bonds per owner. Neighbour data (q_j, x_j, A_j, the j
 // constants) are gathers that the lattice order keeps in cache; not counted.
 double streamed_bytes_per_bond(const ShellModel& m) {
   const Bonds& b = m.bonds();
@@ -55,8 +56,11 @@ double streamed_bytes_per_bond(const ShellModel& m) {
   const bool flat = m.flat_frames();
   const double frames = flat ? 0.0 : 3 * bytes_of(b.t) + 3 * bytes_of(b.n);
   const double per_pass = bytes_of(b.nbr) + bytes_of(b.intact) + bytes_of(b.inv_xi) + frames;
-  const double bond =
-      2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) + (m.unit_weights() ? 0.0 : bytes_of(b.weight));
+  const bool streamed_w = !m.unit_weights() && m.weight_store_values() == 0;
+  const bool streamed_kn = !m.bond_curvature().empty() && m.curvature_store_values() == 0;
+  const double bond = 2 * per_pass + (flat ? 0.0 : bytes_of(b.xi)) +
+                      (streamed_w ? bytes_of(b.weight) : 0.0) +
+                      (streamed_kn ? bytes_of(m.bond_curvature()) : 0.0);
   const double d = sizeof(double), q = kDofsPerPoint * d, x = flat ? 3 * d : 0.0;
   // Pass 1 per owner (dilatations_and_forces): offset, owner_point, α, h, d, T, q_k (x_k when
   // flat), the coefficient record read; θ, θb and the 6 θ-independent forces written.
@@ -136,6 +140,9 @@ void run(benchmark::State& state, const std::string& geometry,
   double dil = 0.0;
   for (std::uint8_t d : m.dilatation_owners()) dil += d;
   state.counters["dil_owners"] = dil / static_cast<double>(m.cloud().n_owners());
+  // The shared family stores of ω and k_n, values per bond (ShellModel::weight_store_values).
+  state.counters["store_values/bond"] =
+      static_cast<double>(m.weight_store_values() + m.curvature_store_values()) / bonds;
   state.counters["model_B/bond"] = static_cast<double>(m.memory_bytes()) / bonds;
   // Model's resident memory: RSS after the build minus RSS before it (the process baseline).
   state.counters["rss_B/bond"] = (b.rss - b.rss_before) / bonds;

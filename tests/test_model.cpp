@@ -669,5 +669,38 @@ TEST(Forces, OneAreaGivesTheGatheredBits) {
   EXPECT_EQ(f1, f2);  // exact comparison of doubles: bitwise equality
 }
 
+// The corrected formulation's ω and k_n, rounded to 32 significant bits, are the same bit for
+// bit in families equal up to round-off (a lattice's interior, congruent families on a
+// cylinder): the SIMD kernels read one shared slice per class instead of one value per bond
+// (Args::family_weight; PDSHELL_KERNEL_SHARED=0: the per-bond arrays), with the same bits.
+// Plate (ω, planar path, mirrored layers' ω (m_k + m_j)/2) and curved panel (ω and k_n, stored
+// frames).
+TEST(Forces, SharedFamilyDataGiveThePerBondBits) {
+  for (const std::string yaml :
+       {plate_yaml(30, 1.0, 0.05, 0.3, "", "[left, bottom]", 1.2e-5),
+        std::string("material: {E: 200.0e9, nu: 0.3, alpha: 1.2e-5}\nshell:\n  geometry: {type: "
+                    "cylinder_panel, radius: 1.0, angle: [60, 110], length: 0.6, n_axial: 30, "
+                    "n_hoop: 30}\n  thickness: 0.02\n  clamped: [angle_min]\n")}) {
+    auto shared = build(yaml);
+    auto per_bond = build_without(yaml, "PDSHELL_KERNEL_SHARED");
+    const double n_bonds = static_cast<double>(shared.model.bonds().n_bonds());
+    ASSERT_GT(shared.model.weight_store_values(), 0u);
+    // Measured 0.12 (plate), 0.19 and 0.22 (panel) at 30 × 30, where a fifth of the families
+    // touch an edge; 0.003 and 0.03 at the benchmark's 200 × 200.
+    EXPECT_LT(shared.model.weight_store_values(), 0.3 * n_bonds);
+    const bool curved = !shared.model.bond_curvature().empty();
+    EXPECT_EQ(curved, shared.model.curvature_store_values() > 0);
+    EXPECT_LT(shared.model.curvature_store_values(), 0.3 * n_bonds);
+    EXPECT_EQ(per_bond.model.weight_store_values() + per_bond.model.curvature_store_values(), 0u);
+    for (double w : shared.model.bonds().weight) {  // 32 significant bits
+      int e = 0;
+      const double m = std::frexp(w, &e);
+      EXPECT_EQ(std::ldexp(m, 32), std::nearbyint(std::ldexp(m, 32)));
+    }
+    const auto [f1, f2] = heated_forces_of_both(shared, per_bond, 13);
+    EXPECT_EQ(f1, f2);  // exact comparison of doubles: bitwise equality
+  }
+}
+
 }  // namespace
 }  // namespace pdshell

@@ -87,9 +87,16 @@ struct Args {
   // Every owner's θ-independent coefficients are x A_k with the same x (one material and
   // thickness): `unit` holds x for b, ba, s, bb, c, and the SIMD kernels gather none of them.
   bool uniform_coef = false;
-  // The bond weights the uniform path reads: ω, or ω (m_k + m_j)/2 where owners without energy
-  // of their own (m = 0) take part (ShellModel::choose_kernel_paths).
-  const double* uniform_weight = nullptr;
+  // The bond weights and curvatures as the SIMD kernels read them: ω of owner k's bond c
+  // (offset[k] <= c < offset[k + 1]) at family_weight[weight_start[k] + c − offset[k]], k_n
+  // likewise at family_kn[kn_start[k] + …]. Families with the same values share one slice
+  // (ShellModel::choose_kernel_paths), which stays in cache; without sharing these are `weight`
+  // and `kn` with start = offset. The uniform path's ω are ω (m_k + m_j)/2 where owners without
+  // energy of their own (m = 0) take part; the scalar kernel reads `weight` and `kn`.
+  const double* family_weight = nullptr;
+  const BondIndex* weight_start = nullptr;
+  const double* family_kn = nullptr;
+  const BondIndex* kn_start = nullptr;
   // The drilling penalty's reaction on u (ModelOptions::drilling_variational): −2 ω C D p per bond.
   bool drill_u = false;
   struct {

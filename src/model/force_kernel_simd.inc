@@ -221,7 +221,7 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
   const Index* op = a.owner_point;
   const double* cf = &a.coef[0].pi;  // field f of owner j at cf[8 j + f]
   // The curvature coupling's k_n per bond: only stored frames can be curved.
-  const double* const kn = G == kStored ? a.kn : nullptr;
+  const bool kn = G == kStored && a.kn;
   const bool drill_u = a.drill_u;
   const double* const dw = a.dil_weight;
   for (Index k = k0; k < k1; ++k) {
@@ -237,6 +237,10 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
     V s = splat(0.0), sb = splat(0.0);
     V fu0 = splat(0.0), fu1 = fu0, fu2 = fu0, fr0 = fu0, fr1 = fu0, fr2 = fu0;
     const BondIndex b0 = a.offset[k], b1 = a.offset[k + 1];
+    // This family's ω and k_n, indexed by c − b0 (Args::family_weight: often a shared slice).
+    const double* wk = nullptr;
+    if constexpr (Forces && !UnitWeight) wk = a.family_weight + a.weight_start[k];
+    const double* const knk = kn ? a.family_kn + a.kn_start[k] : nullptr;
     for (BondIndex c = b0; c < b1; c += W) {
       const Lanes ln = lanes(c, b1);
       const I jo = bond_indices(a.nbr, c, ln);
@@ -266,14 +270,13 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       sb += eb * Aj;
       if constexpr (!Forces) continue;
       // Phase 2 without the Π terms.
-      const V om = select(ok, UnitWeight ? splat(1.0)
-                                         : bond_values(Uniform ? a.uniform_weight : a.weight, c, ln));
+      const V om = select(ok, UnitWeight ? splat(1.0) : bond_values(wk, c - b0, ln));
       V ftm = coef_sum<Uniform>(ck.b, cf + 1, jc, Aj_all, Ak) * e;
       if constexpr (Thermal) ftm -= coef_sum<Uniform>(ck.ba, cf + 2, jc, Aj_all, Ak) * TT;
       const V bbc = coef_sum<Uniform>(ck.bb, cf + 5, jc, Aj_all, Ak);
       V ebc = eb;
       if (kn) {  // the curvature coupling −2 bb k_n (e − αT) e_b (the scalar kernel's)
-        const V kc = bond_values(kn, c, ln);
+        const V kc = bond_values(knk, c - b0, ln);
         ftm -= bbc * kc * eb;
         ebc -= kc * (Thermal ? e - alpha * TT : e);
       }

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string_view>
+#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
@@ -31,6 +34,58 @@ double bond_angle(const PointCloud& cloud, const Bonds& bonds, Index k, BondInde
 bool fast_path_off(const char* variable) {
   const char* v = std::getenv(variable);
   return v && std::string_view(v) == "0";
+}
+// The corrected bond weights ω and curvatures k_n keep this many significant bits (v rounded to
+// nearest, a change of at most 2^-33 relative): families equal up to round-off (a lattice's
+// interior, congruent families on a cylinder) then have the same values bit for bit and share
+// one slice of the kernels' family store (share_families). 40 bits leave a curved lattice's
+// corrected weights apart (their least-squares solves amplify the chords' round-off).
+constexpr int kFamilyDataBits = 32;
+double round_to_bits(double v, int bits) {
+  if (v == 0.0 || !std::isfinite(v)) return v;
+  int e = 0;
+  const double m = std::frexp(v, &e);  // v = m 2^e, 0.5 <= |m| < 1
+  return std::ldexp(std::nearbyint(std::ldexp(m, bits)), e - bits);
+}
+// Owner k's values v[offset[k] .. offset[k + 1]) as the slice of `store` from start[k]; families
+// with the same values, bit for bit, share one slice, which the kernels then read from cache
+// instead of streaming one value per bond. Where sharing would not halve the data (an irregular
+// mesh), `store` stays empty and start = offset: the kernels read v itself.
+void share_families(const std::vector<BondIndex>& offset, const std::vector<double>& v,
+                    bool wanted, std::vector<double>& store, std::vector<BondIndex>& start) {
+  const std::size_t n_own = offset.empty() ? 0 : offset.size() - 1;
+  store.clear();
+  start.assign(offset.begin(), offset.begin() + static_cast<std::ptrdiff_t>(n_own));
+  if (!wanted || v.empty()) return;
+  std::unordered_map<std::uint64_t, std::vector<std::pair<BondIndex, BondIndex>>> seen;
+  std::vector<BondIndex> at(n_own);
+  for (std::size_t k = 0; k < n_own; ++k) {
+    const BondIndex b0 = offset[k], n = offset[k + 1] - b0;
+    std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(n);  // FNV-1a
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data() + b0);
+    for (std::size_t i = 0; i < sizeof(double) * static_cast<std::size_t>(n); ++i)
+      h = (h ^ bytes[i]) * 1099511628211ull;
+    auto& candidates = seen[h];
+    BondIndex found = -1;
+    for (const auto& [c, len] : candidates)
+      if (len == n && std::memcmp(store.data() + c, v.data() + b0, sizeof(double) * n) == 0) {
+        found = c;
+        break;
+      }
+    if (found < 0) {
+      if (2 * (store.size() + static_cast<std::size_t>(n)) > v.size()) {  // not worth it
+        store.clear();
+        store.shrink_to_fit();
+        return;
+      }
+      found = static_cast<BondIndex>(store.size());
+      candidates.emplace_back(found, n);
+      store.insert(store.end(), v.begin() + b0, v.begin() + b0 + n);
+    }
+    at[k] = found;
+  }
+  start = std::move(at);
+  store.shrink_to_fit();
 }
 }  // namespace
 
@@ -134,6 +189,8 @@ void ShellModel::refresh_bond_state() {
         if (bonds_.dil_weight[i] != 1.0 || bonds_.dil_weight_rev[i] != 1.0) dil_owner_[k] = 1;
   }
   kn_.clear();
+  kn_store_.clear();
+  kn_start_.clear();
   if (!options_.curvature_coupling) return;
   // k_n = (n_j − n_k)·t/ξ from the owners' normals: the same from both ends (t and n_j − n_k
   // both change sign), 0 on flat parts (then no array: the flat paths are unchanged).
@@ -143,10 +200,14 @@ void ShellModel::refresh_bond_state() {
   for (Index k = 0; k < n_own; ++k)
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
       const Vec3 t(&bonds_.t[3 * i]);
-      kn_[i] = (cloud_.owner_normal[bonds_.nbr[i]] - cloud_.owner_normal[k]).dot(t) / bonds_.xi[i];
+      kn_[i] = round_to_bits(
+          (cloud_.owner_normal[bonds_.nbr[i]] - cloud_.owner_normal[k]).dot(t) / bonds_.xi[i],
+          kFamilyDataBits);
       any = any || kn_[i] != 0.0;
     }
   if (!any) kn_.clear();
+  share_families(bonds_.offset, kn_, !fast_path_off("PDSHELL_KERNEL_SHARED"), kn_store_,
+                 kn_start_);
 }
 
 void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
@@ -213,6 +274,10 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
                           [&](double A) { return A == A0; });
   const bool one_area = all(one_area_), same_area = same(A0);
   one_area_ = one_area && same_area;
+  // The ω the SIMD kernels read (kernel_weight_ where it is built), shared between families.
+  share_families(bonds_.offset, kernel_weight_.empty() ? bonds_.weight : kernel_weight_,
+                 !unit_weight_ && !fast_path_off("PDSHELL_KERNEL_SHARED"), weight_store_,
+                 weight_start_);
 }
 
 void ShellModel::detect_flat() {
@@ -310,6 +375,7 @@ void ShellModel::apply_lattice_correction() {
     }
   }
   if (options_.surface_correction) apply_surface_correction(target, target0);
+  for (double& w : bonds_.weight) w = round_to_bits(w, kFamilyDataBits);
 }
 
 void ShellModel::copy_corrections(const CorrectionSource& source) {
@@ -512,8 +578,13 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.dil_weight = bonds_.dil_weight.empty() ? nullptr : bonds_.dil_weight.data();
   a.dil_owner = dil_owner_.empty() ? nullptr : dil_owner_.data();
   a.dil_weight_rev = bonds_.dil_weight_rev.empty() ? nullptr : bonds_.dil_weight_rev.data();
-  a.uniform_weight = kernel_weight_.empty() ? a.weight : kernel_weight_.data();
+  a.family_weight = weight_store_.empty()
+                        ? (kernel_weight_.empty() ? a.weight : kernel_weight_.data())
+                        : weight_store_.data();
+  a.weight_start = weight_start_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
+  a.family_kn = kn_store_.empty() ? a.kn : kn_store_.data();
+  a.kn_start = kn_start_.data();
   a.drill_u = options_.drilling_variational;
   a.unit_weight = unit_weight_;
   a.uniform_coef = uniform_coef_;
@@ -739,7 +810,9 @@ std::size_t ShellModel::memory_bytes() const {
   std::size_t total = bytes(bonds_.offset) + bytes(bonds_.nbr) + bytes(bonds_.xi) +
                       bytes(bonds_.inv_xi) + bytes(bonds_.t) + bytes(bonds_.n) +
                       bytes(bonds_.intact) + bytes(bonds_.weight) + bytes(kernel_weight_) +
-                      bytes(bonds_.dil_weight) + bytes(bonds_.dil_weight_rev) + bytes(dil_owner_);
+                      bytes(bonds_.dil_weight) + bytes(bonds_.dil_weight_rev) + bytes(dil_owner_) +
+                      bytes(weight_store_) + bytes(weight_start_) + bytes(kn_store_) +
+                      bytes(kn_start_) + bytes(kn_);
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,

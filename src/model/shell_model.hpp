@@ -123,6 +123,10 @@ class ShellModel {
   // Per bond: the normal curvature k_n of the curvature coupling (ModelOptions::
   // curvature_coupling); empty when it is off or every bond is flat.
   const std::vector<double>& bond_curvature() const { return kn_; }
+  // Values in the SIMD kernels' shared family stores of ω and of k_n (0 where the kernels read
+  // the per-bond arrays: unit weights, a flat model's k_n, families too different to share).
+  std::size_t weight_store_values() const { return weight_store_.size(); }
+  std::size_t curvature_store_values() const { return kn_store_.size(); }
   // Recomputes what derives from the families: bond_curvature() and the owners whose families
   // have dilatation weights (Bonds::dil_weight ≠ 1); distribute_model reorders and cuts them.
   void refresh_bond_state();
@@ -226,6 +230,11 @@ class ShellModel {
   // The uniform path's bond weights where some owners have no energy of their own (mirrored
   // layers): ω (m_k + m_j)/2 (choose_kernel_paths); empty otherwise (the kernel reads ω).
   std::vector<double> kernel_weight_;
+  // The SIMD kernels' ω (of kernel_weight_ where it is built) and k_n per family: families with
+  // the same values share one slice; empty: the kernels read the per-bond arrays
+  // (kernel::Args::family_weight). Rebuilt with the paths (ω) and the bond state (k_n).
+  std::vector<double> weight_store_, kn_store_;
+  std::vector<BondIndex> weight_start_, kn_start_;
   bool one_area_ = false;         // every owner has the same area (kernel fast path)
   bool flat_ = false;  // bond frames from positions and one normal (kernel fast path)
   Vec3 flat_normal_ = Vec3::Zero();

@@ -261,9 +261,10 @@ void distribute_model(ShellModel& model, Partition& part) {
     part.global_bond_offset[all[a] + 1] = all[a + 1];
   for (Index o = 0; o < n_global_owners; ++o)
     part.global_bond_offset[o + 1] += part.global_bond_offset[o];
+  // The kernel's paths as the whole model has them (each process saw only its own points), and
+  // the kernels' family data of the reordered families.
+  model.choose_kernel_paths([&part](double v) { return part.comm.max(v); });
   if (part.comm.distributed()) {
-    // The kernel's paths as the whole model has them (each process saw only its own points).
-    model.choose_kernel_paths([&part](double v) { return part.comm.max(v); });
     model.set_dilatation_exchange(
         [&part](double* theta, double* theta_b) { part.exchange_owners(theta, theta_b); });
   }

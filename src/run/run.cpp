@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,8 @@
 #include <type_traits>
 #ifdef _OPENMP
 #include <omp.h>
+
+#include <Eigen/Eigenvalues>
 #endif
 
 #include "core/error.hpp"
@@ -114,14 +117,86 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
 
 // A static solve of a structure that nothing holds is singular: refuse it before the solve
 // (the implicit solver would find it after assembling; ADR would iterate until max_iterations).
+// Supports that hold some DOFs but leave a rigid-body motion free (only uz held on a plate: the
+// in-plane translations and the rotation about z) are found from the six rigid motions
+// themselves: a motion m (a translation, or a small rotation about the centroid) is left free
+// where it vanishes on every fixed DOF and every mirrored layer point follows it from its
+// partner (Ghost::expand). The 6 × 6 Gram matrix of those residuals then has a zero
+// eigenvalue per free combination. (A singular stiffness found by the factorisation depends on
+// round-off: the sign of a pivot of order 1e-16.)
 void check_supported(const Case& c) {
   if (c.solver.type == "explicit") return;  // a free body moves
-  for (auto f : c.fixed)
-    if (f) return;
-  throw Error(c.file.string() + ": supports",
-              "the model is not sufficiently constrained: nothing holds it (no clamped edges, "
-              "supports, constraints or clamped groups); a static solver (" + c.solver.type +
-                  ") needs supports, an explicit run does not");
+  const std::string why = "the model is not sufficiently constrained: ";
+  const std::string need = "; a static solver (" + c.solver.type +
+                           ") needs supports that hold every rigid-body motion, an explicit run "
+                           "does not";
+  if (std::none_of(c.fixed.begin(), c.fixed.end(), [](std::uint8_t f) { return f != 0; }))
+    throw Error(c.file.string() + ": supports",
+                why + "nothing holds it (no clamped edges, supports, constraints or clamped "
+                      "groups)" + need);
+  const PointCloud& cl = c.cloud;
+  const Index n = cl.n_points();
+  if (n == 0) return;
+  Vec3 x0 = Vec3::Zero();
+  for (const Vec3& x : cl.x) x0 += x;
+  x0 /= static_cast<double>(n);
+  double L = 0.0;
+  for (const Vec3& x : cl.x) L = std::max(L, (x - x0).norm());
+  if (!(L > 0.0)) L = 1.0;
+  // DOFs of point p in rigid motion m: translation e_m (m < 3), or rotation e_(m−3)/L about x0.
+  auto motion = [&](Index p, int m, double* q) {
+    for (int a = 0; a < 6; ++a) q[a] = 0.0;
+    if (m < 3) {
+      q[m] = 1.0;
+      return;
+    }
+    const Vec3 w = Vec3::Unit(m - 3) / L;
+    const Vec3 u = w.cross(cl.x[p] - x0);
+    for (int a = 0; a < 3; ++a) q[a] = u[a], q[3 + a] = w[a];
+  };
+  // A mirrored layer point's DOFs are marked fixed too (they are not unknowns), but they follow
+  // the partner: they count through Ghost::expand below, not as zeros.
+  std::vector<std::uint8_t> ghost(n, 0);
+  for (const Ghost& g : cl.ghosts) ghost[g.point] = 1;
+  Eigen::Matrix<double, 6, 6> G = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> row;
+  double q[6];
+  for (std::size_t i = 0; i < c.fixed.size(); ++i) {
+    if (!c.fixed[i] || ghost[i / 6]) continue;
+    for (int m = 0; m < 6; ++m) motion(static_cast<Index>(i / 6), m, q), row[m] = q[i % 6];
+    G += row * row.transpose();
+  }
+  Eigen::Matrix<double, 6, 6> R;  // per motion: the ghost's DOFs minus its partner's, expanded
+  for (const Ghost& g : cl.ghosts) {
+    for (int m = 0; m < 6; ++m) {
+      double qp[6], qe[6];
+      motion(g.partner, m, qp);
+      motion(g.point, m, q);
+      g.expand(qp, qe);
+      for (int a = 0; a < 6; ++a) R(a, m) = q[a] - qe[a];
+    }
+    G += R.transpose() * R;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(G);
+  const double top = eig.eigenvalues().maxCoeff();
+  std::string free;
+  int n_free = 0;
+  for (int m = 0; m < 6; ++m) {
+    if (eig.eigenvalues()[m] > 1e-14 * top) continue;
+    Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(m);
+    v /= v.cwiseAbs().maxCoeff();
+    auto part = [&](int b, const char* what) {
+      const Vec3 a = v.segment<3>(b);
+      if (a.norm() < 1e-6) return std::string();
+      return fmt::format("{} ({:.2g}, {:.2g}, {:.2g})", what, a[0] + 0.0, a[1] + 0.0, a[2] + 0.0);
+    };
+    const std::string t = part(0, "translation"), r = part(3, "rotation about the centroid");
+    free += (n_free++ ? "; " : "") + t + (t.empty() || r.empty() ? "" : " with ") + r;
+  }
+  if (n_free > 0)
+    throw Error(c.file.string() + ": supports",
+                why + fmt::format("{} rigid-body motion{} left free ({})", n_free,
+                                  n_free == 1 ? " is" : "s are", free) + need);
 }
 
 // Families too small to carry bending and transverse shear (a horizon of about one spacing) make
