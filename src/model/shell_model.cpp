@@ -205,7 +205,7 @@ void ShellModel::refresh_bond_state() {
           kFamilyDataBits);
       any = any || kn_[i] != 0.0;
     }
-  if (!any) kn_.clear();
+  if (!any) std::vector<double>().swap(kn_);  // flat: no array (and no capacity held)
   share_families(bonds_.offset, kn_, !fast_path_off("PDSHELL_KERNEL_SHARED"), kn_store_,
                  kn_start_);
 }
