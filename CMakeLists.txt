@@ -56,6 +56,7 @@ add_library(pdshell_lib STATIC
   src/model/force_kernel.cpp
   src/model/stiffness.cpp
   src/model/damage.cpp
+  src/model/fragments.cpp
   src/solver/static_problem.cpp
   src/solver/reactions.cpp
   src/solver/adr.cpp

@@ -120,6 +120,18 @@ def main(name, d):
         low = min(z) + 0.2 * (max(z) - min(z))
         check(len(hit) > 0 and sum(z[i] for i in hit) / len(hit) < low,
               f"{len(hit)} damaged points, near the ground (mean z below {low:.4g} m)")
+        # fragments.csv (the connected components of intact bonds) at the snapshot and the end:
+        # damaged but still one piece at 2 μs, every material point in it.
+        fr = table(os.path.join(d, "fragments.csv"))
+        check(fr.get("time") and abs(fr["time"][-1] - 2.0e-6) < 1e-12,
+              "fragments.csv has a row at the end time")
+        check(fr["fragments"][-1] == 1 and fr["largest"][-1] == n,
+              f"one fragment of all {n} points ({fr['fragments'][-1]:.0f}, "
+              f"largest {fr['largest'][-1]:.0f})")
+        zs = [p["z"][i] + p["uz"][i] for i in range(n)]
+        top = max(p["z"][i] + p["uz"][i] for i in range(n) if p["damage"][i] >= 0.5) - min(zs)
+        check(abs(fr["damaged_height"][-1] - top) <= 1e-9,
+              f"damaged height {fr['damaged_height'][-1]:.4g} m, as points.csv has it")
     else:
         check(False, f"no checks for '{name}' (add them to tests/check_example.py)")
     return 1 if failures else 0

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "model/damage.hpp"
+#include "model/fragments.hpp"
 #include "test_util.hpp"
 
 namespace pdshell {
@@ -55,6 +56,49 @@ TEST(Damage, PreExistingCrackBreaksCrossingBondsAndOpens) {
   // Without the crack the two rows would differ by the uniform strain over one spacing only.
   const double uniform = 1.0e5 / (200e9 * 0.01) * 0.025 * 2;
   EXPECT_GT(above - below, 5 * uniform);
+}
+
+// Fragments are the connected components of the material points through intact bonds: a crack
+// across the whole plate (with a clamped, i.e. mirrored-layer, edge whose layer points do not
+// count) leaves two; one short crack leaves one; breaking every bond of a point isolates it.
+TEST(Fragments, ConnectedComponentsOfIntactBonds) {
+  auto b = test::build(test::plate_yaml(20, 1.0, 0.01, 0.3,
+                                        "cracks:\n  - {from: [0.3, 0.5, 0], to: [0.7, 0.5, 0]}\n",
+                                        "[left]"));
+  const Fragments one = find_fragments(b.model);
+  EXPECT_EQ(one.count(), 1);
+  EXPECT_EQ(one.sizes.at(0), 400);  // the 20 × 20 material points, not the clamp's layers
+  for (Index p = 0; p < b.model.n_points(); ++p)
+    EXPECT_EQ(one.id[p] < 0, b.model.cloud().fictitious[p] != 0);
+  // A crack along y = 0.5 through the whole plate, clamp layers included (their bonds connect
+  // nothing), cuts it into two halves of 20 × 10 points.
+  auto cut = test::build(test::plate_yaml(20, 1.0, 0.01, 0.3,
+                                          "cracks:\n  - {from: [-0.5, 0.5, 0], to: [1.5, 0.5, 0]}\n",
+                                          "[left]"));
+  const Fragments two = find_fragments(cut.model);
+  ASSERT_EQ(two.count(), 2);
+  EXPECT_EQ(two.sizes[0], 200);
+  EXPECT_EQ(two.sizes[1], 200);
+  EXPECT_EQ(two.at_least(200), 2);
+  EXPECT_EQ(two.at_least(201), 0);
+  // Isolate the free corner point of the first model: every bond to and from it broken.
+  Bonds& bonds = b.model.bonds();
+  Index corner = -1;  // the material point nearest (1, 1)
+  for (Index p = 0; p < b.model.n_points(); ++p) {
+    const Vec3& x = b.model.cloud().x[p];
+    if (!b.model.cloud().fictitious[p] &&
+        (corner < 0 || x[0] + x[1] > b.model.cloud().x[corner][0] + b.model.cloud().x[corner][1]))
+      corner = p;
+  }
+  for (Index k = 0; k < b.model.cloud().n_owners(); ++k)
+    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i)
+      if (b.model.cloud().owner_point[k] == corner ||
+          b.model.cloud().owner_point[bonds.nbr[i]] == corner)
+        bonds.intact[i] = 0;
+  const Fragments three = find_fragments(b.model);
+  ASSERT_EQ(three.count(), 2);
+  EXPECT_EQ(three.sizes[0], 399);
+  EXPECT_EQ(three.sizes[1], 1);
 }
 
 }  // namespace

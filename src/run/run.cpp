@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +28,7 @@
 #include "io/output_set.hpp"
 #include "io/vtu.hpp"
 #include "run/results.hpp"
+#include "model/fragments.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/comm.hpp"
 #include "parallel/partition.hpp"
@@ -350,6 +352,31 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   };
   const long probe_every = c.output.probe_every;
   auto probe_due = [&](long step) { return !probes.empty() && step % probe_every == 0; };
+  // Fragments of a model that can break (a serial run: a distributed one holds only its own
+  // families): at every snapshot and at the end, DIR/fragments.csv (fragment_row).
+  const auto& mats = model.cloud().materials;
+  const bool fragments = !out.part && std::any_of(mats.begin(), mats.end(),
+                                                  [](const Material& m) { return m.Gc > 0.0; });
+  std::vector<std::vector<double>> fragment_rows;
+  auto fragment_row = [&](const ExplicitState& s) {
+    if (!fragments) return;
+    const Fragments f = find_fragments(model);
+    // Damaged height: the highest damaged point (φ ≥ 0.5) above the lowest point, in z + uz.
+    const std::vector<double> phi = model.damage();
+    const auto& cl = model.cloud();
+    double zlo = std::numeric_limits<double>::infinity(), zdam = -zlo;
+    for (Index p = 0; p < cl.n_points(); ++p) {
+      if (cl.fictitious[p]) continue;
+      const double z = cl.x[p][2] + s.q[std::size_t(kDofsPerPoint) * p + 2];
+      zlo = std::min(zlo, z);
+      if (phi[p] >= 0.5) zdam = std::max(zdam, z);
+    }
+    const double height = std::isfinite(zdam) ? zdam - zlo : 0.0;
+    fragment_rows.push_back({double(s.step), s.time, double(f.count()),
+                             double(f.sizes.empty() ? 0 : f.sizes[0]),
+                             double(f.sizes.size() > 1 ? f.sizes[1] : 0),
+                             double(f.count() - f.at_least(2)), double(f.at_least(10)), height});
+  };
   cb.reads_step = [&](long step, double time) { return snapshot_due(time) || probe_due(step); };
   cb.step = [&](const ExplicitState& s) {
     if (probe_due(s.step))
@@ -357,9 +384,16 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
     if (snapshot_due(s.time)) {
       while (snapshot_due(s.time)) ++next_snap;
       out.points_csv(snap_file(next_snap - 1), s.q);
+      fragment_row(s);
     }
   };
   SolveResult res = solve_explicit(pb, model, c.explicit_dynamics, st, cb);
+  if (fragment_rows.empty() || fragment_rows.back()[0] != double(st.step)) fragment_row(st);
+  if (fragments && out.writes())
+    write_csv_rows(dir / "fragments.csv",
+                   {"step", "time", "fragments", "largest", "second", "single_points",
+                    "fragments_10", "damaged_height"},
+                   fragment_rows);
   if (c.output.plots && !snap_t.empty() && out.writes()) {
     std::vector<fs::path> csvs;
     std::vector<double> times;
