@@ -1,5 +1,6 @@
 // Fracture groundwork (docs/model.md §8): the crack-crossing interaction count Nc and pre-existing
-// cracks. (Energy-release-rate bond breaking and load stepping are the fracture issue's work.)
+// cracks. The breaking itself is ShellModel::break_overstressed_bonds, the load stepping
+// solver/quasi_static.cpp, the fragments model/fragments.hpp.
 #pragma once
 #include "family/bonds.hpp"
 #include "points/point_cloud.hpp"
