@@ -123,7 +123,7 @@ example_test(example_03_stiffened_panel 03_stiffened_panel/case.yaml ex03
   parts.1.geometry.nx=30 parts.2.geometry.nx=30 parts.3.geometry.nx=30 parts.4.geometry.nx=30
   parts.1.geometry.ny=3 parts.2.geometry.ny=3 parts.3.geometry.ny=3 parts.4.geometry.ny=3)
 example_test(example_04_double_torsion 04_double_torsion/case.yaml ex04
-  shell.geometry.nx=30 shell.geometry.ny=90 solver.steps=100 output.plots=false)
+  shell.geometry.nx=30 shell.geometry.ny=90 solver.steps=1000 output.plots=false)
 example_test(example_04_double_torsion_seed_scheme 04_double_torsion/seed_scheme.yaml ex04seed
   shell.geometry.nx=30 shell.geometry.ny=90 solver.steps=400 output.plots=false)
 example_test(example_05_precracked_plate_90 05_precracked_plate/case.yaml ex05
@@ -131,8 +131,8 @@ example_test(example_05_precracked_plate_90 05_precracked_plate/case.yaml ex05
 example_test(example_05_precracked_plate_45 05_precracked_plate/case_45.yaml ex05_45
   shell.geometry.spacing=0.016 solver.steps=30)
 example_test(example_06_glass_cup 06_glass_cup/case.yaml ex06
-  shell.geometry.n_phi=60 shell.geometry.n_t=14 solver.dt=4.0e-8 solver.end_time=1.0e-6
-  output.snapshots=[1.0e-6])
+  shell.geometry.n_phi=120 shell.geometry.n_t=26 solver.dt=2.0e-8 solver.end_time=2.0e-6
+  output.snapshots=[1.6e-6,2.0e-6])
 example_test(example_06_glass_cup_physical 06_glass_cup/physical.yaml ex06phys
   shell.geometry.n_phi=60 shell.geometry.n_t=14 solver.end_time=2.0e-6 output.snapshots=[2.0e-6])
 example_test(example_07_dropped_egg 07_dropped_egg/case.yaml ex07

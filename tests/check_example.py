@@ -99,20 +99,54 @@ def main(name, d):
         h = table(os.path.join(d, "history.csv"))
         check(h["crack_extension"][-1] > 0, f"the crack grows ({h['crack_extension'][-1]:.4g} m)")
         check(s["broken_bonds"] > 0 and max(p["damage"]) > 0.5, "damage along the crack path")
+        if name == "example_04_double_torsion":
+            # Force control in 5.55 N steps (ctest: 30 x 90 points, 1000 steps): the notch starts
+            # between 72.2 and 77.7 N (measured; 83.3 N at the example's 50 x 150; LEFM's steady
+            # DT load 63.1 N, which a running crack needs, README.md) and the crack then runs the
+            # whole groove (0.18 m) in that step and the halves separate.
+            grow = [i for i, v in enumerate(h["new_broken"]) if v > 0]
+            onset = h["factor"][grow[0]] if grow else float("nan")
+            before = h["factor"][grow[0] - 1] if grow and grow[0] > 0 else float("nan")
+            check(70.0 <= onset <= 85.0 and before < onset,
+                  f"the notch starts at {onset:.4g} N (no break at {before:.4g} N; bounds 70..85 N)")
+            check(h["crack_extension"][-1] >= 0.15 and h["equilibrium"][-1] == 0,
+                  f"the crack runs the groove ({h['crack_extension'][-1]:.4g} m) and the halves "
+                  "separate")
     elif name.startswith("example_05_precracked_plate"):
         h = table(os.path.join(d, "history.csv"))
         check(h["crack_extension"][-1] > 0, f"the crack grows ({h['crack_extension'][-1]:.4g} m)")
+        # Onset of growth, the prescribed w at the first step that breaks bonds (ctest: spacing
+        # 0.016 m; measured 0.174 m at 90 deg in steps of 6 mm, 0.187 m at 45 deg in steps of
+        # 6.7 mm; the example's 0.008 m spacing: 0.192-0.194 and 0.224-0.228 m, README.md).
+        grow = [i for i, v in enumerate(h["new_broken"]) if v > 0]
+        onset = h["factor"][grow[0]] if grow else float("nan")
+        lo, hi = (0.165, 0.185) if name.endswith("_90") else (0.175, 0.200)
+        check(lo <= onset <= hi, f"growth starts at w = {onset:.4g} m (bounds {lo}..{hi} m)")
         # Damage only in the breakable strip |x| < 0.05 m around the crack (the example's region).
         hit = [i for i in range(n) if p["damage"][i] > 0.3]
         check(len(hit) > 0 and all(abs(p["x"][i]) < 0.06 for i in hit),
               f"{len(hit)} damaged points, all in the strip |x| < 0.05 m")
     elif name.startswith("example_06_glass_cup"):
-        # A sudden temperature change and no damage at this resolution: the energy is conserved
-        # (measured drift 1e-5 of the initial strain energy).
+        # A sudden temperature change: until bonds break the energy is conserved (measured drift
+        # 6e-7 of the initial energy at 1 μs, case.yaml at 120 x 26).
         e = table(os.path.join(d, "energy.csv"))
-        t0, t1 = e["total"][0], e["total"][-1]
-        check(abs(t1 - t0) <= 1e-3 * abs(t0), f"energy conserved ({t0:.6g} J -> {t1:.6g} J)")
+        rows = [i for i, t in enumerate(e["time"]) if t <= 1.0e-6 + 1e-12]
+        t0, t1 = e["total"][0], e["total"][rows[-1]]
+        check(abs(t1 - t0) <= 1e-4 * abs(t0), f"energy conserved to 1 μs ({t0:.6g} J -> {t1:.6g} J)")
         check(e["kinetic"][-1] > 0, "the heated cup vibrates")
+        if name == "example_06_glass_cup":
+            # First damage (case.yaml's `damage_strain: total`; ctest: 120 x 26 points, dt 2e-8 s):
+            # none at 1.6 μs, 32 damaged points at 2 μs (measured), all in a band above the hot/cold
+            # interface z = -0.0255 m (measured z = -0.0236 ... -0.0119 m), none at the base's
+            # thickness step z = -0.0561 m. The example's 240 x 52: first bonds at 1.2-1.3 μs at the
+            # interface; the seed: damage at the interface at 2 μs (README.md).
+            early = table(os.path.join(d, "snapshots", "snapshot_00.csv"))
+            check(max(early["damage"]) == 0.0, "no damage at 1.6 μs")
+            hit = [i for i in range(n) if p["damage"][i] > 0]
+            zs = [p["z"][i] for i in hit]
+            check(10 <= len(hit) <= 200 and all(-0.0255 - 0.003 <= z <= -0.0255 + 0.016 for z in zs),
+                  f"{len(hit)} damaged points at 2 μs, in z = {min(zs, default=0):.4g} ... "
+                  f"{max(zs, default=0):.4g} m (bounds -0.0285 ... -0.0095 m)")
     elif name == "example_07_dropped_egg":
         # The egg breaks where it hits the ground: the damaged points lie in its lowest fifth.
         z = p["z"]
