@@ -50,6 +50,8 @@ add_library(pdshell_lib STATIC
   src/points/joints.cpp
   src/geometry/surface.cpp
   src/geometry/gmsh.cpp
+  src/geometry/shapes.cpp
+  src/io/gmsh_reader.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp
   src/model/resultants.cpp

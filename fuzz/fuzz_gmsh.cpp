@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "geometry/gmsh.hpp"
+#include "io/gmsh_reader.hpp"
 #include "points/point_cloud.hpp"
 
 namespace {
@@ -46,9 +47,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::abort();
     }
   }
+  pdshell::GmshMesh mesh;
   try {
-    const pdshell::GmshMesh mesh = pdshell::read_gmsh(mesh_path);
-    (void)mesh;
+    mesh = pdshell::read_gmsh(mesh_path);
   } catch (const pdshell::Error&) {
     return 0;  // malformed or unsupported: expected
   }
@@ -57,7 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pdshell::GmshPartSpec spec;
     spec.file = mesh_path;
     spec.thickness = 0.01;
-    pdshell::add_gmsh_part(cloud, spec);
+    pdshell::add_gmsh_part(cloud, mesh, spec);
   } catch (const pdshell::Error&) {
   }
   try {
@@ -65,7 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pdshell::GmshNodeMeshSpec spec;
     spec.file = mesh_path;
     spec.default_part.thickness = 0.01;
-    pdshell::add_gmsh_nodes(cloud, spec);
+    pdshell::add_gmsh_nodes(cloud, mesh, spec);
   } catch (const pdshell::Error&) {
   }
   return 0;

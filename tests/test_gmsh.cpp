@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "geometry/gmsh.hpp"
+#include "io/gmsh_reader.hpp"
 #include "test_util.hpp"
 #include <map>
 

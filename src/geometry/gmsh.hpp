@@ -1,7 +1,8 @@
-// Import of Gmsh surface meshes (MSH 4.1, 4.0 and 2.2, ASCII): one material point per element
-// (add_gmsh_part), or one per node with several joined parts (add_gmsh_nodes, below). Abaqus
-// and Exodus meshes are converted to MSH 4.1 by tools/convert_mesh.py (sets become physical
-// groups: element sets 2D groups, node sets curve groups of exactly their nodes).
+// Points from Gmsh surface meshes, as io/gmsh_reader.hpp reads them (MSH 4.1, 4.0 and 2.2,
+// ASCII, into a GmshMesh): one material point per element (add_gmsh_part), or one per node with
+// several joined parts (add_gmsh_nodes, below). Abaqus and Exodus meshes are converted to MSH 4.1
+// by tools/convert_mesh.py (sets become physical groups: element sets 2D groups, node sets curve
+// groups of exactly their nodes).
 //
 // Supported elements: triangles (type 2), quadrangles (3) and the second-order tri6 (9), quad9 (10)
 // and quad8 (16), of which only the corner nodes are used (a curved element becomes its chord
@@ -52,16 +53,6 @@ struct GmshMesh {
 // Number of corner nodes (3 or 4) of a supported 2D element type; 0 for any other type.
 int gmsh_corner_count(int type);
 
-// Reads an ASCII MSH 4.1 / 4.0 / 2.2 file. Throws Error("<file>:<line>", reason) on anything
-// malformed or unsupported (binary files, other versions, partitioned MSH 4 meshes, volume
-// elements, higher-order types beyond those above); Error("<file>", reason) for missing sections.
-// MSH 2 (2.0-2.2) has no entities: each element names its physical group (an element written
-// once per group it is in is one element), a 1D/0D group has the nodes of its line/point
-// elements, and entity_tag is the element's elementary tag. A 2.2 file and the 4.1 file Gmsh
-// writes of the same model give the same GmshMesh when every node of a curve or point group is
-// a node of its line or point elements (always so in Gmsh's output).
-GmshMesh read_gmsh(const std::filesystem::path& file);
-
 // Selections by id: file tag -> point index of the points add_gmsh_part (`per_node` false:
 // element tags) or add_gmsh_nodes (true: node tags) made of `mesh`, the points first..end-1 of
 // `cloud` in the order the builders add them (elements in file order; the nodes of the parts'
@@ -76,7 +67,7 @@ std::unordered_map<long long, Index> gmsh_tag_points(const GmshMesh& mesh, bool 
 
 struct GmshPartSpec {
   std::string name = "mesh";
-  std::filesystem::path file;
+  std::filesystem::path file;  // the mesh's file (for messages)
   double thickness = 0.0;  // [m]
   Index material = 0;
   double horizon_factor = kDefaultHorizonFactor;
@@ -101,7 +92,7 @@ struct GmshPartSpec {
 //                       it [m], so a line load p [N/m] gives p * length per point.
 // An element edge lies on E if it is one of E's line elements; for a file without line elements
 // on E, if both its corner nodes are nodes of E. 0D groups make no sets.
-Index add_gmsh_part(PointCloud& cloud, const GmshPartSpec& spec);
+Index add_gmsh_part(PointCloud& cloud, const GmshMesh& mesh, const GmshPartSpec& spec);
 
 // ---- Per-node import: one material point per mesh node; several parts with joint points. ----
 //
@@ -150,7 +141,7 @@ struct GmshNodePartSpec {  // one pdshell part from one or more 2D physical grou
 };
 
 struct GmshNodeMeshSpec {
-  std::filesystem::path file;
+  std::filesystem::path file;  // the mesh's file (for messages)
   double scale = 1.0;  // coordinates are multiplied by this
   double horizon_factor = kDefaultHorizonFactor;
   Vec3 orientation_point = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // [m]
@@ -162,6 +153,7 @@ struct GmshNodeMeshSpec {
 };
 
 // Adds the parts of the mesh; returns their part indices (in spec order).
-std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshNodeMeshSpec& spec);
+std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshMesh& mesh,
+                                  const GmshNodeMeshSpec& spec);
 
 }  // namespace pdshell

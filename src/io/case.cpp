@@ -16,6 +16,8 @@
 #include <unordered_map>
 
 #include "geometry/gmsh.hpp"
+#include "geometry/shapes.hpp"
+#include "io/gmsh_reader.hpp"
 #include "geometry/surface.hpp"
 #include "points/joints.hpp"
 #include "core/limits.hpp"
@@ -264,6 +266,7 @@ struct Reader {
 
     std::vector<Index> added;
     std::vector<double> spacing_of;  // per added part: horizon_spacing override (0: automatic)
+    GmshMesh mesh;  // read just before the points are built from it (io/gmsh_reader.hpp)
     if (points == "elements") {
       if (g.has("parts"))
         g.fail("parts", "a mesh of several parts needs 'points: nodes' (parts join at nodes)");
@@ -279,7 +282,8 @@ struct Reader {
       ms.fictitious_groups = clamped;
       for (const auto& G : clamped) support_sets.push_back({sp.name + "." + G, sp.name + "." + G});
       try {
-        added.push_back(add_gmsh_part(c.cloud, ms));
+        mesh = read_gmsh(f);
+        added.push_back(add_gmsh_part(c.cloud, mesh, ms));
       } catch (const Error& e) {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
       }
@@ -332,7 +336,8 @@ struct Reader {
       }
       g.finish();
       try {
-        added = add_gmsh_nodes(c.cloud, ns);
+        mesh = read_gmsh(f);
+        added = add_gmsh_nodes(c.cloud, mesh, ns);
       } catch (const Error& e) {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
       }
@@ -340,7 +345,7 @@ struct Reader {
     MeshIds ids{g.get_string("file", ""), points == "nodes", added, {}};
     if (want_ids) {
       try {
-        ids.points = gmsh_tag_points(read_gmsh(f), ids.per_node, id_groups, c.cloud, first_point,
+        ids.points = gmsh_tag_points(mesh, ids.per_node, id_groups, c.cloud, first_point,
                                      c.cloud.n_points(), scale, f.string());
       } catch (const Error& e) {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
@@ -461,27 +466,25 @@ struct Reader {
       read_mesh_part(part, g, sp);
       return;
     }
+    // The reader validates each shape's keys; geometry/shapes.cpp makes the patch.
     const double deg = 3.14159265358979323846 / 180.0;
     if (type == "plate") {
-      const double L = g.require_double("length"), W = g.require_double("width");
+      PlateShape ps;
+      const double L = ps.length = g.require_double("length"), W = ps.width = g.require_double("width");
       if (!(L > 0.0)) g.fail("length", "must be positive");
       if (!(W > 0.0)) g.fail("width", "must be positive");
-      const auto [nx, ny] = counts(g, "nx", "ny", L, W);
-      const Vec3 o = g.get_vec3("origin", Vec3::Zero());
-      const Vec3 a1 = g.get_vec3("axis1", Vec3::UnitX()), a2 = g.get_vec3("axis2", Vec3::UnitY());
+      std::tie(ps.nx, ps.ny) = counts(g, "nx", "ny", L, W);
+      ps.origin = g.get_vec3("origin", Vec3::Zero());
+      ps.axis1 = g.get_vec3("axis1", Vec3::UnitX()), ps.axis2 = g.get_vec3("axis2", Vec3::UnitY());
+      const Vec3 &a1 = ps.axis1, &a2 = ps.axis2;
       if (a1.norm() == 0.0) g.fail("axis1", "must not be zero");
       if (a1.cross(a2).norm() < 1e-9 * a1.norm() * a2.norm())
         g.fail("axis2", "must not be parallel to axis1");
-      const double ratio = (L / nx) / (W / ny);
+      const double ratio = (L / ps.nx) / (W / ps.ny);
       if (ratio > 1.5 || ratio < 1.0 / 1.5)
         g.fail("nx", "the spacings along the two axes differ by more than 1.5x; the horizon "
                      "needs a near-square grid");
-      const Vec3 e1 = a1.normalized(), e2 = (a2 - a2.dot(e1) * e1).normalized();
-      sp.r = [o, e1, e2](double s, double t) { return Vec3(o + s * e1 + t * e2); };
-      sp.tangents = [e1, e2](double, double) { return std::pair<Vec3, Vec3>(e1, e2); };
-      sp.s1 = L, sp.t1 = W, sp.ns = nx, sp.nt = ny;
-      // Edges that carry a row of points on the edge itself (to join another part there): the
-      // grid shifts by half a cell toward that edge.
+      // Edges that carry a row of points on the edge itself (to join another part there).
       const auto rows = g.get_string_list("edge_rows");
       auto has_row = [&](const char* e) { return std::find(rows.begin(), rows.end(), e) != rows.end(); };
       for (const auto& e : rows)
@@ -489,59 +492,49 @@ struct Reader {
           g.fail("edge_rows", "no edge '" + e + "' (known: left, right, bottom, top)");
       if (has_row("left") && has_row("right")) g.fail("edge_rows", "left and right exclude each other");
       if (has_row("bottom") && has_row("top")) g.fail("edge_rows", "bottom and top exclude each other");
-      const double hs = 0.5 * L / nx * (has_row("left") ? 1 : has_row("right") ? -1 : 0);
-      const double ht = 0.5 * W / ny * (has_row("bottom") ? 1 : has_row("top") ? -1 : 0);
-      sp.s0 -= hs, sp.s1 -= hs, sp.t0 -= ht, sp.t1 -= ht;
-      sp.edge_names = {"left", "right", "bottom", "top"};
-      sp.spacing = std::max(L / nx, W / ny);
+      ps.row_s = has_row("left") ? 1 : has_row("right") ? -1 : 0;
+      ps.row_t = has_row("bottom") ? 1 : has_row("top") ? -1 : 0;
+      plate_surface(ps, sp);
     } else if (type == "cylinder_panel") {
-      const double R = g.require_double("radius"), L = g.require_double("length");
+      CylinderPanelShape cs;
+      const double R = cs.radius = g.require_double("radius"), L = cs.length = g.require_double("length");
       if (!(R > 0.0)) g.fail("radius", "must be positive");
       if (!(L > 0.0)) g.fail("length", "must be positive");
       const auto ang = range(g, "angle", {0, 360}, true);
+      cs.angle0 = ang.first, cs.angle1 = ang.second;
       const double a0 = ang.first * deg, a1 = ang.second * deg;
       if (ang.second - ang.first > 360.0 + 1e-9) g.fail("angle", "spans more than 360 degrees");
-      const auto [na, nh] = counts(g, "n_axial", "n_hoop", L, R * (a1 - a0));
-      const Vec3 o = g.get_vec3("origin", Vec3::Zero());
-      const Vec3 ax = g.get_vec3("axis", Vec3::UnitX()).normalized();
-      Vec3 ref = g.get_vec3("reference", Vec3::UnitY());
-      ref = ref - ref.dot(ax) * ax;
-      if (ref.norm() < 1e-9) g.fail("reference", "must not be parallel to the axis");
-      ref.normalize();
-      const Vec3 third = ax.cross(ref);
-      sp.r = [o, ax, ref, third, R](double s, double t) {
-        return Vec3(o + s * ax + R * (std::cos(t) * ref + std::sin(t) * third));
-      };
-      sp.s1 = L, sp.t0 = a0, sp.t1 = a1, sp.ns = na, sp.nt = nh;
-      sp.closed_t = std::abs(ang.second - ang.first - 360.0) < 1e-9;
-      sp.edge_names = {"axial_min", "axial_max", "angle_min", "angle_max"};
+      std::tie(cs.n_axial, cs.n_hoop) = counts(g, "n_axial", "n_hoop", L, R * (a1 - a0));
+      cs.origin = g.get_vec3("origin", Vec3::Zero());
+      cs.axis = g.get_vec3("axis", Vec3::UnitX());
+      const Vec3 ax = cs.axis.normalized();
+      cs.reference = g.get_vec3("reference", Vec3::UnitY());
+      if ((cs.reference - cs.reference.dot(ax) * ax).norm() < 1e-9)
+        g.fail("reference", "must not be parallel to the axis");
       const std::string normal = g.get_string("normal", "outward");
       if (normal != "outward" && normal != "inward")
         g.fail("normal", "expected outward or inward");
-      sp.flip_normal = normal == "outward";  // r_axial x r_angle points inward
+      cs.outward = normal == "outward";
+      cylinder_panel_surface(cs, sp);
     } else if (type == "revolution") {
+      RevolutionShape rs;
       const auto tr = range(g, "t", {0, 1}, true);
       const auto ph = range(g, "phi", {0, 360}, false);
-      auto prof = expression_map(g, {"r", "z", "r"}, "t", "unused");
-      const auto [nphi, nt] = counts(g, "n_phi", "n_t", 1.0, 1.0);
-      sp.r = [prof](double phi, double t) {
-        const Vec3 rz = prof(t, 0.0);
-        return Vec3(rz[0] * std::cos(phi), rz[0] * std::sin(phi), rz[1]);
-      };
-      sp.s0 = ph.first * deg, sp.s1 = ph.second * deg, sp.t0 = tr.first, sp.t1 = tr.second;
-      sp.ns = nphi, sp.nt = nt;
-      sp.closed_s = std::abs(ph.second - ph.first - 360.0) < 1e-9;
-      sp.edge_names = {"phi_min", "phi_max", "t_min", "t_max"};
-      sp.flip_normal = g.get_bool("flip_normal", false);
+      rs.profile = expression_map(g, {"r", "z", "r"}, "t", "unused");
+      std::tie(rs.n_phi, rs.n_t) = counts(g, "n_phi", "n_t", 1.0, 1.0);
+      rs.phi0 = ph.first, rs.phi1 = ph.second, rs.t0 = tr.first, rs.t1 = tr.second;
+      rs.flip_normal = g.get_bool("flip_normal", false);
+      revolution_surface(rs, sp);
     } else if (type == "parametric") {
+      ParametricShape ms;
       const auto sr = range(g, "s", {0, 1}, true), tr = range(g, "t", {0, 1}, true);
-      sp.r = expression_map(g, {"x", "y", "z"}, "s", "t");
-      const auto [ns, nt] = counts(g, "ns", "nt", 1.0, 1.0);
-      sp.s0 = sr.first, sp.s1 = sr.second, sp.t0 = tr.first, sp.t1 = tr.second;
-      sp.ns = ns, sp.nt = nt;
-      sp.closed_s = g.get_bool("closed_s", false);
-      sp.closed_t = g.get_bool("closed_t", false);
-      sp.flip_normal = g.get_bool("flip_normal", false);
+      ms.r = expression_map(g, {"x", "y", "z"}, "s", "t");
+      std::tie(ms.ns, ms.nt) = counts(g, "ns", "nt", 1.0, 1.0);
+      ms.s0 = sr.first, ms.s1 = sr.second, ms.t0 = tr.first, ms.t1 = tr.second;
+      ms.closed_s = g.get_bool("closed_s", false);
+      ms.closed_t = g.get_bool("closed_t", false);
+      ms.flip_normal = g.get_bool("flip_normal", false);
+      parametric_surface(ms, sp);
     } else {
       g.fail("type", "unknown geometry type '" + type + "' (known: " + join(types) + ")");
     }
