@@ -144,3 +144,56 @@ TEST(Solvers, AdrMatchesImplicitWithMirroredLayers) {
 
 }  // namespace
 }  // namespace pdshell
+
+namespace pdshell {
+namespace {
+
+// An in-plane edge load on a flat part goes on as the boundary forces of the uniform membrane
+// state it induces (edge_load in_plane: consistent, model/edge_traction.hpp). A strip pulled at
+// one end, symmetry planes on the other three edges and ν = 0 (so the uniaxial state fits the
+// planes): the exact solution is the uniform strain, which the consistent load gives to
+// round-off at every point; on the edge row alone (in_plane: row) the end is disturbed.
+std::pair<double, double> pulled_strip_error(const std::string& in_plane) {
+  const double px = 1.0e6, E = 200.0e9, h = 0.01, eps = px / (E * h);
+  auto b = test::build(
+      "material: {E: 200.0e9, nu: 0.0}\n"
+      "shell:\n  geometry: {type: plate, length: 1.0, width: 0.5, nx: 30, ny: 15}\n"
+      "  thickness: 0.01\n"
+      "  supports: [{edge: left, mirror: [ux, ry, rz]}, {edge: bottom, mirror: [uy, rx, rz]},\n"
+      "             {edge: top, mirror: [uy, rx, rz]}]\n"
+      "constraints:\n  - {set: all, dofs: [uz, rx, ry]}\n"
+      "loads:\n  - {type: edge_load, edge: right, force_per_length: [1.0e6, 0, 0], in_plane: " +
+      in_plane + "}\n");
+  EXPECT_EQ(b.c.membrane_edge_loads.size(), in_plane == "consistent" ? 1u : 0u);
+  const StaticProblem pb = b.problem();
+  double fx = 0.0, fy = 0.0;
+  for (Index p = 0; p < b.model.n_points(); ++p)
+    fx += pb.f_ext[6 * p], fy += pb.f_ext[6 * p + 1];
+  EXPECT_NEAR(fx, px * 0.5, 1e-9 * px);  // the resultant p × W, exactly
+  EXPECT_NEAR(fy, 0.0, 1e-9 * px);
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  const SolveResult r = solve_implicit(pb, s, nullptr);
+  double worst = 0.0, worst_far = 0.0;  // |ux − ε x| / (ε L), over all points / x < 0.7
+  for (Index p = 0; p < b.model.n_points(); ++p) {
+    if (b.model.cloud().fictitious[p]) continue;
+    const Vec3& x = b.model.cloud().x[p];
+    const double e = std::abs(r.q[6 * p] - eps * x[0]) / eps +
+                     std::abs(r.q[6 * p + 1]) / eps;  // uy = 0 at ν = 0
+    worst = std::max(worst, e);
+    if (x[0] < 0.7) worst_far = std::max(worst_far, e);
+  }
+  return {worst, worst_far};
+}
+
+TEST(EdgeLoads, ConsistentInPlaneLoadGivesTheUniformStateExactly) {
+  const auto [consistent, consistent_far] = pulled_strip_error("consistent");
+  const auto [row, row_far] = pulled_strip_error("row");
+  std::printf("[ edge load ] |u − ε x| / (ε L): consistent %.3g (%.3g for x < 0.7), row %.3g "
+              "(%.3g)\n", consistent, consistent_far, row, row_far);
+  EXPECT_LT(consistent, 1e-6);  // the solver's tolerance (1e-8 of the residual) and round-off
+  EXPECT_GT(row, 100 * consistent);
+}
+
+}  // namespace
+}  // namespace pdshell

@@ -35,10 +35,15 @@ struct Built {
   StaticProblem problem() const {
     StaticProblem pb;
     pb.model = &model;
-    pb.f_ext = c.f_ext;
+    Case resolved;  // the in-plane edge loads resolved on the model, as run_case does
+    resolved.f_ext = c.f_ext;
+    resolved.channels = c.channels;
+    resolved.membrane_edge_loads = c.membrane_edge_loads;
+    resolve_membrane_edge_loads(model, resolved);
+    pb.f_ext = std::move(resolved.f_ext);
     pb.fixed = c.fixed;
     pb.prescribed = c.prescribed;
-    pb.channels = c.channels;
+    pb.channels = std::move(resolved.channels);
     pb.support_names = c.support_names;
     pb.support_of = c.support_of;
     return pb;

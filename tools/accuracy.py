@@ -292,7 +292,7 @@ def main():
                 print(lines[-1], flush=True)
     lines += ["", "## What the tables say (read with the numbers above)", "",
               "* `corrected` is within 1 % of the CalculiX shell references in every judged "
-              "component of the flat plates (L/h = 10, 100, 1000: worst 0.59, 0.58, 0.58 %), the "
+              "component of the flat plates (L/h = 10, 100, 1000: worst 0.33, 0.41, 0.58 %), the "
               "heated plate (0.18 %) and the R = 3 panel (0.36 %); on the R = 1 panel r2 is 1.01 % "
               "(the shell reference itself differs from the C3D20R solid by 1.6 % in r2 and 3.2 % "
               "in u2). tests/check_accuracy.py (ctest accuracy_corrected) asserts 1 % plus each "
@@ -309,17 +309,22 @@ def main():
               "reference's own uncertainty, in every judged component, but the bound is loose: "
               "u1 of the panel and r2 of the stringers are not resolved by any reference here.",
               "* Refinement at fixed m: the flat plates converge at about first order, monotonically "
-              "(worst 1.89, 1.14, 0.86, 0.59, 0.32 % at N = 50, 75, 100, 150, 300 for L/h = 10; "
-              "2.83 → 0.29 % for L/h = 100 and 3.12 → 0.30 % for L/h = 1000; ctest "
+              "(worst 1.89, 0.96, 0.61, 0.33, 0.15 % at N = 50, 75, 100, 150, 300 for L/h = 10; "
+              "2.83 → 0.11 % for L/h = 100 and 3.12 → 0.30 % for L/h = 1000; ctest "
               "accuracy_convergence). The horizon factor at fixed N: every case stays within 1 % up "
-              "to m = 5.015, but the error grows with m (worst 0.59, 0.51, 0.68 % at m = 3.015, "
-              "4.015, 5.015 for L/h = 10; 0.58, 0.60, 0.84 % for L/h = 100; 0.58, 0.73, 0.95 % for "
+              "to m = 5.015, but the error grows with m (worst 0.33, 0.51, 0.68 % at m = 3.015, "
+              "4.015, 5.015 for L/h = 10; 0.41, 0.60, 0.84 % for L/h = 100; 0.58, 0.73, 0.95 % for "
               "L/h = 1000), because δ = m Δx grows with it: at a fixed δ (N = 150, 200, 250 with "
-              "m = 3.015, 4.015, 5.015) the worst error falls or stays (0.59, 0.33, 0.32 %; 0.58, "
+              "m = 3.015, 4.015, 5.015) the worst error stays (0.33, 0.33, 0.32 %; 0.41, "
               "0.40, 0.43 %; 0.58, 0.56, 0.60 %). The growth at fixed N is the nonlocal model's own "
               "O(δ²) and the shear stabilisation's softening α δ²/h² (L/h = 10, r1 without it: "
               "0.24 % at m = 3.015, 0.48 % at 5.015; with it 0.33, 0.68 %), no longer the free "
               "edges' lattice error: more neighbours in the same horizon do not make it worse.",
+              "* The flat plates' in-plane edge load goes on as the boundary forces of the uniform "
+              "membrane state it induces (`edge_load` `in_plane: consistent`, docs/model.md §9): on "
+              "the edge row alone (`in_plane: row`) u2 was 0.59, 0.58, 0.54 % (L/h = 10, 100, 1000 "
+              "at 150²) and converged as 1.72, 1.14, 0.86, 0.59, 0.32 % (L/h = 10), from a disturbed "
+              "layer along the loaded edge; consistent: 0.21, 0.20, 0.13 % and 0.76 … 0.15 %.",
               "* The surface and dilatation corrections are fitted family by family (docs/model.md "
               "§3.2). The earlier global fit of one symmetric weight per bond made every family "
               "exact but rippled into the interior with a period of about δ: with it L/h = 10 had "

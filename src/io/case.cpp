@@ -924,15 +924,44 @@ struct Reader {
         m.fail("acts_at", "must be 'edge' (the line load acts on the edge line) or 'row' (on the "
                           "edge row's points), not '" + at + "'");
       const auto off = c.cloud.edge_offsets.find(name);
+      // The in-plane part on a flat part's generated edge (`in_plane: consistent`, the corrected
+      // formulation's default): distributed as the boundary forces of the uniform membrane state
+      // it induces, once the model is built (model/edge_traction.hpp); `row`: on the edge row.
+      const std::string in_plane = m.get_string("in_plane", seed ? "row" : "consistent");
+      if (in_plane != "consistent" && in_plane != "row")
+        m.fail("in_plane", "must be 'consistent' (the boundary forces of the uniform membrane "
+                           "state) or 'row' (on the edge row's points), not '" + in_plane + "'");
+      const Index part = pts.empty() ? -1 : c.cloud.owner_part[c.cloud.owner_offset[pts[0]]];
+      bool flat = in_plane == "consistent" && off != c.cloud.edge_offsets.end() && part >= 0;
+      Vec3 nz = Vec3::Zero();
+      for (Index o = 0; flat && o < c.cloud.n_owners(); ++o) {
+        if (c.cloud.owner_part[o] != part) continue;
+        if (nz == Vec3::Zero()) nz = c.cloud.owner_normal[o];
+        flat = (c.cloud.owner_normal[o] - nz).norm() <= 1e-12;
+      }
+      Vec3 p_in = Vec3::Zero();
+      if (flat) {
+        p_in = p - p.dot(nz) * nz;
+        MembraneEdgeLoad ml;
+        ml.where = m.where("force_per_length");
+        ml.edge = pts;
+        ml.part = part;
+        ml.load = p_in;
+        ml.normal = (off->second[0] - off->second[0].dot(nz) * nz).normalized();
+        for (double l : len) ml.length += l;
+        ml.channel = ch ? static_cast<int>(c.channels.size()) - 1 : -1;
+        if (p_in.norm() > 0.0) c.membrane_edge_loads.push_back(std::move(ml));
+      }
+      const Vec3 pr = flat ? Vec3(p.dot(nz) * nz) : p;  // what the edge row carries
       for (std::size_t i = 0; i < pts.size(); ++i) {
         Vec3 mom = Vec3::Zero();
         if (at == "edge" && off != c.cloud.edge_offsets.end()) {
           const Index o = c.cloud.owner_offset[pts[i]];
           const Vec3& nrm = c.cloud.owner_normal[o];
-          mom = off->second[i].cross(p * len[i]);
+          mom = off->second[i].cross(pr * len[i]);
           mom -= mom.dot(nrm) * nrm;
         }
-        add_force(pts[i], p * len[i], mom);
+        add_force(pts[i], pr * len[i], mom);
       }
     } else if (type == "pressure") {
       // A pressure acts on the surface of the part it is given for: at a joint point only that
@@ -1496,6 +1525,17 @@ void check_quoted_scalars(const YAML::Node& n, const std::string& text, const st
 }
 
 }  // namespace
+
+double resolve_membrane_edge_loads(const ShellModel& model, Case& c) {
+  double worst = 0.0;
+  for (const auto& ml : c.membrane_edge_loads)
+    worst = std::max(worst, add_membrane_edge_load(model, ml,
+                                                   ml.channel < 0
+                                                       ? c.f_ext
+                                                       : c.channels[std::size_t(ml.channel)].f_ext));
+  c.membrane_edge_loads.clear();
+  return worst;
+}
 
 Case read_case_text(const std::string& text, const std::string& file,
                     const std::vector<std::string>& overrides) {

@@ -28,6 +28,7 @@
 #include "io/output_set.hpp"
 #include "io/vtu.hpp"
 #include "run/results.hpp"
+#include "model/edge_traction.hpp"
 #include "model/fragments.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/comm.hpp"
@@ -250,6 +251,11 @@ int check_case(const std::string& file, const std::vector<std::string>& sets) {
   const std::string solver = c.solver.type;
   ShellModel model(std::move(c.cloud), c.model);
   check_family_sizes(c, model);
+  if (!c.membrane_edge_loads.empty()) {  // resolved on the model, as run_case does
+    std::vector<double> g(std::size_t(model.n_dofs()), 0.0);
+    for (const auto& ml : c.membrane_edge_loads) add_membrane_edge_load(model, ml, g);
+    for (std::size_t i = 0; i < g.size(); ++i) fsum[i % 6] += g[i];
+  }
   describe(c, model);
   for (const auto& p : model.cloud().parts)
     std::cout << fmt::format("part {}: spacing {:.6g} m, horizon {:.6g} m (m = {})\n", p.name,
@@ -491,14 +497,28 @@ int run_case(const std::string& file, const std::string& outdir,
   // The lattice and surface corrections need whole families and one solve over all of a part's
   // bonds: a distributed run computes them on the whole model, on every process (the same
   // arithmetic as a serial run), and each process copies its bonds' weights.
+  // The consistent in-plane edge loads (model/edge_traction.hpp) need a whole model too.
   std::unique_ptr<ShellModel> whole;
   CorrectionSource source;
-  if (part && (c.model.lattice_correction || c.model.surface_correction)) {
+  const bool corrections = c.model.lattice_correction || c.model.surface_correction;
+  if (part && (corrections || !c.membrane_edge_loads.empty())) {
     whole = std::make_unique<ShellModel>(global, c.model);
-    source = {whole.get(), &part->global_owner};
+    if (corrections) source = {whole.get(), &part->global_owner};
   }
-  ShellModel model(std::move(c.cloud), c.model, whole ? &source : nullptr);
+  if (part && !c.membrane_edge_loads.empty()) {  // global forces, then this process's share
+    std::vector<double> g(std::size_t(kDofsPerPoint) * global.n_points(), 0.0);
+    for (const auto& ml : c.membrane_edge_loads) add_membrane_edge_load(*whole, ml, g);
+    const std::vector<double> mine = part->local_points(g, kDofsPerPoint);
+    for (std::size_t i = 0; i < mine.size(); ++i) c.f_ext[i] += mine[i];
+  }
+  ShellModel model(std::move(c.cloud), c.model, corrections && whole ? &source : nullptr);
   whole.reset();
+  if (!part) {
+    const double miss = resolve_membrane_edge_loads(model, c);
+    if (miss > 1e-6)
+      log(fmt::format("edge loads: the boundary forces of the uniform membrane state miss the "
+                      "load's resultant by {:.2g} % (scaled to it)", 100 * miss));
+  }
   const double build_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   if (n_pts_build >= 100000 || build_s > 2.0)
