@@ -71,13 +71,21 @@ add_test(NAME resultants_fea COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tool
          --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations lc+mirror
          --check N11=1.2,M11=1.2,Q1=1.3 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea)
 set_tests_properties(resultants_fea PROPERTIES SKIP_RETURN_CODE 77)
-# The same with the default formulation (corrected): measured N11 0.16 %, M11 0.36 %, M22 1.69 %,
+# The same with the default formulation (corrected): measured N11 0.07 %, M11 0.36 %, M22 1.69 %,
 # Q1 1.35 % at 40 x 40 (interior Q2 is 9.2 %: the FEA's free-edge shear layer, about h wide,
 # reaches into the 2-delta interior at this resolution; docs/verification.md).
 add_test(NAME resultants_fea_default COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
          --pdshell $<TARGET_FILE:pdshell> --n 40 --cases L10 --formulations corrected
          --check N11=0.3,M11=0.5,M22=2.0,Q1=1.5 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_default)
 set_tests_properties(resultants_fea_default PROPERTIES SKIP_RETURN_CODE 77)
+# At the verification resolution (150 x 150) every judged resultant of L/h = 10 within 1 % of
+# CalculiX away from the boundaries (>= 0.0804 = 4 delta from every edge; measured worst N22
+# 0.51 %; docs/verification.md "Stress resultants"), about 5 s. L/h = 100 is not asserted: its
+# Q2 there is 2.0 % (the other resultants <= 0.51 %).
+add_test(NAME resultants_fea_150 COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
+         --pdshell $<TARGET_FILE:pdshell> --n 150 --cases L10 --formulations corrected
+         --check judged=1.0 --check-fixed 0.0804 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_150)
+set_tests_properties(resultants_fea_150 PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

@@ -321,7 +321,7 @@ def main():
               "0.24 % at m = 3.015, 0.48 % at 5.015; with it 0.33, 0.68 %), no longer the free "
               "edges' lattice error: more neighbours in the same horizon do not make it worse.",
               "* The flat plates' in-plane edge load goes on as the boundary forces of the uniform "
-              "membrane state it induces (`edge_load` `in_plane: consistent`, docs/model.md §9): on "
+              "membrane state it induces (`edge_load` `in_plane: consistent`, docs/model.md §4): on "
               "the edge row alone (`in_plane: row`) u2 was 0.59, 0.58, 0.54 % (L/h = 10, 100, 1000 "
               "at 150²) and converged as 1.72, 1.14, 0.86, 0.59, 0.32 % (L/h = 10), from a disturbed "
               "layer along the loaded edge; consistent: 0.21, 0.20, 0.13 % and 0.76 … 0.15 %.",

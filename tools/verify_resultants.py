@@ -34,7 +34,9 @@ of each N).  --ref-alt CASE=CSV,...: the difference between the committed refere
 another FEA resultant CSV (a coarser mesh), with the same interpolation and masks at the
 first --n: the reference's own uncertainty.  --md FILE: also write the tables there.
 --check NAME=BOUND,...: test mode (the ctest): exit 1 unless the interior error of each named
-component (every case and formulation run) is below BOUND %; exit 77 without numpy.
+component (every case and formulation run) is below BOUND %, NAME `judged` for every judged
+component; exit 77 without numpy. --check-fixed D: check the region at least D from every edge
+instead of the interior.
 Needs /usr/bin/python3 with numpy.
 """
 import argparse
@@ -143,6 +145,8 @@ def main():
     ap.add_argument("--ref-alt", default="", help="CASE=CSV,...: reference uncertainty")
     ap.add_argument("--md")
     ap.add_argument("--check", default="", help="NAME=BOUND,...: test mode")
+    ap.add_argument("--check-fixed", type=float, default=0.0,
+                    help="D: check the region >= D from every edge instead of the interior")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix="pdshell_resultants_")
     os.makedirs(work, exist_ok=True)
@@ -159,13 +163,19 @@ def main():
             for form in a.formulations.split(","):
                 P, wall = run_pdshell(a.pdshell, case, a.n, form, work)
                 F = interp(refs[case], P["x"], P["y"])
-                for lab, m in masks(P["x"], P["y"], a.n).items():
+                fixed = a.check_fixed if a.check_fixed > 0.0 else None
+                checked = "interior" if fixed is None else f"≥ {fixed:.4g} from the edges"
+                for lab, m in masks(P["x"], P["y"], a.n, fixed=fixed).items():
                     res = errors(P, F, m)
                     lines.append(f"| {CASES[case]['label']} | {form} | {lab} ({m.sum()}) | "
                                  f"{fmt(res)} | {wall:.1f} |")
                     print(lines[-1], flush=True)
-                    if lab == "interior":
-                        for k, b in bounds.items():
+                    if lab == checked:
+                        # "judged=B": every judged component below B.
+                        todo = [(k, b) for k, b in bounds.items() if k != "judged"]
+                        if "judged" in bounds:
+                            todo += [(k, bounds["judged"]) for k in NAMES if res[k][1]]
+                        for k, b in todo:
                             if not res[k][0] < b:
                                 failed.append(f"{case} {form} {k}: {res[k][0]:.3f} % >= {b} %")
                             else:

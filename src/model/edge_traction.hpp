@@ -1,5 +1,5 @@
 // In-plane line loads on an edge of a flat part, distributed as the boundary forces of the
-// uniform membrane state they induce (docs/model.md §9). A line load p on an edge row's points
+// uniform membrane state they induce (docs/model.md §4). A line load p on an edge row's points
 // alone (the seed's way) is a load concentrated half a cell inside the edge, which the truncated
 // families near the edge carry into the body through a disturbed layer: a small, edge-long
 // (hence slowly decaying) error in the membrane field, first order in Δx (flat §7.1 at 150²:
