@@ -939,6 +939,11 @@ struct Reader {
         if (nz == Vec3::Zero()) nz = c.cloud.owner_normal[o];
         flat = (c.cloud.owner_normal[o] - nz).norm() <= 1e-12;
       }
+      // The edge's outward normal from its first point's offset to the edge line (a row on the
+      // edge itself has none: then the row carries the load).
+      const Vec3 off0 = flat && !off->second.empty() ? off->second[0] : Vec3::Zero();
+      const Vec3 n_edge = off0 - off0.dot(nz) * nz;
+      flat = flat && n_edge.norm() > 0.0;
       Vec3 p_in = Vec3::Zero();
       if (flat) {
         p_in = p - p.dot(nz) * nz;
@@ -947,7 +952,7 @@ struct Reader {
         ml.edge = pts;
         ml.part = part;
         ml.load = p_in;
-        ml.normal = (off->second[0] - off->second[0].dot(nz) * nz).normalized();
+        ml.normal = n_edge.normalized();
         for (double l : len) ml.length += l;
         ml.channel = ch ? static_cast<int>(c.channels.size()) - 1 : -1;
         if (p_in.norm() > 0.0) c.membrane_edge_loads.push_back(std::move(ml));
