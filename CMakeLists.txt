@@ -59,8 +59,8 @@ add_library(pdshell_lib STATIC
   src/model/stiffness.cpp
   src/model/damage.cpp
   src/model/fragments.cpp
-  src/model/edge_traction.cpp
   src/solver/static_problem.cpp
+  src/solver/edge_loads.cpp
   src/solver/reactions.cpp
   src/solver/adr.cpp
   src/solver/implicit.cpp

@@ -149,7 +149,7 @@ namespace pdshell {
 namespace {
 
 // An in-plane edge load on a flat part goes on as the boundary forces of the uniform membrane
-// state it induces (edge_load in_plane: consistent, model/edge_traction.hpp). A strip pulled at
+// state it induces (edge_load in_plane: consistent, solver/edge_loads.hpp). A strip pulled at
 // one end, symmetry planes on the other three edges and ν = 0 (so the uniaxial state fits the
 // planes): the exact solution is the uniform strain, which the consistent load gives to
 // round-off at every point; on the edge row alone (in_plane: row) the end is disturbed.

@@ -35,15 +35,12 @@ struct Built {
   StaticProblem problem() const {
     StaticProblem pb;
     pb.model = &model;
-    Case resolved;  // the in-plane edge loads resolved on the model, as run_case does
-    resolved.f_ext = c.f_ext;
-    resolved.channels = c.channels;
-    resolved.membrane_edge_loads = c.membrane_edge_loads;
-    resolve_membrane_edge_loads(model, resolved);
-    pb.f_ext = std::move(resolved.f_ext);
+    pb.f_ext = c.f_ext;
     pb.fixed = c.fixed;
     pb.prescribed = c.prescribed;
-    pb.channels = std::move(resolved.channels);
+    pb.channels = c.channels;
+    // The in-plane edge loads resolved on the model, as run_case does.
+    add_membrane_edge_loads(model, c.membrane_edge_loads, pb.f_ext, &pb.channels);
     pb.support_names = c.support_names;
     pb.support_of = c.support_of;
     return pb;

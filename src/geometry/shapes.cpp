@@ -5,10 +5,6 @@
 #include <utility>
 
 namespace pdshell {
-namespace {
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
-}  // namespace
-
 void plate_surface(const PlateShape& p, SurfaceSpec& sp) {
   const double L = p.length, W = p.width;
   const Vec3 o = p.origin;

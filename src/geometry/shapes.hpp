@@ -9,6 +9,9 @@
 
 namespace pdshell {
 
+// One degree in radians (the shapes take their angles in degrees).
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
 // A flat rectangle: length along axis1, width along axis2 (made orthonormal), nx × ny cells.
 // row_s / row_t: a row of points on the edge itself instead of half a cell inside it, +1 at the
 // s = 0 (left) / t = 0 (bottom) edge, −1 at the opposite one, 0 none (to join another part there).

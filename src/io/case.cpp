@@ -467,7 +467,6 @@ struct Reader {
       return;
     }
     // The reader validates each shape's keys; geometry/shapes.cpp makes the patch.
-    const double deg = 3.14159265358979323846 / 180.0;
     if (type == "plate") {
       PlateShape ps;
       const double L = ps.length = g.require_double("length"), W = ps.width = g.require_double("width");
@@ -502,7 +501,7 @@ struct Reader {
       if (!(L > 0.0)) g.fail("length", "must be positive");
       const auto ang = range(g, "angle", {0, 360}, true);
       cs.angle0 = ang.first, cs.angle1 = ang.second;
-      const double a0 = ang.first * deg, a1 = ang.second * deg;
+      const double a0 = ang.first * kDegree, a1 = ang.second * kDegree;
       if (ang.second - ang.first > 360.0 + 1e-9) g.fail("angle", "spans more than 360 degrees");
       std::tie(cs.n_axial, cs.n_hoop) = counts(g, "n_axial", "n_hoop", L, R * (a1 - a0));
       cs.origin = g.get_vec3("origin", Vec3::Zero());
@@ -926,7 +925,7 @@ struct Reader {
       const auto off = c.cloud.edge_offsets.find(name);
       // The in-plane part on a flat part's generated edge (`in_plane: consistent`, the corrected
       // formulation's default): distributed as the boundary forces of the uniform membrane state
-      // it induces, once the model is built (model/edge_traction.hpp); `row`: on the edge row.
+      // it induces, once the model is built (solver/edge_loads.hpp); `row`: on the edge row.
       const std::string in_plane = m.get_string("in_plane", seed ? "row" : "consistent");
       if (in_plane != "consistent" && in_plane != "row")
         m.fail("in_plane", "must be 'consistent' (the boundary forces of the uniform membrane "
@@ -948,7 +947,6 @@ struct Reader {
       if (flat) {
         p_in = p - p.dot(nz) * nz;
         MembraneEdgeLoad ml;
-        ml.where = m.where("force_per_length");
         ml.edge = pts;
         ml.part = part;
         ml.load = p_in;
@@ -1530,17 +1528,6 @@ void check_quoted_scalars(const YAML::Node& n, const std::string& text, const st
 }
 
 }  // namespace
-
-double resolve_membrane_edge_loads(const ShellModel& model, Case& c) {
-  double worst = 0.0;
-  for (const auto& ml : c.membrane_edge_loads)
-    worst = std::max(worst, add_membrane_edge_load(model, ml,
-                                                   ml.channel < 0
-                                                       ? c.f_ext
-                                                       : c.channels[std::size_t(ml.channel)].f_ext));
-  c.membrane_edge_loads.clear();
-  return worst;
-}
 
 Case read_case_text(const std::string& text, const std::string& file,
                     const std::vector<std::string>& overrides) {

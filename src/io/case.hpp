@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "model/edge_traction.hpp"
 #include "model/shell_model.hpp"
 #include "solver/explicit.hpp"
+#include "solver/edge_loads.hpp"
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
@@ -47,7 +47,7 @@ struct Case {
   std::vector<double> prescribed;
   std::vector<LoadChannel> channels;  // loads / constraints with their own `history`
   // In-plane parts of edge loads on flat parts (`in_plane: consistent`): resolved into f_ext
-  // (or their channel) once the model is built (run/run.cpp, model/edge_traction.hpp).
+  // (or their channel) once the model is built (solver/edge_loads.hpp: run/run.cpp, check_case, tests/test_util.hpp).
   std::vector<MembraneEdgeLoad> membrane_edge_loads;
   // Supports, for their reactions: "<part>.<edge>" (fixed or mirrored layers), "<part>.<group>"
   // (a mesh's clamped groups), "constraints.<i>"; per point the first support it belongs to
@@ -56,12 +56,6 @@ struct Case {
   std::vector<int> support_of;
   std::vector<std::string> warnings;  // for stderr: inputs that run, but maybe not as meant
 };
-
-// Adds the case's membrane_edge_loads, resolved on `model` (whole, not distributed; built from
-// the case's cloud), to its f_ext or their channels, and clears them. Returns the largest
-// relative mismatch of their boundary forces' resultants before scaling (round-off on flat
-// parts' straight edges).
-double resolve_membrane_edge_loads(const ShellModel& model, Case& c);
 
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).
 Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});

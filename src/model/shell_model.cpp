@@ -275,7 +275,7 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
   const bool one_area = all(one_area_), same_area = same(A0);
   one_area_ = one_area && same_area;
   // The ω the SIMD kernels read (kernel_weight_ where it is built), shared between families.
-  share_families(bonds_.offset, kernel_weight_.empty() ? bonds_.weight : kernel_weight_,
+  share_families(bonds_.offset, simd_weights(),
                  !unit_weight_ && !fast_path_off("PDSHELL_KERNEL_SHARED"), weight_store_,
                  weight_start_);
 }
@@ -578,9 +578,7 @@ kernel::Args ShellModel::kernel_args(const double* q, const double* T) const {
   a.dil_weight = bonds_.dil_weight.empty() ? nullptr : bonds_.dil_weight.data();
   a.dil_owner = dil_owner_.empty() ? nullptr : dil_owner_.data();
   a.dil_weight_rev = bonds_.dil_weight_rev.empty() ? nullptr : bonds_.dil_weight_rev.data();
-  a.family_weight = weight_store_.empty()
-                        ? (kernel_weight_.empty() ? a.weight : kernel_weight_.data())
-                        : weight_store_.data();
+  a.family_weight = weight_store_.empty() ? simd_weights().data() : weight_store_.data();
   a.weight_start = weight_start_.data();
   a.kn = kn_.empty() ? nullptr : kn_.data();
   a.family_kn = kn_store_.empty() ? a.kn : kn_store_.data();

@@ -230,6 +230,10 @@ class ShellModel {
   // The uniform path's bond weights where some owners have no energy of their own (mirrored
   // layers): ω (m_k + m_j)/2 (choose_kernel_paths); empty otherwise (the kernel reads ω).
   std::vector<double> kernel_weight_;
+  // The per-bond ω the SIMD kernels read: kernel_weight_ where it is built, else Bonds::weight.
+  const std::vector<double>& simd_weights() const {
+    return kernel_weight_.empty() ? bonds_.weight : kernel_weight_;
+  }
   // The SIMD kernels' ω (of kernel_weight_ where it is built) and k_n per family: families with
   // the same values share one slice; empty: the kernels read the per-bond arrays
   // (kernel::Args::family_weight). Rebuilt with the paths (ω) and the bond state (k_n).

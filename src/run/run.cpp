@@ -28,7 +28,7 @@
 #include "io/output_set.hpp"
 #include "io/vtu.hpp"
 #include "run/results.hpp"
-#include "model/edge_traction.hpp"
+#include "solver/edge_loads.hpp"
 #include "model/fragments.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/comm.hpp"
@@ -241,20 +241,16 @@ int n_threads() {
 int check_case(const std::string& file, const std::vector<std::string>& sets) {
   Case c = read_case(file, sets);
   check_supported(c);
+  const std::string name = c.name;
+  const std::string solver = c.solver.type;
+  ShellModel model(std::move(c.cloud), c.model);
+  check_family_sizes(c, model);
+  add_membrane_edge_loads(model, c.membrane_edge_loads, c.f_ext, &c.channels);  // as run_case
   double fsum[6] = {0, 0, 0, 0, 0, 0};
   std::int64_t n_fixed = 0;
   for (std::size_t i = 0; i < c.f_ext.size(); ++i) {
     fsum[i % 6] += c.f_ext[i];
     n_fixed += c.fixed[i];
-  }
-  const std::string name = c.name;
-  const std::string solver = c.solver.type;
-  ShellModel model(std::move(c.cloud), c.model);
-  check_family_sizes(c, model);
-  if (!c.membrane_edge_loads.empty()) {  // resolved on the model, as run_case does
-    std::vector<double> g(std::size_t(model.n_dofs()), 0.0);
-    for (const auto& ml : c.membrane_edge_loads) add_membrane_edge_load(model, ml, g);
-    for (std::size_t i = 0; i < g.size(); ++i) fsum[i % 6] += g[i];
   }
   describe(c, model);
   for (const auto& p : model.cloud().parts)
@@ -497,7 +493,7 @@ int run_case(const std::string& file, const std::string& outdir,
   // The lattice and surface corrections need whole families and one solve over all of a part's
   // bonds: a distributed run computes them on the whole model, on every process (the same
   // arithmetic as a serial run), and each process copies its bonds' weights.
-  // The consistent in-plane edge loads (model/edge_traction.hpp) need a whole model too.
+  // The consistent in-plane edge loads (solver/edge_loads.hpp) need a whole model too.
   std::unique_ptr<ShellModel> whole;
   CorrectionSource source;
   const bool corrections = c.model.lattice_correction || c.model.surface_correction;
@@ -507,14 +503,14 @@ int run_case(const std::string& file, const std::string& outdir,
   }
   if (part && !c.membrane_edge_loads.empty()) {  // global forces, then this process's share
     std::vector<double> g(std::size_t(kDofsPerPoint) * global.n_points(), 0.0);
-    for (const auto& ml : c.membrane_edge_loads) add_membrane_edge_load(*whole, ml, g);
+    add_membrane_edge_loads(*whole, c.membrane_edge_loads, g, nullptr);  // no channels: serial only
     const std::vector<double> mine = part->local_points(g, kDofsPerPoint);
     for (std::size_t i = 0; i < mine.size(); ++i) c.f_ext[i] += mine[i];
   }
   ShellModel model(std::move(c.cloud), c.model, corrections && whole ? &source : nullptr);
   whole.reset();
   if (!part) {
-    const double miss = resolve_membrane_edge_loads(model, c);
+    const double miss = add_membrane_edge_loads(model, c.membrane_edge_loads, c.f_ext, &c.channels);
     if (miss > 1e-6)
       log(fmt::format("edge loads: the boundary forces of the uniform membrane state miss the "
                       "load's resultant by {:.2g} % (scaled to it)", 100 * miss));

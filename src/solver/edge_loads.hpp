@@ -10,16 +10,15 @@
 // that hold exactly that state in equilibrium there. Scaled to the load's resultant p × length
 // (which they meet to round-off on a straight edge: the test checks it).
 #pragma once
-#include <string>
 #include <vector>
 
 #include "core/types.hpp"
 #include "model/shell_model.hpp"
+#include "solver/static_problem.hpp"
 
 namespace pdshell {
 
 struct MembraneEdgeLoad {
-  std::string where;            // the case entry, for messages
   std::vector<Index> edge;      // the edge row's points
   Index part = 0;               // the part the edge belongs to
   Vec3 load = Vec3::Zero();     // in-plane force per length [N/m], global axes
@@ -28,10 +27,11 @@ struct MembraneEdgeLoad {
   int channel = -1;             // the case's load channel (own history), −1: the case's f_ext
 };
 
-// Adds the load's forces (and moments) to f (size model.n_dofs()); returns the relative
-// mismatch |R − p L| / |p L| of the unscaled boundary forces R (round-off for a straight edge of
-// a flat part). The model must be whole (not distributed).
-double add_membrane_edge_load(const ShellModel& model, const MembraneEdgeLoad& load,
-                              std::vector<double>& f);
+// Adds each load's forces (and moments) to f_ext, or to its channel's f_ext (size
+// model.n_dofs()), and returns the largest relative mismatch |R − p L| / |p L| of the unscaled
+// boundary forces R (round-off on a flat part's straight edge). The model must be whole (not
+// distributed); `channels` may be null where no load has one.
+double add_membrane_edge_loads(const ShellModel& model, const std::vector<MembraneEdgeLoad>& loads,
+                               std::vector<double>& f_ext, std::vector<LoadChannel>* channels);
 
 }  // namespace pdshell

@@ -1,12 +1,15 @@
-#include "model/edge_traction.hpp"
+#include "solver/edge_loads.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace pdshell {
 
-double add_membrane_edge_load(const ShellModel& model, const MembraneEdgeLoad& load,
+namespace {
+
+double add_membrane_edge_load(const StaticProblem& pb, const MembraneEdgeLoad& load,
                               std::vector<double>& f) {
+  const ShellModel& model = *pb.model;
   const PointCloud& cl = model.cloud();
   const Bonds& b = model.bonds();
   const Index n_pts = cl.n_points();
@@ -32,20 +35,11 @@ double add_membrane_edge_load(const ShellModel& model, const MembraneEdgeLoad& l
     const Vec3 u = eps * (cl.x[p] - x0);
     for (int a = 0; a < 3; ++a) q[std::size_t(kDofsPerPoint) * p + a] = u[a];
   }
-  // As the solvers see them (StaticProblem::internal_residual): mirrored layer points follow
-  // their partners, and their forces act on the partners.
-  auto residual = [&](std::vector<double>& r) {
-    expand_ghosts(cl.ghosts, q.data());
-    model.internal_forces(q.data(), r.data());
-    for (const auto& g : cl.ghosts) {
-      g.fold(r.data() + std::int64_t{kDofsPerPoint} * g.point,
-             r.data() + std::int64_t{kDofsPerPoint} * g.partner);
-      std::fill_n(r.data() + std::int64_t{kDofsPerPoint} * g.point, kDofsPerPoint, 0.0);
-    }
-  };
-  residual(f1);
+  // As the solvers see them: mirrored layer points follow their partners, and their forces act
+  // on the partners (the layer points themselves are not in the loaded strip).
+  pb.internal_residual(q.data(), f1.data());
   std::fill(q.begin(), q.end(), 0.0);
-  residual(f0);  // the thermal forces alone (0 unheated)
+  pb.internal_residual(q.data(), f0.data());  // the thermal forces alone (0 unheated)
   // The points within two horizons of the edge: two hops through the part's bonds.
   std::vector<std::uint8_t> in(n_pts, 0);
   std::vector<Index> front(load.edge.begin(), load.edge.end()), next;
@@ -76,6 +70,19 @@ double add_membrane_edge_load(const ShellModel& model, const MembraneEdgeLoad& l
         f[i] -= scale * (f1[i] - f0[i]);
       }
   return P.norm() > 0.0 ? (R - P).norm() / P.norm() : 0.0;
+}
+
+}  // namespace
+
+double add_membrane_edge_loads(const ShellModel& model, const std::vector<MembraneEdgeLoad>& loads,
+                               std::vector<double>& f_ext, std::vector<LoadChannel>* channels) {
+  StaticProblem pb;  // serial, no constraints: its residual only
+  pb.model = &model;
+  double worst = 0.0;
+  for (const auto& ml : loads)
+    worst = std::max(worst, add_membrane_edge_load(
+                                pb, ml, ml.channel < 0 ? f_ext : channels->at(std::size_t(ml.channel)).f_ext));
+  return worst;
 }
 
 }  // namespace pdshell
