@@ -46,6 +46,7 @@ find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
 add_library(pdshell_lib STATIC
   src/core/limits.cpp
+  src/core/yaml_map.cpp
   src/points/point_cloud.cpp
   src/points/joints.cpp
   src/geometry/surface.cpp
@@ -54,11 +55,14 @@ add_library(pdshell_lib STATIC
   src/io/gmsh_reader.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp
+  src/model/model_options.cpp
   src/model/resultants.cpp
   src/model/force_kernel.cpp
   src/model/stiffness.cpp
   src/model/damage.cpp
   src/model/fragments.cpp
+  src/solver/solver_kind.cpp
+  src/solver/settings.cpp
   src/solver/static_problem.cpp
   src/solver/edge_loads.cpp
   src/solver/reactions.cpp
@@ -69,12 +73,12 @@ add_library(pdshell_lib STATIC
   src/io/atomic_file.cpp
   src/io/csv.cpp
   src/io/vtu.cpp
-  src/io/yaml_node.cpp
   src/io/case.cpp
   src/io/output.cpp
   src/io/output_set.cpp
   src/io/checkpoint.cpp
   src/parallel/partition.cpp
+  src/run/problem.cpp
 )
 target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})

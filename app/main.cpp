@@ -1,6 +1,7 @@
 // pdshell: the command line. Thin: parse arguments, call the library (run/run.hpp).
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/limits.hpp"
+#include "model/force_kernel.hpp"
 #include "parallel/comm.hpp"
 #include "run/run.hpp"
 #ifdef PDSHELL_HAVE_PETSC
@@ -43,8 +45,7 @@ int main(int argc, char** argv) {
   run->add_option("--restart", restart,
                   "continue an explicit run from a checkpoint (DIR/checkpoint.bin)");
   double max_memory_gb = 0.0;
-  const char* mem_help = "refuse models that need more memory than this (GB; default: this "
-                         "machine's memory)";
+  const char* mem_help = "refuse models that need more memory than this (GB; default: this machine's memory)";
   run->add_option("--max-memory", max_memory_gb, mem_help)->check(CLI::PositiveNumber);
   int threads = 0;
   const char* threads_help = "OpenMP threads (default: OMP_NUM_THREADS, else one per core)";
@@ -62,8 +63,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "pdshell: error: " << e.what() << " (pdshell --help lists the commands and "
-              << "options)" << std::endl;
+    std::cerr << "pdshell: error: " << e.what() << " (pdshell --help lists the commands and options)\n";
     return 2;
   }
   // Distributed: errors while reading and checking the case, and collective ones (after a
@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
     return code;
   };
   if (max_memory_gb > 0.0) set_memory_limit(max_memory_gb * 1e9);
+  // The one environment hook: a kernel instruction set forced (tests, benchmarks).
+  if (const char* isa = std::getenv("PDSHELL_KERNEL_ISA")) kernel::request_isa(isa);
 #ifdef _OPENMP
   if (threads > 0) omp_set_num_threads(threads);
 #endif
@@ -87,13 +89,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_case(file, outdir, sets, restart);
     if (check->parsed()) return rank == 0 ? check_case(file, sets) : 0;
   } catch (const pdshell::Error& e) {
-    // An error of a solver or the model names a key of the case ("solver.dt"): say which file.
-    const std::string& w = e.where();
-    const bool bare_key = !w.empty() && !file.empty() &&
-                          w.find_first_not_of("abcdefghijklmnopqrstuvwxyz_0123456789.") ==
-                              std::string::npos;
-    const std::string msg = bare_key ? file + ": " + e.what() : std::string(e.what());
-    return report("error", msg.c_str(), 2, e.is_collective());
+    return report("error", error_message(e, file).c_str(), 2, e.is_collective());
   } catch (const std::exception& e) {
     return report("internal error", e.what(), 1, false);
   }

@@ -170,4 +170,12 @@ BENCHMARK(BM_PlateNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->
 BENCHMARK(BM_Panel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PanelSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PanelNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();
+// Google Benchmark's main, with the executables' one environment hook (PDSHELL_KERNEL_ISA).
+int main(int argc, char** argv) {
+  if (const char* isa = std::getenv("PDSHELL_KERNEL_ISA")) pdshell::kernel::request_isa(isa);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

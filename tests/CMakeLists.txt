@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(pdshell_tests
+  main.cpp
   test_io.cpp
   test_outputs.cpp
   test_model.cpp
@@ -17,10 +18,10 @@ add_executable(pdshell_tests
   test_dynamics.cpp
   test_partition.cpp
 )
-target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(pdshell_tests PRIVATE pdshell_lib GTest::gtest)
 target_compile_definitions(pdshell_tests PRIVATE PDSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(pdshell_tests DISCOVERY_TIMEOUT 60)
-# The kernel's other instruction sets (PDSHELL_KERNEL_ISA, read once per process): the tests
+# The kernel's other instruction sets (PDSHELL_KERNEL_ISA, passed by main.cpp): the tests
 # that check forces against the energy, the corrections and the breaking, on the scalar and
 # the AVX2 kernels (the run above uses the best the CPU has; avx2 falls back to the scalar
 # kernel on a CPU without it).
@@ -103,7 +104,7 @@ if(PDSHELL_ENABLE_MPI)
   endif()
 endif()
 
-# Every example runs at coarse resolution (STYLE.md "Examples") and its results are checked.
+# Every example runs at coarse resolution and its results are checked.
 # example_test(NAME CASE DIR SETTINGS...) runs `pdshell run examples/CASE -o <build>/DIR --set
 # SETTINGS...`, then tests/check_example.py NAME <build>/DIR (tools/check_identical.py reads
 # these entries too).

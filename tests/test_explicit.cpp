@@ -495,7 +495,7 @@ TEST(Explicit, CaseKeys) {
       "[left]");
   Case c = read_case_text(base, "t.yaml");
   const auto& e = c.explicit_dynamics;
-  EXPECT_EQ(c.solver.type, "explicit");
+  EXPECT_EQ(c.solver.type, SolverKind::explicit_dynamics);
   EXPECT_DOUBLE_EQ(e.end_time, 1e-3);
   EXPECT_DOUBLE_EQ(e.dt, 1e-8);
   EXPECT_DOUBLE_EQ(e.safety, 0.5);

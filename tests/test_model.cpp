@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -530,12 +531,12 @@ std::string kernel_path_plate() {
   return plate_yaml(11, 1.0, 0.05, 0.3, "model: {formulation: seed}\n", "[left]", 1.2e-5);
 }
 
-// The case built with a kernel fast path switched off by its environment variable (=0).
-Built build_without(const std::string& yaml, const char* variable) {
-  ::setenv(variable, "0", 1);
-  auto b = build(yaml);
-  ::unsetenv(variable);
-  return b;
+// The case built with a kernel fast path switched off (ModelOptions::kernel_paths).
+Built build_without(const std::string& yaml, bool ModelOptions::KernelPaths::*path) {
+  Case c = read_case_text(yaml, "test.yaml");
+  c.model.kernel_paths.*path = false;
+  ShellModel model(c.cloud, c.model);
+  return Built{std::move(c), std::move(model)};
 }
 
 // A flat model takes the kernel's fast path (bond frames from the positions: t, n and ξ are not
@@ -544,7 +545,7 @@ Built build_without(const std::string& yaml, const char* variable) {
 TEST(Forces, FlatFramesFromPositionsMatchStoredFrames) {
   const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
-  auto stored = build_without(yaml, "PDSHELL_KERNEL_FLAT");
+  auto stored = build_without(yaml, &ModelOptions::KernelPaths::flat);
   ASSERT_TRUE(fast.model.flat_frames());
   ASSERT_TRUE(fast.model.planar());
   ASSERT_FALSE(stored.model.flat_frames());
@@ -619,11 +620,11 @@ std::pair<std::vector<double>, std::vector<double>> heated_forces_of_both(Built&
 
 // One material and thickness: the kernel takes every owner's θ-independent coefficients from
 // one per-area value instead of gathering them (force_kernel.hpp Args::uniform_coef), which
-// gives the gathered coefficients' forces to round-off (PDSHELL_KERNEL_UNIFORM=0: gathered).
+// gives the gathered coefficients' forces to round-off (kernel_paths.uniform = false: gathered).
 TEST(Forces, UniformCoefficientsMatchGatheredOnes) {
   const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
-  auto gathered = build_without(yaml, "PDSHELL_KERNEL_UNIFORM");
+  auto gathered = build_without(yaml, &ModelOptions::KernelPaths::uniform);
   ASSERT_TRUE(fast.model.uniform_coefficients());
   ASSERT_FALSE(gathered.model.uniform_coefficients());
   ASSERT_FALSE(random_model(1.0).model.uniform_coefficients());  // random thickness
@@ -641,7 +642,7 @@ TEST(Forces, UniformCoefficientsWithMirroredLayersMatchGatheredOnes) {
                     "cylinder_panel, radius: 1.0, angle: [60, 110], length: 0.6, n_axial: 9, "
                     "n_hoop: 11}\n  thickness: 0.05\n  clamped: [angle_min]\n")}) {
     auto fast = build(yaml);
-    auto gathered = build_without(yaml, "PDSHELL_KERNEL_UNIFORM");
+    auto gathered = build_without(yaml, &ModelOptions::KernelPaths::uniform);
     ASSERT_FALSE(fast.c.cloud.ghosts.empty());
     ASSERT_TRUE(fast.model.uniform_coefficients());
     ASSERT_FALSE(gathered.model.uniform_coefficients());
@@ -652,12 +653,12 @@ TEST(Forces, UniformCoefficientsWithMirroredLayersMatchGatheredOnes) {
 
 // A built-in plate has exact tangents, so every owner's area is the same to the last bit, and
 // the kernel uses that one value instead of gathering A_j (Args::one_area;
-// PDSHELL_KERNEL_ONE_AREA=0: gathered). A value equal to the gathered ones gives the same bits.
+// kernel_paths.one_area = false: gathered). A value equal to the gathered ones gives the same bits.
 // A cylinder panel's areas scatter (finite-difference tangents): it gathers them.
 TEST(Forces, OneAreaGivesTheGatheredBits) {
   const std::string yaml = kernel_path_plate();
   auto fast = build(yaml);
-  auto gathered = build_without(yaml, "PDSHELL_KERNEL_ONE_AREA");
+  auto gathered = build_without(yaml, &ModelOptions::KernelPaths::one_area);
   ASSERT_TRUE(fast.model.one_area());
   ASSERT_TRUE(fast.model.planar());
   ASSERT_FALSE(gathered.model.one_area());
@@ -672,9 +673,27 @@ TEST(Forces, OneAreaGivesTheGatheredBits) {
 // The corrected formulation's ω and k_n, rounded to 32 significant bits, are the same bit for
 // bit in families equal up to round-off (a lattice's interior, congruent families on a
 // cylinder): the SIMD kernels read one shared slice per class instead of one value per bond
-// (Args::family_weight; PDSHELL_KERNEL_SHARED=0: the per-bond arrays), with the same bits.
+// (Args::family_weight; kernel_paths.shared = false: the per-bond arrays), with the same bits.
 // Plate (ω, planar path, mirrored layers' ω (m_k + m_j)/2) and curved panel (ω and k_n, stored
 // frames).
+// The kernel_isa_* runs: the instruction set asked for through the test runner's environment
+// hook (tests/main.cpp) is the one the kernels run with (avx2 falls back to the scalar kernel on
+// a CPU without it). The default run has nothing to check.
+TEST(Forces, RequestedInstructionSetIsUsed) {
+  const char* want = std::getenv("PDSHELL_KERNEL_ISA");
+  if (!want) GTEST_SKIP() << "PDSHELL_KERNEL_ISA is not set";
+  const std::string isa = kernel::isa(), asked = want;
+  if (asked == "baseline") EXPECT_EQ(isa, "baseline");
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (asked == "avx2") {
+    __builtin_cpu_init();
+    const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    EXPECT_EQ(isa, has ? "avx2" : "baseline");
+  }
+#endif
+  std::printf("[ isa      ] asked %s, kernels run %s\n", want, isa.c_str());
+}
+
 TEST(Forces, SharedFamilyDataGiveThePerBondBits) {
   for (const std::string yaml :
        {plate_yaml(30, 1.0, 0.05, 0.3, "", "[left, bottom]", 1.2e-5),
@@ -682,7 +701,7 @@ TEST(Forces, SharedFamilyDataGiveThePerBondBits) {
                     "cylinder_panel, radius: 1.0, angle: [60, 110], length: 0.6, n_axial: 30, "
                     "n_hoop: 30}\n  thickness: 0.02\n  clamped: [angle_min]\n")}) {
     auto shared = build(yaml);
-    auto per_bond = build_without(yaml, "PDSHELL_KERNEL_SHARED");
+    auto per_bond = build_without(yaml, &ModelOptions::KernelPaths::shared);
     const double n_bonds = static_cast<double>(shared.model.bonds().n_bonds());
     ASSERT_GT(shared.model.weight_store_values(), 0u);
     // Measured 0.12 (plate), 0.19 and 0.22 (panel) at 30 × 30, where a fifth of the families

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io/case.hpp"
+#include "run/problem.hpp"
 #include "model/shell_model.hpp"
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
@@ -32,19 +33,7 @@ struct Built {
   Case c;
   ShellModel model;
   // The static problem of the case; refers to `model`, so use it while this object lives.
-  StaticProblem problem() const {
-    StaticProblem pb;
-    pb.model = &model;
-    pb.f_ext = c.f_ext;
-    pb.fixed = c.fixed;
-    pb.prescribed = c.prescribed;
-    pb.channels = c.channels;
-    // The in-plane edge loads resolved on the model, as run_case does.
-    add_membrane_edge_loads(model, c.membrane_edge_loads, pb.f_ext, &pb.channels);
-    pb.support_names = c.support_names;
-    pb.support_of = c.support_of;
-    return pb;
-  }
+  StaticProblem problem() const { return case_problem(model, c); }  // as run_case
 };
 
 // A case file of the repository (path relative to its root), with --set style overrides.

@@ -41,9 +41,12 @@ double memory_limit() {
   return phys > 0.0 ? phys : 1e18;
 }
 
-double MemoryEstimate::total(const std::string& solver) const {
-  if (solver == "implicit" || solver == "quasi_static") return model + implicit;
-  if (solver == "explicit" || solver == "adr") return model + explicit_;
+double MemoryEstimate::total(SolverMemory solver) const {
+  switch (solver) {
+    case SolverMemory::factorised: return model + implicit;
+    case SolverMemory::vectors: return model + explicit_;
+    case SolverMemory::none: break;
+  }
   return model;
 }
 
@@ -63,8 +66,9 @@ std::int64_t estimate_bonds(double n_points, double horizon_factor) {
   return static_cast<std::int64_t>(std::min(n * std::min(per_point, std::max(0.0, n - 1.0)), 9e18));
 }
 
-void check_memory(const std::string& where, const MemoryEstimate& est, const std::string& solver) {
-  const double need = est.total(solver), limit = memory_limit();
+void check_memory(const std::string& where, const MemoryEstimate& est, SolverMemory memory,
+                  const std::string& solver) {
+  const double need = est.total(memory), limit = memory_limit();
   // Point indices are 32-bit: a model past 2^31 points cannot be numbered, whatever the memory.
   const bool too_many = est.n_points > std::int64_t{2147483647};
   if (need <= limit && !too_many) return;

@@ -1,5 +1,5 @@
 // Families in compressed-row form: owner k's bonds are offset[k]..offset[k+1]; a bond's id is its
-// position, and every per-bond quantity is a parallel array indexed by it (STYLE.md "Kernels").
+// position, and every per-bond quantity is a parallel array indexed by it.
 // Families are full (both directions stored), so a point's force loop writes only to itself.
 #pragma once
 #include <vector>

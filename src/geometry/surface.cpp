@@ -40,7 +40,7 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
   // with the family size of a regular lattice, π m² bonds per point.
   auto check_size = [&](double n_points) {
     check_memory("", estimate_memory(static_cast<std::int64_t>(std::min(n_points, 9e18)),
-                                     estimate_bonds(n_points, sp.horizon_factor)), "");
+                                     estimate_bonds(n_points, sp.horizon_factor)), SolverMemory::none, "");
   };
   check_size(double(sp.ns) * double(sp.nt));
 

@@ -22,7 +22,7 @@
 #include "points/joints.hpp"
 #include "core/limits.hpp"
 #include "core/random.hpp"
-#include "io/yaml_node.hpp"
+#include "core/yaml_map.hpp"
 
 namespace pdshell {
 namespace {
@@ -59,7 +59,6 @@ Material read_material(YamlMap m, const std::string& name, double ks_default) {
   return mat;
 }
 
-void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h_out);
 
 struct Reader {
   Case& c;
@@ -125,7 +124,7 @@ struct Reader {
   void check_grid(YamlMap& g, double a, double b) const {
     if (a * b <= 2147483647.0) return;
     check_memory(g.where(""), estimate_memory(std::int64_t(std::min(a * b, 9e18)),
-                                              estimate_bonds(a * b, default_m)), "");
+                                              estimate_bonds(a * b, default_m)), SolverMemory::none, "");
   }
 
   // Counts along two directions: `na`, `nb` keys or a `spacing` (m) over lengths la, lb.
@@ -1129,22 +1128,28 @@ struct Reader {
   double ks_default() const { return seed ? 5.0 / 6.0 : 1.0; }
 };
 
-// solver.history: [[time, factor], ...] with increasing times; leaves `h` as is when absent.
-void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h_out) {
-  YAML::Node h = solver.raw("history");
-  if (!h || h.IsNull()) return;
-  if (!h.IsSequence() || h.size() < 2)
-    solver.fail("history", "expected a list of at least two [time, factor] pairs");
-  h_out.clear();
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    if (!h[i].IsSequence() || h[i].size() != 2)
-      solver.fail("history", "expected [time, factor] pairs");
-    const double t = YamlMap::to_double(h[i][0], solver.where("history"));
-    const double f = YamlMap::to_double(h[i][1], solver.where("history"));
-    if (!h_out.empty() && !(t > h_out.back().first)) solver.fail("history", "times must increase");
-    h_out.push_back({t, f});
+}  // namespace
+
+void OutputSettings::read(YamlMap& out) {
+  dir = out.get_string("dir", dir.string());
+  plots = out.get_bool("plots", plots);
+  vtu = out.get_bool("vtu", vtu);
+  series_every = static_cast<int>(out.get_int("series_every", series_every));
+  if (series_every < 0) out.fail("series_every", "must not be negative (0: automatic)");
+  damage_range = out.get_double("damage_range", damage_range);
+  if (!(damage_range > 0.0 && damage_range <= 1.0)) out.fail("damage_range", "must be in (0, 1]");
+  if (YAML::Node sn = out.raw("snapshots"); sn && !sn.IsNull()) {
+    if (!sn.IsSequence()) out.fail("snapshots", "expected a list of times");
+    for (std::size_t i = 0; i < sn.size(); ++i)
+      snapshots.push_back(YamlMap::to_double(sn[i], out.where("snapshots")));
+    if (!std::is_sorted(snapshots.begin(), snapshots.end()))
+      out.fail("snapshots", "times must increase");
   }
+  probe_every = out.get_int("probe_every", probe_every);
+  if (probe_every < 1) out.fail("probe_every", "must be at least 1 (steps)");
 }
+
+namespace {
 
 // Whether any map in the case has a key `nodes` or `elements` with a list (or number) as value:
 // a selection by mesh ids, for which the mesh parts keep their tag maps.
@@ -1178,57 +1183,13 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   c.name = root.get_string("name", default_name);
   root.get_string("description", "");
 
-  YamlMap model = root.get_map("model");
-  r.default_m = model.get_double("horizon_factor", kDefaultHorizonFactor);
-  if (!(r.default_m >= 1.0))
-    model.fail("horizon_factor", "horizon factor m must be >= 1 (the horizon must not be smaller "
-                                 "than the spacing)");
-  // The formulation sets the defaults of the keys below (docs/model.md §12): `corrected` (the
-  // default) or the seed's.
-  const std::string formulation = model.get_string("formulation", "corrected");
-  if (formulation != "corrected" && formulation != "seed")
-    model.fail("formulation", "must be 'corrected' (the default) or 'seed', not '" + formulation + "'");
-  r.seed = formulation == "seed";
-  const bool corrected = !r.seed;
-  c.model.k0 = model.get_double("k0", 1.0);
-  if (!(c.model.k0 >= 0.0)) model.fail("k0", "must not be negative");
-  c.model.lattice_correction = model.get_bool("lattice_correction", corrected);
-  c.model.surface_correction = model.get_bool("surface_correction", c.model.lattice_correction && corrected);
-  c.model.dilatation_correction =
-      model.get_bool("dilatation_correction", c.model.surface_correction && corrected);
-  if (c.model.dilatation_correction && !c.model.surface_correction)
-    model.fail("dilatation_correction", "needs the surface correction (model.surface_correction: "
-                                        "true), whose free-edge fit it extends to the dilatations");
-  c.model.shear_stabilization = model.get_double("shear_stabilization", corrected ? 0.5 : 0.0);
-  if (!(c.model.shear_stabilization >= 0.0))
-    model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
-  // Corrected: a dimensionless drilling stiffness, unless the seed's k0 is given.
-  c.model.drilling_factor =
-      model.get_double("drilling_factor", corrected && !model.has("k0") ? 0.25 : 0.0);
-  if (!(c.model.drilling_factor >= 0.0))
-    model.fail("drilling_factor", "must not be negative (0: the seed's k0 h²/6)");
-  if (model.has("drilling_factor") && model.has("k0"))
-    model.fail("drilling_factor", "give k0 (the seed's kT = k0 h²/6) or drilling_factor (a "
-                                  "dimensionless kT), not both");
-  c.model.curvature_coupling = model.get_bool("curvature_coupling", corrected);
-  c.model.drilling_variational = model.get_bool("drilling_variational", corrected);
-  if (c.model.drilling_variational && !(c.model.drilling_factor < 4.0))
-    model.fail(model.has("drilling_factor") ? "drilling_factor" : "drilling_variational",
-               "a variational drilling term takes kT/4 of the bond constant b (b (1 − kT/4)): "
-               "drilling_factor must be below 4");
-  c.model.tension_only_breaking = model.get_bool("tension_only_breaking", false);
-  const std::string damage_strain = model.get_string("damage_strain", "mechanical");
-  if (damage_strain != "mechanical" && damage_strain != "total")
-    model.fail("damage_strain", "must be 'mechanical' (e - alpha T, docs/model.md §8) or 'total' (the "
-                                "deformation alone), not '" + damage_strain + "'");
-  c.model.damage_from_mechanical_strain = damage_strain == "mechanical";
-  c.model.join_angle = model.get_double("join_angle", 5.0);
-  if (!(c.model.join_angle >= 0.0 && c.model.join_angle < 90.0))
-    model.fail("join_angle", "must be in [0, 90) degrees");
-  const double join_tol = model.get_double("join_tolerance", 0.01);
-  if (!(join_tol > 0.0 && join_tol < 0.5))
-    model.fail("join_tolerance", "must be in (0, 0.5) (a fraction of the smallest spacing)");
-  model.finish();
+  ModelSection model;
+  YamlMap model_map = root.get_map("model");
+  model.read(model_map);
+  c.model = model.options;
+  r.default_m = model.horizon_factor;
+  r.seed = model.seed();
+  const double join_tol = model.join_tolerance;
 
   if (root.has("material")) {
     c.cloud.materials.push_back(read_material(root.require_map("material"), "default", r.ks_default()));
@@ -1273,7 +1234,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     std::int64_t nb = 0;
     for (std::size_t k = 0; k < n_part.size(); ++k)
       nb += estimate_bonds(n_part[k], c.cloud.parts[k].horizon_factor);
-    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), nb), "");
+    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), nb), SolverMemory::none, "");
   }
   auto& real = c.cloud.sets["all"];
   for (Index p = 0; p < c.cloud.n_points(); ++p)
@@ -1347,82 +1308,21 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   }
 
   YamlMap solver = root.get_map("solver");
-  c.solver.type = solver.get_string("type", "implicit");
-  static const std::vector<std::string> solvers = {"implicit", "adr", "quasi_static", "explicit"};
-  if (std::find(solvers.begin(), solvers.end(), c.solver.type) == solvers.end())
-    solver.fail("type", "unknown solver '" + c.solver.type + "' (known: " + join(solvers) + ")");
-  if (c.solver.type == "quasi_static") {
-    auto& qs = c.quasi_static;
-    qs.steps = static_cast<int>(solver.get_int("steps", 10));
-    if (qs.steps < 1) solver.fail("steps", "must be at least 1");
-    qs.inner = solver.get_string("inner", "implicit");
-    if (qs.inner != "implicit" && qs.inner != "adr" && qs.inner != "adr_steps")
-      solver.fail("inner", "unknown equilibrium solver '" + qs.inner +
-                               "' (known: implicit, adr, adr_steps)");
-    qs.iterations_per_step = static_cast<int>(solver.get_int("iterations_per_step", 1));
-    if (qs.iterations_per_step < 1) solver.fail("iterations_per_step", "must be at least 1");
-    qs.max_rounds = static_cast<int>(solver.get_int("max_rounds", 200));
-    if (qs.max_rounds < 1) solver.fail("max_rounds", "must be at least 1");
-    read_history(solver, qs.history);
-  } else if (c.solver.type == "explicit") {
-    auto& ex = c.explicit_dynamics;
-    ex.end_time = solver.require_double("end_time");
-    if (!(ex.end_time > 0.0)) solver.fail("end_time", "must be positive (s)");
-    ex.dt = solver.get_double("dt", 0.0);
-    if (solver.has("dt") && !(ex.dt > 0.0)) solver.fail("dt", "must be positive (s)");
-    ex.safety = solver.get_double("safety", 0.8);
-    if (!(ex.safety > 0.0 && ex.safety <= 1.0)) solver.fail("safety", "must be in (0, 1]");
-    ex.allow_unstable_dt = solver.get_bool("allow_unstable_dt", false);
-    ex.damping = solver.get_double("damping", 0.0);
-    if (!(ex.damping >= 0.0)) solver.fail("damping", "must not be negative (1/s)");
-    if (YAML::Node o = solver.raw("output_every"); o && !o.IsNull()) {
-      if (o.IsScalar()) {
-        ex.output_every = solver.require_int("output_every");
-        if (ex.output_every < 1) solver.fail("output_every", "must be at least 1 (steps)");
-      } else {
-        YamlMap om(o, file, "solver.output_every");
-        if (om.has("steps") == om.has("time"))
-          om.fail("", "give exactly one of steps or time (s)");
-        ex.output_every = om.get_int("steps", 0);
-        ex.output_interval = om.get_double("time", 0.0);
-        if (om.has("steps") && ex.output_every < 1) om.fail("steps", "must be at least 1");
-        if (om.has("time") && !(ex.output_interval > 0.0)) om.fail("time", "must be positive (s)");
-        om.finish();
-      }
-    }
-    ex.energy_every = solver.get_int("energy_every", 0);
-    if (ex.energy_every < 0) solver.fail("energy_every", "must not be negative (steps)");
-    ex.checkpoint_every = solver.get_int("checkpoint_every", 0);
-    if (ex.checkpoint_every < 0) solver.fail("checkpoint_every", "must not be negative (steps)");
-    ex.history.clear();
-    read_history(solver, ex.history);
-    ex.progress_interval_s = solver.get_double("progress_interval", 2.0);
-  }
-  c.solver.tolerance = solver.get_double("tolerance", 0.0);  // 0: the solver's default
-  if (solver.has("tolerance") && !(c.solver.tolerance > 0.0 && c.solver.tolerance < 1.0))
-    solver.fail("tolerance", "must be in (0, 1)");
-  c.solver.max_iterations = solver.get_int("max_iterations", 0);
-  if (c.solver.max_iterations < 0) solver.fail("max_iterations", "must not be negative");
-  c.solver.gmres_restart = static_cast<int>(solver.get_int("gmres_restart", 60));
-  if (c.solver.gmres_restart < 5) solver.fail("gmres_restart", "must be at least 5");
-  c.solver.progress_interval_s = solver.get_double("progress_interval", 2.0);
-  c.solver.preconditioner_radius = solver.get_double("preconditioner_radius", 1.5);
-  if (c.solver.preconditioner_radius != 0.0 && c.solver.preconditioner_radius < 1.0)
-    solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
-  c.solver.petsc_options = solver.get_string("petsc_options", "");
-  if (!c.channels.empty() && c.solver.type != "quasi_static")
+  read_solver_section(solver, {c.solver, c.quasi_static, c.explicit_dynamics});
+  const SolverKindInfo& kind = solver_kind(c.solver.type);
+  if (!c.channels.empty() && !kind.load_channels)
     throw Error(c.channels.front().where,
                 "an entry's own history needs solver.type: quasi_static (other solvers scale "
                 "every load by solver.history, or solve once)");
   solver.finish();
   if (timed_temperature) {
-    if (c.solver.type != "explicit")
+    if (!kind.dynamic)
       root.fail("temperature", "a temperature history needs the explicit solver (solver.type: "
                                "explicit); static solvers take a constant field");
     c.explicit_dynamics.temperature = temperatures;
   }
   if (YAML::Node ct = root.raw("contact"); ct && !ct.IsNull()) {
-    if (c.solver.type != "explicit")
+    if (!kind.dynamic)
       root.fail("contact", "only the explicit solver (solver.type: explicit) uses contact");
     if (!ct.IsSequence()) root.fail("contact", "expected a list of {type: plane, point, normal}");
     for (std::size_t i = 0; i < ct.size(); ++i) {
@@ -1446,25 +1346,11 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       c.explicit_dynamics.contact.push_back(pl);
     }
   }
-  if (!c.initial_velocity.empty() && c.solver.type != "explicit")
+  if (!c.initial_velocity.empty() && !kind.dynamic)
     root.fail("initial_velocity", "only the explicit solver (solver.type: explicit) uses it");
 
   YamlMap out = root.get_map("output");
-  c.output.dir = out.get_string("dir", "");
-  c.output.plots = out.get_bool("plots", true);
-  c.output.vtu = out.get_bool("vtu", true);
-  c.output.series_every = static_cast<int>(out.get_int("series_every", 0));
-  if (c.output.series_every < 0) out.fail("series_every", "must not be negative (0: automatic)");
-  c.output.damage_range = out.get_double("damage_range", 0.37);
-  if (!(c.output.damage_range > 0.0 && c.output.damage_range <= 1.0))
-    out.fail("damage_range", "must be in (0, 1]");
-  if (YAML::Node sn = out.raw("snapshots"); sn && !sn.IsNull()) {
-    if (!sn.IsSequence()) out.fail("snapshots", "expected a list of times");
-    for (std::size_t i = 0; i < sn.size(); ++i)
-      c.output.snapshots.push_back(YamlMap::to_double(sn[i], out.where("snapshots")));
-    if (!std::is_sorted(c.output.snapshots.begin(), c.output.snapshots.end()))
-      out.fail("snapshots", "times must increase");
-  }
+  c.output.read(out);
   if (YAML::Node pr = out.raw("probes"); pr && !pr.IsNull()) {
     if (!pr.IsSequence()) out.fail("probes", "expected a list of {name, at|set|box|where}");
     for (std::size_t i = 0; i < pr.size(); ++i) {
@@ -1482,8 +1368,6 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       c.output.probes.push_back(std::move(probe));
     }
   }
-  c.output.probe_every = out.get_int("probe_every", 1);
-  if (c.output.probe_every < 1) out.fail("probe_every", "must be at least 1 (steps)");
   out.finish();
   if (c.output.dir.empty()) c.output.dir = std::filesystem::path("out") / c.name;
 

@@ -12,6 +12,8 @@
 
 namespace pdshell {
 
+class YamlMap;
+
 struct OutputSettings {
   std::filesystem::path dir;  // default out/<case name>
   bool plots = true;
@@ -29,6 +31,9 @@ struct OutputSettings {
   };
   std::vector<Probe> probes;
   long probe_every = 1;
+  // The output section's own keys (the probes' selections are the case reader's); the members'
+  // initialisers are the defaults.
+  void read(YamlMap& out);
 };
 
 struct Case {

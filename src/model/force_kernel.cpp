@@ -364,6 +364,11 @@ PDSHELL_AVX512 void hsum8(const V* v, double* out) {
 
 namespace {
 
+std::string& requested_isa() {
+  static std::string name;
+  return name;
+}
+
 Impl select_impl() {
   const Impl baseline{dilatations_baseline, dilatations_and_forces_baseline, pi_force_scalar,
                       "baseline", pi_coefficients_baseline};
@@ -376,9 +381,9 @@ Impl select_impl() {
   const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
                           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
-  const char* want = std::getenv("PDSHELL_KERNEL_ISA");
-  if (want && std::strcmp(want, "baseline") == 0) return baseline;
-  if (want && std::strcmp(want, "avx2") == 0) return has_avx2 ? avx2 : baseline;
+  const std::string& want = requested_isa();
+  if (want == "baseline") return baseline;
+  if (want == "avx2") return has_avx2 ? avx2 : baseline;
   if (has_avx512) return avx512;
   if (has_avx2) return avx2;
 #endif
@@ -406,5 +411,6 @@ void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta,
   impl().pi_coefficients(a, k0, k1, theta, theta_b);
 }
 const char* isa() { return impl().name; }
+void request_isa(const std::string& name) { requested_isa() = name; }
 
 }  // namespace pdshell::kernel

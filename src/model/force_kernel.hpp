@@ -18,9 +18,10 @@
 // The bond loops are written without branches (μ selects, it does not skip) so that they
 // vectorise over the bonds of a family; they are compiled for the baseline x86-64 and, on x86,
 // also for AVX2+FMA and AVX-512 and picked once at run time from the CPU
-// (PDSHELL_KERNEL_ISA=baseline|avx2|avx512 forces one, for tests). Each owner's sums run in a
+// (request_isa forces one, for tests). Each owner's sums run in a
 // fixed order for a given instruction set, so results do not depend on the thread count.
 #pragma once
+#include <string>
 #include <cstdint>
 
 #include "core/types.hpp"
@@ -132,7 +133,12 @@ void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, do
 // The rest of phase 2 for points [p0, p1), after dilatations_and_forces and the Π, Πb fields of
 // `coef`: f[6p .. 6p+5] = Σ over p's owners of f_owner + their Π terms. Writes those points only.
 void theta_forces(const Args& a, Index p0, Index p1, double* f);
-// The instruction set the kernels run with: "avx512", "avx2" or "baseline".
+// The instruction set the kernels (and the implicit solver's triangular solves) run with:
+// "avx512", "avx2" or "baseline", chosen at the first call.
 const char* isa();
+// Asks for an instruction set before the first kernel call (later requests are ignored):
+// "baseline", "avx2" (where the CPU has it), anything else the best the CPU has. The
+// executables pass PDSHELL_KERNEL_ISA (their one environment hook, for tests and benchmarks).
+void request_isa(const std::string& name);
 
 }  // namespace pdshell::kernel

@@ -30,11 +30,6 @@ double bond_angle(const PointCloud& cloud, const Bonds& bonds, Index k, BondInde
   const Vec3& t1 = cloud.owner_tangent[k];
   return std::atan2(t.dot(cloud.owner_normal[k].cross(t1)), t.dot(t1));
 }
-// A kernel fast path switched off by its environment variable set to 0 (for tests).
-bool fast_path_off(const char* variable) {
-  const char* v = std::getenv(variable);
-  return v && std::string_view(v) == "0";
-}
 // The corrected bond weights ω and curvatures k_n keep this many significant bits (v rounded to
 // nearest, a change of at most 2^-33 relative): families equal up to round-off (a lattice's
 // interior, congruent families on a cylinder) then have the same values bit for bit and share
@@ -206,7 +201,7 @@ void ShellModel::refresh_bond_state() {
       any = any || kn_[i] != 0.0;
     }
   if (!any) std::vector<double>().swap(kn_);  // flat: no array (and no capacity held)
-  share_families(bonds_.offset, kn_, !fast_path_off("PDSHELL_KERNEL_SHARED"), kn_store_,
+  share_families(bonds_.offset, kn_, options_.kernel_paths.shared, kn_store_,
                  kn_start_);
 }
 
@@ -227,7 +222,7 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
   // One per-area value x of each θ-independent coefficient for all owners, to round-off (the
   // kernel then uses that value: a change of at most 1e-14 relative). x is the smallest of the
   // owners' values (the same for any number of processes).
-  const bool uniform_wanted = !fast_path_off("PDSHELL_KERNEL_UNIFORM");
+  const bool uniform_wanted = options_.kernel_paths.uniform;
   auto per_area = [](const kernel::Coefficients& c, int f) {
     const double x[5] = {c.b, c.ba, c.s, c.bb, c.c};
     return x[f] / c.area;
@@ -269,20 +264,20 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
   }
   // One area for every owner, bit for bit (the kernel then reads none: the same result).
   const double A0 = n_own > 0 ? cloud_.owner_area.front() : 0.0;
-  one_area_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_ONE_AREA") &&
+  one_area_ = n_own > 0 && options_.kernel_paths.one_area &&
               std::all_of(cloud_.owner_area.begin(), cloud_.owner_area.end(),
                           [&](double A) { return A == A0; });
   const bool one_area = all(one_area_), same_area = same(A0);
   one_area_ = one_area && same_area;
   // The ω the SIMD kernels read (kernel_weight_ where it is built), shared between families.
   share_families(bonds_.offset, simd_weights(),
-                 !unit_weight_ && !fast_path_off("PDSHELL_KERNEL_SHARED"), weight_store_,
+                 !unit_weight_ && options_.kernel_paths.shared, weight_store_,
                  weight_start_);
 }
 
 void ShellModel::detect_flat() {
   const Index n_own = cloud_.n_owners();
-  flat_ = n_own > 0 && !fast_path_off("PDSHELL_KERNEL_FLAT");
+  flat_ = n_own > 0 && options_.kernel_paths.flat;
   planar_ = false;
   flat_normal_ = Vec3::Zero();
   if (!flat_) return;

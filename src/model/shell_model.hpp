@@ -86,6 +86,35 @@ struct ModelOptions {
   bool damage_from_mechanical_strain = true;
   // Pre-existing cracks: segments on the surface; bonds crossing them start broken.
   std::vector<std::array<Vec3, 2>> cracks;
+  // The kernel's fast paths (ShellModel::choose_kernel_paths, docs/performance.md), each taken
+  // where the model allows it: bond frames from the positions (flat), one coefficient set
+  // (uniform), one area (one_area): the general path's forces to round-off; the family store of
+  // ω and k_n (shared): the same bits. Not case keys: tests switch one off to compare.
+  struct KernelPaths {
+    bool flat = true, uniform = true, one_area = true, shared = true;
+  };
+  KernelPaths kernel_paths;
+
+  // The members' initialisers are the seed's formulation; this is the default (corrected) one
+  // (docs/model.md §12): lattice, surface and dilatation corrections, shear stabilisation 0.5,
+  // a dimensionless drilling stiffness 0.25, variational drilling, curvature coupling.
+  static ModelOptions corrected();
+};
+
+class YamlMap;
+enum class Formulation { corrected, seed };
+
+// A case's `model` section: the formulation, whose defaults the options take, the default
+// horizon factor of the parts, how parts are joined, and the options.
+struct ModelSection {
+  Formulation formulation = Formulation::corrected;
+  double horizon_factor = kDefaultHorizonFactor;  // parts that do not give their own m
+  double join_tolerance = 0.01;  // coincident points of two parts: a fraction of the spacing
+  ModelOptions options = ModelOptions::corrected();
+  bool seed() const { return formulation == Formulation::seed; }
+  // Reads and validates the section (finished): a key left out takes the formulation's
+  // default (ModelOptions{} or ModelOptions::corrected()).
+  void read(YamlMap& model);
 };
 
 // Per-owner constants of docs/model.md §3 (already multiplied by the owner's area where noted).
@@ -175,8 +204,8 @@ class ShellModel {
   std::vector<double> damage() const;
 
   // The force kernel's fast paths, chosen when the model is built (force_kernel.hpp): bond
-  // frames computed from the positions (a flat model; PDSHELL_KERNEL_FLAT=0 switches this off,
-  // for tests), and among flat models a planar one (z = const, normal +z: the frame's zero
+  // frames computed from the positions (a flat model; ModelOptions::kernel_paths.flat = false
+  // switches this off, for tests), and among flat models a planar one (z = const, normal +z: the frame's zero
   // components are not formed); no weight array read (every ω = 1); and no coefficient of
   // another owner read where one material and thickness make them all x A_k with one x.
   bool flat_frames() const { return flat_; }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@
 #include "io/output.hpp"
 #include "io/output_set.hpp"
 #include "io/vtu.hpp"
+#include "run/problem.hpp"
 #include "run/results.hpp"
 #include "solver/edge_loads.hpp"
 #include "model/fragments.hpp"
@@ -49,18 +51,6 @@ int g_rank = 0;       // this process in a distributed run: only rank 0 logs and
 bool g_setup = true;  // reading and checking the case: the same on every process
 void log(const std::string& s) {  // see log_line
   if (g_rank == 0) std::cerr << "pdshell: " << s << std::endl;
-}
-
-StaticProblem make_problem(const ShellModel& model, Case& c) {
-  StaticProblem pb;
-  pb.model = &model;
-  pb.f_ext = std::move(c.f_ext);
-  pb.fixed = std::move(c.fixed);
-  pb.prescribed = std::move(c.prescribed);
-  pb.channels = std::move(c.channels);
-  pb.support_names = c.support_names;
-  pb.support_of = c.support_of;
-  return pb;
 }
 
 // Distributed runs: this process's share of the case. The partition numbers the points; the
@@ -128,9 +118,9 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
 // eigenvalue per free combination. (A singular stiffness found by the factorisation depends on
 // round-off: the sign of a pivot of order 1e-16.)
 void check_supported(const Case& c) {
-  if (c.solver.type == "explicit") return;  // a free body moves
+  if (!solver_kind(c.solver.type).is_static) return;  // a free body moves
   const std::string why = "the model is not sufficiently constrained: ";
-  const std::string need = "; a static solver (" + c.solver.type +
+  const std::string need = "; a static solver (" + std::string(solver_name(c.solver.type)) +
                            ") needs supports that hold every rigid-body motion, an explicit run "
                            "does not";
   if (std::none_of(c.fixed.begin(), c.fixed.end(), [](std::uint8_t f) { return f != 0; }))
@@ -242,17 +232,19 @@ int check_case(const std::string& file, const std::vector<std::string>& sets) {
   Case c = read_case(file, sets);
   check_supported(c);
   const std::string name = c.name;
-  const std::string solver = c.solver.type;
+  const SolverKindInfo& kind = solver_kind(c.solver.type);
+  const std::string solver = kind.name;
   ShellModel model(std::move(c.cloud), c.model);
   check_family_sizes(c, model);
-  add_membrane_edge_loads(model, c.membrane_edge_loads, c.f_ext, &c.channels);  // as run_case
+  const ExplicitSettings xs = c.explicit_dynamics;
+  describe(c, model);
+  StaticProblem pb = make_problem(model, c);  // as run_case
   double fsum[6] = {0, 0, 0, 0, 0, 0};
   std::int64_t n_fixed = 0;
-  for (std::size_t i = 0; i < c.f_ext.size(); ++i) {
-    fsum[i % 6] += c.f_ext[i];
-    n_fixed += c.fixed[i];
+  for (std::size_t i = 0; i < pb.f_ext.size(); ++i) {
+    fsum[i % 6] += pb.f_ext[i];
+    n_fixed += pb.fixed[i];
   }
-  describe(c, model);
   for (const auto& p : model.cloud().parts)
     std::cout << fmt::format("part {}: spacing {:.6g} m, horizon {:.6g} m (m = {})\n", p.name,
                              p.spacing, p.delta(), p.horizon_factor);
@@ -269,18 +261,17 @@ int check_case(const std::string& file, const std::vector<std::string>& sets) {
             << fmt::format("memory: model {:.1f} MB allocated", model.memory_bytes() / 1e6);
   const MemoryEstimate est = estimate_memory(model.n_points(), nb);
   std::cout << fmt::format("; estimate for the run with {} {:.1f} MB (limit {:.1f} GB{})\n", solver,
-                           est.total(solver) / 1e6, memory_limit() / 1e9,
+                           est.total(kind.memory) / 1e6, memory_limit() / 1e9,
                            physical_memory_bytes() > 0 && memory_limit() == physical_memory_bytes()
                                ? ": this machine's memory"
                                : ", --max-memory")
             << fmt::format("memory estimate per solver: implicit and quasi_static {:.1f} MB, "
                            "explicit and adr {:.1f} MB (model {:.1f} MB)\n",
-                           est.total("implicit") / 1e6, est.total("explicit") / 1e6,
+                           est.total(SolverMemory::factorised) / 1e6,
+                           est.total(SolverMemory::vectors) / 1e6,
                            est.model / 1e6);
-  check_memory(file + ": solver.type", est, solver);
-  if (solver == "explicit") {  // the step the run will take, its count and a wall-time estimate
-    const ExplicitSettings& xs = c.explicit_dynamics;
-    StaticProblem pb = make_problem(model, c);
+  check_memory(file + ": solver.type", est, kind.memory, solver);
+  if (kind.kind == SolverKind::explicit_dynamics) {  // the step the run will take, its count and a wall-time estimate
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<double> q(model.n_dofs(), 0.0), f(model.n_dofs());
     model.internal_forces(q.data(), f.data());
@@ -319,7 +310,7 @@ std::string staged_note(std::string note, const OutputSet& outset) {
 }
 
 // Explicit dynamics: a PVD series (one VTU per output under DIR/series/), energy.csv and
-// checkpoints (DIR/checkpoint.bin) besides the final results written by cmd_run. `st` is the
+// checkpoints (DIR/checkpoint.bin) besides the final results written by run_case. `st` is the
 // state to start from (fresh, or read from a checkpoint).
 SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& model,
                          const Results& out, OutputSet& outset, ExplicitState& st,
@@ -429,6 +420,57 @@ SolveResult run_explicit(const Case& c, const StaticProblem& pb, ShellModel& mod
   return res;
 }
 
+// What a solver's run needs from run_case.
+struct RunContext {
+  const Case& c;
+  const StaticProblem& pb;
+  ShellModel& model;
+  const Results& out;
+  OutputSet& outset;
+  ExplicitState& start;  // explicit: the state to start from (fresh or a checkpoint's)
+  ProbeSampler& probes;
+  std::vector<HistoryRow>& history;  // quasi-static: a row per step
+  const StepFn& on_step;             // quasi-static: after every step
+};
+
+void log_static(const SolveResult& res) {
+  log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
+                  res.iterations, res.residual, res.wall_s));
+}
+
+SolveResult run_implicit(RunContext& r) {
+  SolveResult res;
+#ifdef PDSHELL_HAVE_PETSC
+  if (r.pb.partition)
+    res = solve_implicit_petsc(r.pb, r.c.solver, log);
+  else
+#endif
+    res = solve_implicit(r.pb, r.c.solver, log);
+  log_static(res);
+  return res;
+}
+SolveResult run_adr(RunContext& r) {
+  SolveResult res = solve_adr(r.pb, r.c.solver, log);
+  log_static(res);
+  return res;
+}
+SolveResult run_quasi_static(RunContext& r) {
+  SolveResult res =
+      solve_quasi_static(r.pb, r.model, r.c.solver, r.c.quasi_static, log, &r.history, r.on_step);
+  log_static(res);
+  return res;
+}
+SolveResult run_explicit_dynamics(RunContext& r) {
+  SolveResult res = run_explicit(r.c, r.pb, r.model, r.out, r.outset, r.start, r.probes);
+  log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
+  return res;
+}
+
+// The run function of each solver kind, in SolverKind order (solver/solver_kind.hpp).
+using RunFn = SolveResult (*)(RunContext&);
+constexpr std::array<RunFn, kSolverKinds> kRunners = {run_implicit, run_adr, run_quasi_static,
+                                                      run_explicit_dynamics};
+
 // Whether two paths name the same folder (either may not exist).
 bool same_folder(const fs::path& a, const fs::path& b) {
   std::error_code ec;
@@ -442,7 +484,8 @@ int run_case(const std::string& file, const std::string& outdir,
              const std::vector<std::string>& sets, const std::string& restart) {
   const auto t0 = std::chrono::steady_clock::now();
   Case c = read_case(file, sets);
-  if (!restart.empty() && c.solver.type != "explicit")
+  const SolverKindInfo& kind = solver_kind(c.solver.type);
+  if (!restart.empty() && kind.kind != SolverKind::explicit_dynamics)
     throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
   check_supported(c);
   if (!outdir.empty()) c.output.dir = outdir;
@@ -473,12 +516,11 @@ int run_case(const std::string& file, const std::string& outdir,
 #else
     const bool implicit_distributed = false;
 #endif
-    if (c.solver.type != "explicit" && c.solver.type != "adr" &&
-        !(c.solver.type == "implicit" && implicit_distributed))
+    if (!kind.distributed || (kind.kind == SolverKind::implicit && !implicit_distributed))
       throw Error("solver.type",
                   fmt::format("'{}' is not distributed yet; run it with one process (mpirun -np "
                               "1), or use {} on several",
-                              c.solver.type,
+                              kind.name,
                               implicit_distributed ? "explicit, adr or implicit"
                                                    : "explicit or adr (implicit needs a build "
                                                      "with PETSc: docs/cluster.md)"));
@@ -506,15 +548,10 @@ int run_case(const std::string& file, const std::string& outdir,
     add_membrane_edge_loads(*whole, c.membrane_edge_loads, g, nullptr);  // no channels: serial only
     const std::vector<double> mine = part->local_points(g, kDofsPerPoint);
     for (std::size_t i = 0; i < mine.size(); ++i) c.f_ext[i] += mine[i];
+    c.membrane_edge_loads.clear();  // resolved
   }
   ShellModel model(std::move(c.cloud), c.model, corrections && whole ? &source : nullptr);
   whole.reset();
-  if (!part) {
-    const double miss = add_membrane_edge_loads(model, c.membrane_edge_loads, c.f_ext, &c.channels);
-    if (miss > 1e-6)
-      log(fmt::format("edge loads: the boundary forces of the uniform membrane state miss the "
-                      "load's resultant by {:.2g} % (scaled to it)", 100 * miss));
-  }
   const double build_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   if (n_pts_build >= 100000 || build_s > 2.0)
@@ -523,17 +560,21 @@ int run_case(const std::string& file, const std::string& outdir,
   if (part) distribute_model(model, *part);
   // The solver's memory, now that the bonds are counted (this process's share).
   check_memory(c.file.string() + ": solver.type",
-               estimate_memory(model.n_points(), model.bonds().n_bonds()), c.solver.type);
+               estimate_memory(model.n_points(), model.bonds().n_bonds()), kind.memory, kind.name);
   check_family_sizes(c, model);
   g_setup = false;  // from here on an error may concern one process only
   describe(c, model, part.get(), &global);
   if (part && part->comm.rank() != 0) global = PointCloud{};  // only rank 0 writes
-  StaticProblem pb = make_problem(model, c);
+  double miss = 0.0;
+  StaticProblem pb = make_problem(model, c, &miss);  // resolves the serial edge loads
+  if (miss > 1e-6)
+    log(fmt::format("edge loads: the boundary forces of the uniform membrane state miss the "
+                    "load's resultant by {:.2g} % (scaled to it)", 100 * miss));
   pb.partition = part.get();
   const Results out{model, part.get(), &global, fingerprint, &pb};
   const fs::path dir = outset->stage();  // results go here, and become final_dir at the end
   ExplicitState start;
-  if (c.solver.type == "explicit") {
+  if (kind.kind == SolverKind::explicit_dynamics) {
     if (!restart.empty()) {
       start = out.restart(restart);
       const long n_steps = explicit_step_count(c.explicit_dynamics.end_time, start.dt);
@@ -557,7 +598,7 @@ int run_case(const std::string& file, const std::string& outdir,
     }
   }
   ProbeSampler probes(c.output.probes, part.get());
-  log(fmt::format("solving with {} ...", c.solver.type));
+  log(fmt::format("solving with {} ...", kind.name));
   std::vector<HistoryRow> history;
   // Quasi-static series: written into series.tmp/ as the run goes, renamed to series/ (with
   // result.pvd) when the run completes.
@@ -565,7 +606,7 @@ int run_case(const std::string& file, const std::string& outdir,
   std::vector<std::pair<double, std::string>> series;
   std::vector<std::pair<double, std::string>> snaps;  // (time, csv in tmp)
   StepFn on_step;
-  if (c.solver.type == "quasi_static") {
+  if (kind.kind == SolverKind::quasi_static) {
     fs::remove_all(tmp);
     fs::create_directories(tmp);
     const int every = c.output.series_every > 0 ? c.output.series_every
@@ -589,21 +630,8 @@ int run_case(const std::string& file, const std::string& outdir,
   }
   SolveResult res;
   try {
-    if (c.solver.type == "explicit") {
-      res = run_explicit(c, pb, model, out, *outset, start, probes);
-      log(fmt::format("explicit: {} steps, {:.2f} s", res.iterations, res.wall_s));
-    } else {
-      if (c.solver.type == "quasi_static")
-        res = solve_quasi_static(pb, model, c.solver, c.quasi_static, log, &history, on_step);
-#ifdef PDSHELL_HAVE_PETSC
-      else if (c.solver.type == "implicit" && part)
-        res = solve_implicit_petsc(pb, c.solver, log);
-#endif
-      else
-        res = solve_static(pb, c.solver, log);
-      log(fmt::format("{}: {} iterations, relative residual {:.3e}, {:.2f} s", res.solver,
-                      res.iterations, res.residual, res.wall_s));
-    }
+    RunContext run{c, pb, model, out, *outset, start, probes, history, on_step};
+    res = kRunners[static_cast<std::size_t>(kind.kind)](run);
   } catch (...) {
     if (out.writes() && fs::exists(dir / "checkpoint.bin"))
       log(fmt::format("the run did not complete; {} is unchanged. Its last checkpoint: {} "
@@ -614,7 +642,8 @@ int run_case(const std::string& file, const std::string& outdir,
   }
 
   out.points_csv(dir / "points.csv", res.q);
-  if (c.solver.type == "implicit" || c.solver.type == "adr") probes.sample(1, 1.0, 1.0, res.q);
+  if (kind.kind == SolverKind::implicit || kind.kind == SolverKind::adr)
+    probes.sample(1, 1.0, 1.0, res.q);
   if (out.writes()) probes.write(dir / "probes.csv");
   if (!history.empty()) {
     std::vector<std::string> cols = {"step", "time", "factor", "broken_bonds", "new_broken",
@@ -651,13 +680,14 @@ int run_case(const std::string& file, const std::string& outdir,
   // before the commit); a run that stopped early (res.stop_reason) gets its reason as a banner.
   PlotJob plots;
   if (c.output.plots && out.writes()) {
-    const bool energy = c.solver.type == "explicit" && fs::exists(dir / "energy.csv");
+    const bool energy =
+        kind.kind == SolverKind::explicit_dynamics && fs::exists(dir / "energy.csv");
     plots = start_plots(dir / "points.csv", dir, c.name, res.stop_reason,
                         history.empty() ? fs::path() : dir / "history.csv",
                         energy ? dir / "energy.csv" : fs::path());
   }
   if (c.output.vtu) out.vtu(dir / "result.vtu", res.q);
-  if (c.solver.type == "quasi_static") {
+  if (kind.kind == SolverKind::quasi_static) {
     // The final state closes the damage maps (the run may have stopped early on separation).
     if (!c.output.snapshots.empty() && !history.empty() &&
         (snaps.empty() || snaps.back().first < history.back().time)) {
@@ -679,7 +709,7 @@ int run_case(const std::string& file, const std::string& outdir,
   }
   RunInfo info{c.name, c.file,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
-  if (c.solver.type == "explicit") {
+  if (kind.kind == SolverKind::explicit_dynamics) {
     info.dynamic = true;
     info.dt = start.dt;
     info.end_time = start.time;
@@ -693,10 +723,10 @@ int run_case(const std::string& file, const std::string& outdir,
   // The reactions of the final state: under the solver's loads (static), the last step's
   // (quasi-static: computed with its equilibrium), or the end time's load factor (explicit).
   std::vector<Reaction> reactions;
-  if (c.solver.type == "quasi_static") {
+  if (kind.kind == SolverKind::quasi_static) {
     if (!history.empty()) reactions = history.back().supports;
   } else {
-    const double lam = c.solver.type == "explicit"
+    const double lam = kind.kind == SolverKind::explicit_dynamics
                            ? history_factor(c.explicit_dynamics.history, start.time)
                            : 1.0;
     reactions = out.reactions(res.q, lam);
@@ -736,6 +766,14 @@ int run_case(const std::string& file, const std::string& outdir,
   return 0;
 }
 
+
+std::string error_message(const Error& e, const std::string& file) {
+  const std::string& w = e.where();
+  const bool bare_key = !w.empty() && !file.empty() &&
+                        w.find_first_not_of("abcdefghijklmnopqrstuvwxyz_0123456789.") ==
+                            std::string::npos;
+  return bare_key ? file + ": " + e.what() : std::string(e.what());
+}
 
 void set_log_rank(int rank) { g_rank = rank; }
 void log_line(const std::string& s) { log(s); }

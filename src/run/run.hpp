@@ -13,6 +13,11 @@ void log_line(const std::string& s);
 // True while the case is read and checked: an error then is the same on every process.
 bool in_setup();
 
+class Error;
+// What the command line prints for an error of the run with case `file`: an error of a solver or
+// the model that names a bare key of the case ("solver.dt") gets the file in front.
+std::string error_message(const Error& e, const std::string& file);
+
 // `pdshell run`: 0 on success; throws pdshell::Error on bad input or a failed solve.
 int run_case(const std::string& file, const std::string& outdir,
              const std::vector<std::string>& sets, const std::string& restart);

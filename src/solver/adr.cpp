@@ -74,8 +74,8 @@ SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settin
   const auto t0 = Clock::now();
   const std::int64_t n = problem.n_dofs();
   const std::vector<double> lam = adr_masses(problem);
-  const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 1000000;
-  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kAdrDefaultTolerance;
+  const long max_it = settings.max_iterations_for(SolverKind::adr);
+  const double tol = settings.tolerance_for(SolverKind::adr);
 
   SolveResult res;
   res.solver = "adr";

@@ -68,6 +68,9 @@ struct ExplicitSettings {
   // these at every step (t = 0 included); empty: they stay as the case set them.
   std::vector<TemperatureLoad> temperature;
   std::vector<ContactPlane> contact;
+  // The explicit keys of a solver section (the temperatures and contact planes come from the
+  // case's own sections).
+  void read(YamlMap& solver);
 };
 
 // Lumped inertia per point (docs/model.md §4), summed over its owners.

@@ -266,14 +266,12 @@ struct FactorFns {
   BackwardFn backward;
 };
 const FactorFns& factor_fns() {
+  // The force kernel's instruction set (kernel::isa: the CPU's best, or the one requested).
   static const FactorFns fns = [] {
 #if defined(__x86_64__) && defined(__GNUC__)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-        __builtin_cpu_supports("avx512dq"))
-      return FactorFns{forward_avx512, backward_avx512};
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-      return FactorFns{forward_avx2, backward_avx2};
+    const std::string isa = kernel::isa();
+    if (isa == "avx512") return FactorFns{forward_avx512, backward_avx512};
+    if (isa == "avx2") return FactorFns{forward_avx2, backward_avx2};
 #endif
     return FactorFns{forward_baseline, backward_baseline};
   }();
@@ -605,8 +603,8 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const std::int64_t n = problem.n_dofs();
-  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kImplicitDefaultTolerance;
-  const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 2000;
+  const double tol = settings.tolerance_for(SolverKind::implicit);
+  const long max_it = settings.max_iterations_for(SolverKind::implicit);
   const int restart = std::max(5, settings.gmres_restart);
 
   std::vector<std::int64_t> dof_map(n, -1), free_dofs;

@@ -119,8 +119,8 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   const auto t0 = Clock::now();
   const ShellModel& model = *problem.model;
   const std::int64_t n = problem.n_dofs(), n_owned = problem.n_owned_dofs();
-  const double tol = settings.tolerance > 0.0 ? settings.tolerance : kImplicitDefaultTolerance;
-  const long max_it = settings.max_iterations > 0 ? settings.max_iterations : 2000;
+  const double tol = settings.tolerance_for(SolverKind::implicit);
+  const long max_it = settings.max_iterations_for(SolverKind::implicit);
   const int restart = std::max(5, settings.gmres_restart);
   const Comm comm = problem.partition ? problem.partition->comm : Comm{};
   const bool verbose = progress && settings.progress_interval_s > 0.0;

@@ -108,12 +108,9 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
     throw Error("solver.history", "needs at least two (time, factor) points and one step");
   const auto t0 = std::chrono::steady_clock::now();
   SolverSettings in = inner;
-  in.type = qs.inner == "adr_steps" ? "adr" : qs.inner;
+  in.type = qs.inner_kind();
   in.progress_interval_s = 0.0;
-  // Each round re-solves after a few bonds broke; 1e-6 of the cold-start residual decides the
-  // overstressed bonds as well as 1e-8 (the energy release rates then agree to ~1e-5) for
-  // about half the GMRES iterations.
-  if (in.tolerance == 0.0 && in.type == "implicit") in.tolerance = 1e-6;
+  in.equilibrium_step = true;  // its default tolerance (SolverSettings::tolerance_for)
   const double ta = qs.history.front().first, tb = qs.history.back().first;
   SolveResult res;
   std::int64_t broken = 0;
@@ -129,7 +126,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   }
   auto last_report = std::chrono::steady_clock::now();
   std::unique_ptr<AdrStepper> stepper;
-  if (qs.inner == "adr_steps") stepper = std::make_unique<AdrStepper>(problem);
+  if (qs.inner == QuasiStaticSettings::Inner::adr_steps) stepper = std::make_unique<AdrStepper>(problem);
   ImplicitWorkspace workspace;
   double lam_prev = 0.0;
   long total_iterations = 0;
@@ -168,7 +165,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
         hold_free_pieces(model, problem, res.q, pb);
         SolveResult trial;
         try {
-          if (in.type == "implicit") {
+          if (in.type == SolverKind::implicit) {
             // Warm start: this step's last state, or the previous step's scaled to this load.
             std::vector<double> guess;
             if (!res.q.empty()) {
@@ -261,9 +258,9 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                                          "steps")));
     }
   }
-  res.solver = "quasi_static/" + qs.inner;
+  res.solver = std::string("quasi_static/") + qs.inner_name();
   res.iterations = total_iterations;
-  if (progress && qs.inner == "implicit")
+  if (progress && qs.inner == QuasiStaticSettings::Inner::implicit)
     progress(fmt::format("quasi-static: {} solver iterations in all, {} preconditioner "
                          "factorisations", total_iterations, workspace.factorisations));
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -84,9 +84,10 @@ double history_factor(const std::vector<std::pair<double, double>>& h, double t)
 
 SolveResult solve_static(const StaticProblem& problem, const SolverSettings& settings,
                          const ProgressFn& progress) {
-  if (settings.type == "adr") return solve_adr(problem, settings, progress);
-  if (settings.type == "implicit") return solve_implicit(problem, settings, progress);
-  throw Error("solver.type", "unknown solver '" + settings.type + "' (known: implicit, adr)");
+  if (settings.type == SolverKind::adr) return solve_adr(problem, settings, progress);
+  if (settings.type == SolverKind::implicit) return solve_implicit(problem, settings, progress);
+  throw Error("solver.type", std::string("'") + solver_name(settings.type) +
+                                 "' is not a static solver (known: implicit, adr)");
 }
 
 }  // namespace pdshell

@@ -1,5 +1,5 @@
 // What a solver sees: internal forces f_int(q) (the kernel), external nodal loads, constraints.
-// ADR, implicit and (later) explicit solvers share this one interface.
+// ADR, implicit and explicit solvers share this one interface.
 #pragma once
 #include <array>
 #include <functional>
@@ -9,6 +9,7 @@
 
 #include "model/shell_model.hpp"
 #include "parallel/partition.hpp"
+#include "solver/solver_kind.hpp"
 
 namespace pdshell {
 
@@ -89,12 +90,18 @@ struct StaticProblem {
 
 constexpr double kAdrDefaultTolerance = 1e-6;       // solver.tolerance left out, ADR
 constexpr double kImplicitDefaultTolerance = 1e-8;  // solver.tolerance left out, implicit
+// A quasi-static step's implicit solve: each round re-solves after a few bonds broke; 1e-6 of
+// the cold-start residual decides the overstressed bonds as well as 1e-8 (the energy release
+// rates then agree to ~1e-5) for about half the GMRES iterations.
+constexpr double kStepDefaultTolerance = 1e-6;
 
+// The settings every solver kind has (the `solver` section's common keys). The members'
+// initialisers are the defaults; `read` takes them from there, so a default lives in one place.
 struct SolverSettings {
-  std::string type = "implicit";    // implicit | adr | quasi_static
-  double tolerance = 0.0;           // relative residual ||r|| / ||r(q0)||; 0: default
-                                    // (ADR 1e-6, implicit 1e-8)
-  long max_iterations = 0;          // 0: solver default (ADR 1e6, GMRES 2000)
+  SolverKind type = SolverKind::implicit;
+  double tolerance = 0.0;           // relative residual ||r|| / ||r(q0)||; 0: the solver's
+                                    // default (tolerance_for)
+  long max_iterations = 0;          // 0: the solver's default (max_iterations_for)
   int gmres_restart = 60;
   // Implicit preconditioner: bonds up to this many spacings (0: the whole family).
   // 1.5 keeps the 8 nearest neighbours: ~17x fewer factorisation flops than the full family
@@ -103,6 +110,17 @@ struct SolverSettings {
   double progress_interval_s = 2.0; // 0 disables progress output
   // Distributed implicit solves (PETSc, solver/implicit_petsc.hpp): extra PETSc options.
   std::string petsc_options;
+  // Set by the quasi-static solver for its equilibrium solves (not a key).
+  bool equilibrium_step = false;
+
+  // The tolerance and iteration limit that `solver` (implicit or adr) applies: the given ones,
+  // or where they are 0 the defaults (ADR 1e-6 and 10⁶ iterations; implicit 1e-8, a
+  // quasi-static step's 1e-6, and 2000 GMRES iterations). The one place of these defaults.
+  double tolerance_for(SolverKind solver) const;
+  long max_iterations_for(SolverKind solver) const;
+  // Reads the common keys of a solver section (read_solver_section reads `type` and the kind's
+  // own keys first).
+  void read(YamlMap& solver);
 };
 
 struct SolveResult {
@@ -125,13 +143,23 @@ double history_factor(const std::vector<std::pair<double, double>>& history, dou
 // piecewise-linear history factor; at every step the structure is brought to equilibrium, the
 // overstressed bonds break, and equilibrium and breaking repeat until no bond breaks.
 struct QuasiStaticSettings {
+  // Per step: to equilibrium by the implicit solver or ADR, or the seed's scheme (adr_steps: a
+  // fixed number of ADR iterations).
+  enum class Inner { implicit, adr, adr_steps };
   std::vector<std::pair<double, double>> history = {{0.0, 0.0}, {1.0, 1.0}};  // (time, factor)
   int steps = 10;                  // load steps over the history's time span
-  std::string inner = "implicit";  // per step: implicit | adr (to equilibrium), or adr_steps
-                                   // (the seed's scheme: a fixed number of ADR iterations)
+  Inner inner = Inner::implicit;
   int iterations_per_step = 1;     // adr_steps: ADR iterations per load step
   int max_rounds = 200;            // equilibrium/breaking rounds per step
+  // The solver of the equilibrium solves: implicit, or adr (also for adr_steps).
+  SolverKind inner_kind() const { return inner == Inner::implicit ? SolverKind::implicit : SolverKind::adr; }
+  const char* inner_name() const;  // solver.inner: implicit, adr or adr_steps
+  void read(YamlMap& solver);      // the quasi-static keys of a solver section
 };
+
+// A `history` list of a solver section, [[time, factor], ...] with increasing times, into `h`
+// (left as it is when the key is absent).
+void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h);
 
 // A support's reaction (solver/reactions.hpp): the force and moment it exerts on the structure.
 struct Reaction {

@@ -1,5 +1,6 @@
 // A YAML map reader that knows where it is: every error names the file and the dotted key, and
-// finish() rejects keys nobody asked for, listing the known ones (STYLE.md "Model registration").
+// finish() rejects keys nobody asked for, listing the known ones. Every settings struct reads its own
+// section through one (its `read`), with its members' initialisers as the defaults.
 #pragma once
 #include <yaml-cpp/yaml.h>
 

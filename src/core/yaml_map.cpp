@@ -1,4 +1,4 @@
-#include "io/yaml_node.hpp"
+#include "core/yaml_map.hpp"
 
 #include <cctype>
 #include <cmath>
