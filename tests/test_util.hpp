@@ -10,6 +10,9 @@
 #include "model/shell_model.hpp"
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/adr.hpp"
+#include "solver/implicit.hpp"
+#include "solver/quasi_static.hpp"
 
 namespace pdshell::test {
 

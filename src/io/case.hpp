@@ -9,6 +9,7 @@
 #include "solver/explicit.hpp"
 #include "solver/edge_loads.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/quasi_static.hpp"
 
 namespace pdshell {
 

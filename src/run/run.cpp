@@ -13,10 +13,9 @@
 #include <memory>
 #include <optional>
 #include <type_traits>
+#include <Eigen/Eigenvalues>
 #ifdef _OPENMP
 #include <omp.h>
-
-#include <Eigen/Eigenvalues>
 #endif
 
 #include "core/error.hpp"
@@ -30,12 +29,15 @@
 #include "io/vtu.hpp"
 #include "run/problem.hpp"
 #include "run/results.hpp"
-#include "solver/edge_loads.hpp"
 #include "model/fragments.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/comm.hpp"
 #include "parallel/partition.hpp"
+#include "solver/adr.hpp"
+#include "solver/edge_loads.hpp"
 #include "solver/explicit.hpp"
+#include "solver/implicit.hpp"
+#include "solver/quasi_static.hpp"
 #include "solver/static_problem.hpp"
 #ifdef PDSHELL_HAVE_PETSC
 #include "solver/implicit_petsc.hpp"

@@ -9,6 +9,7 @@
 #include "core/progress.hpp"
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/adr.hpp"
 
 namespace pdshell {
 

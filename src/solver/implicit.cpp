@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "model/stiffness.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/implicit.hpp"
 
 // OpenBLAS (CHOLMOD's BLAS on Debian) runs its own thread pool; independent diagonal blocks are
 // factorised side by side with one BLAS thread each (weak: absent with another BLAS).

@@ -11,6 +11,9 @@
 #include "model/damage.hpp"
 #include "solver/static_problem.hpp"
 #include "solver/reactions.hpp"
+#include "solver/adr.hpp"
+#include "solver/implicit.hpp"
+#include "solver/quasi_static.hpp"
 
 namespace pdshell {
 namespace {

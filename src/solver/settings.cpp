@@ -3,6 +3,7 @@
 #include "core/yaml_map.hpp"
 #include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
+#include "solver/quasi_static.hpp"
 
 namespace pdshell {
 

@@ -4,6 +4,8 @@
 
 #include "core/error.hpp"
 #include "model/stiffness.hpp"
+#include "solver/adr.hpp"
+#include "solver/implicit.hpp"
 
 namespace pdshell {
 

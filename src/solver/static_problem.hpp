@@ -139,28 +139,6 @@ using ProgressFn = std::function<void(const std::string&)>;
 // constant beyond the ends, 1 for an empty history.
 double history_factor(const std::vector<std::pair<double, double>>& history, double t);
 
-// Quasi-static loading with bond breaking (docs/model.md §8–9): loads and prescribed DOFs follow a
-// piecewise-linear history factor; at every step the structure is brought to equilibrium, the
-// overstressed bonds break, and equilibrium and breaking repeat until no bond breaks.
-struct QuasiStaticSettings {
-  // Per step: to equilibrium by the implicit solver or ADR, or the seed's scheme (adr_steps: a
-  // fixed number of ADR iterations).
-  enum class Inner { implicit, adr, adr_steps };
-  std::vector<std::pair<double, double>> history = {{0.0, 0.0}, {1.0, 1.0}};  // (time, factor)
-  int steps = 10;                  // load steps over the history's time span
-  Inner inner = Inner::implicit;
-  int iterations_per_step = 1;     // adr_steps: ADR iterations per load step
-  int max_rounds = 200;            // equilibrium/breaking rounds per step
-  // The solver of the equilibrium solves: implicit, or adr (also for adr_steps).
-  SolverKind inner_kind() const { return inner == Inner::implicit ? SolverKind::implicit : SolverKind::adr; }
-  const char* inner_name() const;  // solver.inner: implicit, adr or adr_steps
-  void read(YamlMap& solver);      // the quasi-static keys of a solver section
-};
-
-// A `history` list of a solver section, [[time, factor], ...] with increasing times, into `h`
-// (left as it is when the key is absent).
-void read_history(YamlMap& solver, std::vector<std::pair<double, double>>& h);
-
 // A support's reaction (solver/reactions.hpp): the force and moment it exerts on the structure.
 struct Reaction {
   std::string name;
@@ -168,78 +146,7 @@ struct Reaction {
   std::array<double, 3> moment{};  // about the global origin [N m]
 };
 
-struct HistoryRow {
-  int step = 0;
-  double time = 0.0, factor = 0.0;
-  std::int64_t broken = 0, new_broken = 0;  // directed bonds
-  double max_damage = 0.0;
-  double reaction[3] = {0, 0, 0};  // Σ −f_int on the driven DOFs (prescribed ≠ 0) [N]
-  double applied[3] = {0, 0, 0};   // Σ of the applied nodal forces [N]
-  std::vector<Reaction> supports;  // every support's reaction, then "applied" (empty without
-                                   // equilibrium)
-  // Crack growth from the bonds broken during the run (not the pre-existing ones): a straight
-  // crack of length Δx cuts Nc directed bonds, so extension ≈ (new broken) Δx / Nc. The length
-  // adds the pre-existing segments; the tip is the broken bond (midpoint) farthest from the
-  // first crack segment's centre (or from the first bond that broke).
-  double crack_extension = 0.0, crack_length = 0.0;
-  double tip[3] = {0, 0, 0};
-  bool has_tip = false;
-  // false for the last row of a run that stopped because the cracked structure came apart: its
-  // bond state is the final one, the displacements (and so no reaction) the last equilibrium's.
-  bool equilibrium = true;
-};
-
-// Called after every load step with its row and the equilibrium state.
-using StepFn = std::function<void(const HistoryRow&, const std::vector<double>& q)>;
-
-// Runs the history; `model` is the problem's model (its bond states change). Returns the final
-// state; fills `rows` with one row per step.
-SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
-                               const SolverSettings& inner, const QuasiStaticSettings& qs,
-                               const ProgressFn& progress, std::vector<HistoryRow>* rows,
-                               const StepFn& on_step = nullptr);
-
-SolveResult solve_adr(const StaticProblem& problem, const SolverSettings& settings,
-                      const ProgressFn& progress);
-
-// ADR's stable fictitious masses λ_ii = ¼ Σ_j |K_ij| (Δt = 1) of the problem's structure.
-std::vector<double> adr_masses(const StaticProblem& problem);
-
-// The seed's quasi-static scheme (§7.4): the ADR state (q, v) carries over from one load step to
-// the next and each step runs a fixed number of ADR iterations, so the state trails equilibrium
-// and a crack advances at a rate set by the ADR pseudo-time. Masses from the intact structure.
-class AdrStepper {
- public:
-  explicit AdrStepper(const StaticProblem& problem);
-  // Sets the prescribed DOFs of `pb` (this step's loads), then runs `iterations` iterations.
-  void advance(const StaticProblem& pb, int iterations);
-  std::vector<double> q, v;
-  double residual = 0.0;  // ||r|| over free DOFs after the last iteration [N]
-
- private:
-  std::vector<double> lam_, f_, f_old_;
-  bool started_ = false;
-};
-// Keeps the implicit solver's factorised preconditioner between solves of the same structure
-// (same fixed DOFs) whose bonds change little — the rounds and steps of a quasi-static run.
-// A kept factorisation of the intact stiffness still preconditions the cracked one well; it is
-// renewed when GMRES needs more than three times the iterations it took when fresh.
-class ImplicitWorkspace {
- public:
-  ImplicitWorkspace();
-  ~ImplicitWorkspace();
-  ImplicitWorkspace(const ImplicitWorkspace&) = delete;
-  ImplicitWorkspace& operator=(const ImplicitWorkspace&) = delete;
-  struct Impl;
-  std::unique_ptr<Impl> impl;
-  int factorisations = 0;  // how many times the preconditioner was (re)built
-};
-
-// `guess` (optional, size n_dofs): starting state for the free DOFs (warm start); the relative
-// residual is still measured against the residual of the cold start.
-SolveResult solve_implicit(const StaticProblem& problem, const SolverSettings& settings,
-                           const ProgressFn& progress, ImplicitWorkspace* workspace = nullptr,
-                           const std::vector<double>* guess = nullptr);
+// A plain static solve with settings.type (implicit or adr: solver/implicit.hpp, solver/adr.hpp).
 SolveResult solve_static(const StaticProblem& problem, const SolverSettings& settings,
                          const ProgressFn& progress);
 
