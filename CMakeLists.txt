@@ -70,6 +70,8 @@ add_library(pdshell_lib STATIC
   src/solver/implicit.cpp
   src/solver/quasi_static.cpp
   src/solver/explicit.cpp
+  src/loads/selection.cpp
+  src/loads/loads.cpp
   src/io/atomic_file.cpp
   src/io/csv.cpp
   src/io/vtu.cpp

@@ -2,6 +2,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pdshell {
 
@@ -29,5 +30,12 @@ class Error : public std::runtime_error {
   std::string reason_;
   bool collective_ = false;
 };
+
+// "a, b, c": the known names an error message lists.
+inline std::string join_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
 
 }  // namespace pdshell

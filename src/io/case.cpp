@@ -19,6 +19,8 @@
 #include "geometry/shapes.hpp"
 #include "io/gmsh_reader.hpp"
 #include "geometry/surface.hpp"
+#include "loads/loads.hpp"
+#include "loads/selection.hpp"
 #include "points/joints.hpp"
 #include "core/limits.hpp"
 #include "core/random.hpp"
@@ -27,11 +29,6 @@
 namespace pdshell {
 namespace {
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& e : v) s += (s.empty() ? "" : ", ") + e;
-  return s;
-}
 
 // ks_default: 1 with the corrected formulation, the seed's 5/6 with `formulation: seed`.
 Material read_material(YamlMap m, const std::string& name, double ks_default) {
@@ -79,7 +76,7 @@ struct Reader {
       if (it == material_ids.end()) {
         std::vector<std::string> names;
         for (auto& [k, v] : material_ids) names.push_back(k);
-        part.fail("material", "no material named '" + mn.Scalar() + "' (known: " + join(names) + ")");
+        part.fail("material", "no material named '" + mn.Scalar() + "' (known: " + join_names(names) + ")");
       }
       return it->second;
     }
@@ -91,14 +88,8 @@ struct Reader {
   std::filesystem::path base_dir;  // relative file names in the case are relative to its folder
   std::vector<std::pair<std::string, std::string>> support_sets;  // (support name, its set)
 
-  // Mesh parts, for selections by node or element id: the file's tags -> points. The maps are
+  // Mesh parts, for selections by node or element id (loads/selection.hpp). The maps are
   // made (a second read of the file) only when the case selects by id (`want_ids`).
-  struct MeshIds {
-    std::string file;                // as the case gives it, for messages
-    bool per_node = false;           // points: nodes
-    std::vector<Index> parts;        // the parts made of the mesh
-    std::unordered_map<long long, Index> points;
-  };
   std::vector<MeshIds> meshes;
   bool want_ids = false;
 
@@ -188,24 +179,8 @@ struct Reader {
     };
   }
 
-  // A thickness: a number (m) or a random one, {mean, distribution: uniform | normal,
-  // spread | std, seed}: uniform in [mean − spread, mean + spread], or normal N(mean, std²)
-  // truncated to mean ± 3 std (draws outside are redrawn); one draw per point, in point order,
-  // from std::mt19937_64(seed) (core/random.hpp).
-  struct Thickness {
-    double mean = 0.0, spread = 0.0;
-    bool random = false, normal = false;
-    std::uint64_t seed = 1;
-    std::mt19937_64 gen;
-    double draw() {
-      if (!random) return mean;
-      if (!normal) return mean + spread * (2.0 * uniform01(gen) - 1.0);
-      for (;;) {
-        const double z = standard_normal(gen);
-        if (std::abs(z) <= 3.0) return mean + spread * z;
-      }
-    }
-  };
+  // A thickness (loads/loads.hpp): a number (m) or {mean, distribution: uniform | normal,
+  // spread | std, seed}.
   Thickness read_thickness(YamlMap& part, const std::string& key) {
     Thickness t;
     YAML::Node n = part.raw(key);
@@ -534,7 +509,7 @@ struct Reader {
       ms.flip_normal = g.get_bool("flip_normal", false);
       parametric_surface(ms, sp);
     } else {
-      g.fail("type", "unknown geometry type '" + type + "' (known: " + join(types) + ")");
+      g.fail("type", "unknown geometry type '" + type + "' (known: " + join_names(types) + ")");
     }
     g.finish();
     if (const double hs = part.get_double("horizon_spacing", 0.0); hs != 0.0) {
@@ -545,7 +520,7 @@ struct Reader {
     const std::vector<std::string> edges(sp.edge_names.begin(), sp.edge_names.end());
     auto check_edge = [&](const std::string& key, const std::string& e) {
       if (std::find(edges.begin(), edges.end(), e) == edges.end())
-        part.fail(key, "no edge '" + e + "' (known: " + join(edges) + ")");
+        part.fail(key, "no edge '" + e + "' (known: " + join_names(edges) + ")");
       const int k = static_cast<int>(std::find(edges.begin(), edges.end(), e) - edges.begin());
       if ((k < 2 && sp.closed_s) || (k >= 2 && sp.closed_t))
         part.fail(key, "edge '" + e + "' lies in a closed direction (full revolution)");
@@ -592,328 +567,96 @@ struct Reader {
     part.finish();
   }
 
-  // A named set: exact name, or "<part>.<name>" when the structure has one part.
+  // Selections and sets on the cloud built so far (loads/selection.hpp).
+  Selector selector() const { return Selector(c.cloud, meshes); }
   const std::vector<Index>& find_set(YamlMap& m, const std::string& key, const std::string& name,
                                      bool edges_only) {
-    std::string full = name;
-    if (!c.cloud.sets.count(full) && c.cloud.parts.size() == 1)
-      full = c.cloud.parts[0].name + "." + name;
-    const bool ok = c.cloud.sets.count(full) && (!edges_only || c.cloud.edge_lengths.count(full));
-    if (!ok) {
-      std::vector<std::string> names;
-      for (auto& [k, v] : c.cloud.sets)
-        if (!edges_only || c.cloud.edge_lengths.count(k)) names.push_back(k);
-      m.fail(key, std::string("no ") + (edges_only ? "edge" : "set") + " named '" + name +
-                      "' (known: " + join(names) + ")");
-    }
-    return c.cloud.sets.at(full);
+    return selector().find_set({m.file(), m.path()}, key, name, edges_only);
   }
 
-  // The part a load entry is restricted to: its `part` key, or the part whose set it selects
-  // (`set: panel` or `set: panel.<name>`); -1 for a selection across parts.
-  Index part_index(const std::string& name) const {  // -1: no such part
-    for (std::size_t i = 0; i < c.cloud.parts.size(); ++i)
-      if (c.cloud.parts[i].name == name) return static_cast<Index>(i);
-    return -1;
-  }
-  // The `part` key of an entry (-1 when absent), refused when it names no part.
-  Index part_key(YamlMap& m) const {
-    if (!m.has("part")) return -1;
-    const std::string name = m.require_string("part");
-    const Index k = part_index(name);
-    if (k < 0) m.fail("part", "no part named '" + name + "'");
-    return k;
-  }
-
-  Index part_of_selection(YamlMap& m) {
-    if (m.has("part")) return part_key(m);
-    if (!m.has("set")) return -1;
-    const std::string set = resolved_set_name(m.require_string("set"));
-    if (const Index k = part_index(set); k >= 0) return k;
-    const auto dot = set.find('.');
-    return dot == std::string::npos ? Index{-1} : part_index(set.substr(0, dot));
-  }
-
-  std::string resolved_set_name(const std::string& name) {
-    if (!c.cloud.sets.count(name) && c.cloud.parts.size() == 1)
-      return c.cloud.parts[0].name + "." + name;
-    return name;
-  }
-
-  // The muParser expression m[key] of x, y, z (m) and pi, evaluated at the points `pts`.
-  std::vector<double> point_expression(YamlMap& m, const std::string& key,
-                                       const std::vector<Index>& pts) {
-    const std::string expr = m.require_string(key);
-    std::vector<double> out(pts.size());
-    try {
-      mu::Parser parser;
-      double x = 0, y = 0, z = 0;
-      parser.DefineVar("x", &x);
-      parser.DefineVar("y", &y);
-      parser.DefineVar("z", &z);
-      parser.DefineConst("pi", 3.14159265358979323846);
-      parser.SetExpr(expr);
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        const Vec3& p = c.cloud.x[pts[i]];
-        x = p[0], y = p[1], z = p[2];
-        out[i] = parser.Eval();
-      }
-    } catch (const mu::Parser::exception_type& e) {
-      m.fail(key, "cannot evaluate '" + expr + "': " + e.GetMsg());
-    }
-    return out;
-  }
-
-  // Points selected by the ids of a mesh part's nodes (`points: nodes`) or elements (`points:
-  // elements`): `key` is "nodes" or "elements"; `part` names the part when there are several
-  // meshes (and, for a mesh of several parts, restricts the nodes to that part's).
-  std::vector<Index> select_ids(YamlMap& m, const std::string& key) {
-    const bool nodes = key == "nodes";
-    const char* what = nodes ? "node" : "element";
-    const Index part = part_key(m);
-    const MeshIds* mesh = nullptr;
-    for (const MeshIds& r : meshes)
-      if (part < 0 ? meshes.size() == 1
-                   : std::find(r.parts.begin(), r.parts.end(), part) != r.parts.end())
-        mesh = &r;
-    if (!mesh)
-      m.fail(part < 0 ? key : "part",
-             meshes.empty() ? std::string("selects mesh ") + what +
-                                  " ids, but no part is a mesh (geometry: {type: mesh})"
-             : part < 0     ? "the structure has several meshes: name the part (part: ...)"
-                            : "part '" + c.cloud.parts[part].name + "' is not made of a mesh");
-    if (mesh->per_node != nodes)
-      m.fail(key, "the mesh " + mesh->file + " has one point per " +
-                      (nodes ? "element (points: elements): select by elements"
-                             : "node (points: nodes): select by nodes"));
-    const YAML::Node list = m.raw(key);
-    std::vector<YAML::Node> items;
-    if (list.IsScalar()) items.push_back(list);
-    if (list.IsSequence())
-      for (const auto& n : list) items.push_back(n);
-    if (items.empty())
-      m.fail(key, std::string("expected a list of ") + what + " ids (the mesh file's tags)");
-    std::vector<Index> out;
-    for (const YAML::Node& n : items) {
-      long long id = 0;
-      if (!n.IsScalar() || !YAML::convert<long long>::decode(n, id))
-        m.fail(key, std::string("expected integer ") + what + " ids, found '" +
-                        (n.IsScalar() ? n.Scalar() : std::string("a list or map")) + "'");
-      const auto it = mesh->points.find(id);
-      if (it == mesh->points.end())
-        m.fail(key, std::string("no ") + what + " " + std::to_string(id) + " in the mesh " +
-                        mesh->file + (nodes ? " (or a node of no element of the parts)" : ""));
-      const Index p = it->second;
-      if (part >= 0 && nodes) {
-        bool in = false;
-        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
-          in = in || c.cloud.owner_part[o] == part;
-        if (!in)
-          m.fail(key, "node " + std::to_string(id) + " is not in part '" +
-                          c.cloud.parts[part].name + "'");
-      }
-      if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
-    }
-    return out;
-  }
-
-  // Points selected by `set`, `at` (nearest real point), `box` ([min, max] corners), `where`
-  // (a muParser expression of x, y, z, non-zero where selected), or mesh `nodes` / `elements`.
-  std::vector<Index> select(YamlMap& m, const std::string& default_set) {
+  // A selection as the entry gives it: one of set, at, box, where, nodes, elements (`set`
+  // defaults to `default_set`); `with_part`: the entry may restrict it to a part (`part`),
+  // which a selection by mesh ids always may.
+  Selection read_selection(YamlMap& m, const std::string& default_set, bool with_part = false) {
+    Selection s;
+    s.where = {m.file(), m.path()};
     const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where") +
                       m.has("nodes") + m.has("elements");
     if (given > 1) m.fail("", "give only one of set, at, box, where, nodes, elements");
-    for (const char* key : {"nodes", "elements"})
-      if (m.has(key)) return select_ids(m, key);
+    for (const char* key : {"nodes", "elements"}) {
+      if (!m.has(key)) continue;
+      const bool nodes = std::string(key) == "nodes";
+      const char* what = nodes ? "node" : "element";
+      s.by = nodes ? Selection::By::nodes : Selection::By::elements;
+      if (m.has("part")) s.has_part = true, s.part = m.require_string("part");
+      const YAML::Node list = m.raw(key);
+      std::vector<YAML::Node> items;
+      if (list.IsScalar()) items.push_back(list);
+      if (list.IsSequence())
+        for (const auto& n : list) items.push_back(n);
+      if (items.empty())
+        m.fail(key, std::string("expected a list of ") + what + " ids (the mesh file's tags)");
+      for (const YAML::Node& n : items) {
+        long long id = 0;
+        if (!n.IsScalar() || !YAML::convert<long long>::decode(n, id))
+          m.fail(key, std::string("expected integer ") + what + " ids, found '" +
+                          (n.IsScalar() ? n.Scalar() : std::string("a list or map")) + "'");
+        s.ids.push_back(id);
+      }
+      return s;
+    }
+    if (with_part && m.has("part")) s.has_part = true, s.part = m.require_string("part");
     if (m.has("where")) {
-      std::vector<Index> all(c.cloud.n_points()), out;
-      for (Index p = 0; p < c.cloud.n_points(); ++p) all[p] = p;
-      const std::vector<double> v = point_expression(m, "where", all);
-      for (Index p = 0; p < c.cloud.n_points(); ++p)
-        if (v[p] != 0.0) out.push_back(p);
-      if (out.empty()) m.fail("where", "'" + m.require_string("where") + "' selects no points");
-      return out;
+      s.by = Selection::By::where;
+      s.expression = m.require_string("where");
+      return s;
     }
     if (m.has("at")) {
-      const Vec3 at = m.require_vec3("at");
-      Index best = -1;
-      double bd = std::numeric_limits<double>::max();
-      for (Index p = 0; p < c.cloud.n_points(); ++p) {
-        if (c.cloud.fictitious[p]) continue;
-        const double d = (c.cloud.x[p] - at).squaredNorm();
-        if (d < bd) bd = d, best = p;
-      }
-      if (best < 0) m.fail("at", "the model has no material points");
-      return {best};
+      s.by = Selection::By::at;
+      s.point = m.require_vec3("at");
+      return s;
     }
     if (m.has("box")) {
       YAML::Node b = m.raw("box");
       if (!b.IsSequence() || b.size() != 2 || !b[0].IsSequence() || b[0].size() != 3 ||
           !b[1].IsSequence() || b[1].size() != 3)
         m.fail("box", "expected [[xmin, ymin, zmin], [xmax, ymax, zmax]]");
-      Vec3 lo, hi;
+      s.by = Selection::By::box;
       for (int i = 0; i < 3; ++i) {
-        lo[i] = YamlMap::to_double(b[0][i], m.where("box"));
-        hi[i] = YamlMap::to_double(b[1][i], m.where("box"));
+        s.lo[i] = YamlMap::to_double(b[0][i], m.where("box"));
+        s.hi[i] = YamlMap::to_double(b[1][i], m.where("box"));
       }
-      std::vector<Index> out;
-      for (Index p = 0; p < c.cloud.n_points(); ++p) {
-        const Vec3& x = c.cloud.x[p];
-        if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all()) out.push_back(p);
-      }
-      if (out.empty()) m.fail("box", "selects no points");
-      return out;
+      return s;
     }
-    const std::string name = m.get_string("set", default_set);
-    if (name.empty()) m.fail("set", "missing: give set, at or box");
-    const auto& s = find_set(m, "set", name, false);
-    if (s.empty()) m.fail("set", "set '" + name + "' is empty");
+    s.set_given = m.has("set");
+    s.set = m.get_string("set", default_set);
+    if (s.set.empty()) m.fail("set", "missing: give set, at or box");
     return s;
   }
 
-  // Where read_load adds its forces: c.f_ext, or the channel of an entry with a `history`.
-  std::vector<double>* force_target = nullptr;
+  // Loads, constraints, regions, temperatures, initial velocities: read into specs here,
+  // resolved by loads/loads.hpp in build_case (in the order documented there).
+  std::vector<LoadSpec> loads{};
+  std::vector<ConstraintSpec> constraints{};
+  std::vector<RegionSpec> regions{};
+  std::vector<VelocitySpec> velocities{};
 
-  void add_force(Index p, const Vec3& f, const Vec3& mom) {
-    std::vector<double>& t = force_target ? *force_target : c.f_ext;
-    for (int a = 0; a < 3; ++a) {
-      t[kDofsPerPoint * p + a] += f[a];
-      t[kDofsPerPoint * p + 3 + a] += mom[a];
-    }
-  }
-
-  // An entry's own `history` (quasi-static runs): a channel with its own load factor.
-  LoadChannel* open_channel(YamlMap& m) {
-    if (!m.has("history")) return nullptr;
-    LoadChannel ch;
-    ch.where = m.where("history");
-    read_history(m, ch.history);
-    ch.f_ext.assign(c.f_ext.size(), 0.0);
-    ch.prescribed.assign(c.f_ext.size(), 0.0);
-    c.channels.push_back(std::move(ch));
-    return &c.channels.back();
-  }
-
-  // Seed §7.7, Eq. 63–67: the pressure of a fluid that fills a closed shell and decelerates
-  // with it. Fluid acceleration a (m/s², e.g. upward when a falling egg is stopped), up = a/|a|.
-  // A selected point k whose outward normal n_k faces away from a (c_k = n_k·up < 0) carries
-  // the fluid column between it and the shell's opposite side along up, of height H_k:
-  //   F_z = ρ V_k |a| with V_k = (A_k |c_k|) H_k (the column over the projection of A_k),
-  //   F_n = F_z / |c_k| along n_k, p_k = F_n / A_k = ρ |a| H_k.
-  // H_k: the selected point j on the far side (c_j > 0) nearest to the line x_k + s·up (s > 0),
-  // refined to where that line meets j's tangent plane. Other points get nothing.
-  void read_fluid_inertia(YamlMap& m) {
-    const double rho = m.require_double("density");  // [kg/m³]
-    if (!(rho > 0.0)) m.fail("density", "fluid density must be positive (kg/m^3)");
-    const Vec3 a = m.require_vec3("acceleration");     // [m/s²]
-    if (!(a.norm() > 0.0)) m.fail("acceleration", "must not be zero (m/s^2)");
-    const Vec3 up = a.normalized();
-    const std::vector<Index> pts = select(m, "all");
-    std::vector<Vec3> normal(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      Vec3 nsum = Vec3::Zero();
-      for (Index o = c.cloud.owner_offset[pts[i]]; o < c.cloud.owner_offset[pts[i] + 1]; ++o)
-        nsum += c.cloud.owner_area[o] * c.cloud.owner_normal[o];
-      normal[i] = nsum.normalized();
-    }
-    std::vector<Index> far;  // far-side points, in selection order
-    std::vector<Vec3> far_n;
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      if (normal[i].dot(up) > 0.0) far.push_back(pts[i]), far_n.push_back(normal[i]);
-    // The far points on a grid in the plane normal to up: a loaded point's nearest line
-    // neighbour is searched ring by ring around its cell (not over all far points).
-    const Vec3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
-    auto plane = [&](const Vec3& x) { return std::array<double, 2>{x.dot(e1), x.dot(e2)}; };
-    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-    for (Index p : far) {
-      const auto u = plane(c.cloud.x[p]);
-      for (int d = 0; d < 2; ++d) lo[d] = std::min(lo[d], u[d]), hi[d] = std::max(hi[d], u[d]);
-    }
-    const double extent = far.empty() ? 0.0 : std::max(hi[0] - lo[0], hi[1] - lo[1]);
-    const double cell = extent > 0.0 ? extent / std::max(1.0, std::sqrt(double(far.size()))) : 1.0;
-    const std::string closed_msg =
-        "no selected point lies beyond a loaded point along the acceleration: fluid_inertia "
-        "needs a closed surface with outward normals";
-    if (far.empty()) {  // an open surface (a bowl opening along up), or inward normals
-      bool any_loaded = false;
-      for (const Vec3& nk : normal) any_loaded = any_loaded || nk.dot(up) < 0.0;
-      m.fail("acceleration", any_loaded ? closed_msg
-                                        : "no selected point has its outward normal against "
-                                          "the acceleration (is the normal outward?)");
-    }
-    auto cell_of = [&](const std::array<double, 2>& u) {  // clamped: a far-off point stays in range
-      auto idx = [&](int d) {
-        return std::int64_t(std::clamp(std::floor((u[d] - lo[d]) / cell), -1e15, 1e15));
-      };
-      return std::array<std::int64_t, 2>{idx(0), idx(1)};
-    };
-    const std::int64_t n_cells = far.empty() ? 0 : cell_of({hi[0], hi[1]})[0] + 1;
-    const std::int64_t n_cells_y = far.empty() ? 0 : cell_of({hi[0], hi[1]})[1] + 1;
-    std::vector<std::vector<std::uint32_t>> grid(n_cells * n_cells_y);
-    for (std::size_t i = 0; i < far.size(); ++i) {
-      const auto g = cell_of(plane(c.cloud.x[far[i]]));
-      grid[g[0] * n_cells_y + g[1]].push_back(static_cast<std::uint32_t>(i));
-    }
-    std::size_t n_loaded = 0;
-    for (std::size_t ik = 0; ik < pts.size(); ++ik) {
-      const Index k = pts[ik];
-      const Vec3& nk = normal[ik];
-      const double ck = nk.dot(up);
-      if (!(ck < 0.0)) continue;
-      const Vec3& xk = c.cloud.x[k];
-      // Nearest to the line x_k + s·up (s > 0); ties to the first in selection order.
-      double best = std::numeric_limits<double>::max();
-      std::size_t best_i = far.size();
-      const auto gk = cell_of(plane(xk));
-      const std::int64_t r_max = std::max(n_cells, n_cells_y) + std::abs(gk[0]) + std::abs(gk[1]);
-      for (std::int64_t r = 0; r <= r_max; ++r) {
-        for (std::int64_t gx = gk[0] - r; gx <= gk[0] + r; ++gx)
-          for (std::int64_t gy = gk[1] - r; gy <= gk[1] + r; ++gy) {
-            if (std::max(std::abs(gx - gk[0]), std::abs(gy - gk[1])) != r) continue;  // ring
-            if (gx < 0 || gy < 0 || gx >= n_cells || gy >= n_cells_y) continue;
-            for (std::uint32_t i : grid[gx * n_cells_y + gy]) {
-              const Vec3 d = c.cloud.x[far[i]] - xk;
-              const double s_along = d.dot(up);
-              if (!(s_along > 0.0)) continue;
-              const double perp = (d - s_along * up).squaredNorm();
-              if (perp < best || (perp == best && i < best_i)) best = perp, best_i = i;
-            }
-          }
-        // Points of later rings lie at least r cells away in the plane.
-        const double reach = r * cell;
-        if (best_i < far.size() && best < reach * reach * (1.0 - 1e-12)) break;
-      }
-      double H = -1.0;
-      if (best_i < far.size()) {
-        const Vec3 d = c.cloud.x[far[best_i]] - xk;
-        const double s_along = d.dot(up);
-        const double cn = far_n[best_i].dot(up);
-        H = cn > 0.2 ? far_n[best_i].dot(d) / cn : s_along;  // tangent-plane intersection
-        if (!(H > 0.0)) H = s_along;
-      }
-      if (H < 0.0) m.fail("acceleration", closed_msg);
-      const double p = rho * a.norm() * H;  // [Pa]
-      for (Index o = c.cloud.owner_offset[k]; o < c.cloud.owner_offset[k + 1]; ++o)
-        add_force(k, p * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());
-      ++n_loaded;
-    }
-    if (n_loaded == 0)
-      m.fail("acceleration", "no selected point has its outward normal against the "
-                             "acceleration (is the normal outward?)");
+  void read_history_of(YamlMap& m, bool& has, History& h) {
+    has = m.has("history");
+    if (has) read_history(m, h);
   }
 
   void read_load(YamlMap m) {
     static const std::vector<std::string> types = {"edge_load", "pressure", "point_force",
                                                    "body_force", "gravity", "fluid_inertia"};
+    LoadSpec l;
+    l.where = {m.file(), m.path()};
     const std::string type = m.require_string("type");
-    LoadChannel* ch = open_channel(m);
-    force_target = ch ? &ch->f_ext : nullptr;
+    read_history_of(m, l.has_history, l.history);
     if (type == "edge_load") {
-      const std::string edge = m.require_string("edge");
-      const auto& pts = find_set(m, "edge", edge, true);
-      const std::string name = resolved_set_name(edge);
-      const auto& len = c.cloud.edge_lengths.at(name);
-      const Vec3 p = m.require_vec3("force_per_length");
+      l.kind = LoadSpec::Kind::edge_load;
+      l.edge = m.require_string("edge");
+      l.vector = m.require_vec3("force_per_length");
       // Where the line load acts: on the edge line (the corrected formulation's default: a point
       // of an edge row lies half a cell inside, so it also gets the moment of the load about it,
       // its bending part — the drilling part is left out) or on the edge row's points (the seed).
@@ -921,7 +664,7 @@ struct Reader {
       if (at != "edge" && at != "row")
         m.fail("acts_at", "must be 'edge' (the line load acts on the edge line) or 'row' (on the "
                           "edge row's points), not '" + at + "'");
-      const auto off = c.cloud.edge_offsets.find(name);
+      l.acts_at_edge = at == "edge";
       // The in-plane part on a flat part's generated edge (`in_plane: consistent`, the corrected
       // formulation's default): distributed as the boundary forces of the uniform membrane state
       // it induces, once the model is built (solver/edge_loads.hpp); `row`: on the edge row.
@@ -929,192 +672,110 @@ struct Reader {
       if (in_plane != "consistent" && in_plane != "row")
         m.fail("in_plane", "must be 'consistent' (the boundary forces of the uniform membrane "
                            "state) or 'row' (on the edge row's points), not '" + in_plane + "'");
-      const Index part = pts.empty() ? -1 : c.cloud.owner_part[c.cloud.owner_offset[pts[0]]];
-      bool flat = in_plane == "consistent" && off != c.cloud.edge_offsets.end() && part >= 0;
-      Vec3 nz = Vec3::Zero();
-      for (Index o = 0; flat && o < c.cloud.n_owners(); ++o) {
-        if (c.cloud.owner_part[o] != part) continue;
-        if (nz == Vec3::Zero()) nz = c.cloud.owner_normal[o];
-        flat = (c.cloud.owner_normal[o] - nz).norm() <= 1e-12;
-      }
-      // The edge's outward normal from its first point's offset to the edge line (a row on the
-      // edge itself has none: then the row carries the load).
-      const Vec3 off0 = flat && !off->second.empty() ? off->second[0] : Vec3::Zero();
-      const Vec3 n_edge = off0 - off0.dot(nz) * nz;
-      flat = flat && n_edge.norm() > 0.0;
-      Vec3 p_in = Vec3::Zero();
-      if (flat) {
-        p_in = p - p.dot(nz) * nz;
-        MembraneEdgeLoad ml;
-        ml.edge = pts;
-        ml.part = part;
-        ml.load = p_in;
-        ml.normal = n_edge.normalized();
-        for (double l : len) ml.length += l;
-        ml.channel = ch ? static_cast<int>(c.channels.size()) - 1 : -1;
-        if (p_in.norm() > 0.0) c.membrane_edge_loads.push_back(std::move(ml));
-      }
-      const Vec3 pr = flat ? Vec3(p.dot(nz) * nz) : p;  // what the edge row carries
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        Vec3 mom = Vec3::Zero();
-        if (at == "edge" && off != c.cloud.edge_offsets.end()) {
-          const Index o = c.cloud.owner_offset[pts[i]];
-          const Vec3& nrm = c.cloud.owner_normal[o];
-          mom = off->second[i].cross(pr * len[i]);
-          mom -= mom.dot(nrm) * nrm;
-        }
-        add_force(pts[i], pr * len[i], mom);
-      }
+      l.in_plane_consistent = in_plane == "consistent";
     } else if (type == "pressure") {
-      // A pressure acts on the surface of the part it is given for: at a joint point only that
-      // part's owner is loaded (the other parts' owners there are other surfaces).
-      const double value = m.require_double("value");
-      const Index only = part_of_selection(m);
-      for (Index p : select(m, "all"))
-        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
-          if (only < 0 || c.cloud.owner_part[o] == only)
-            add_force(p, value * c.cloud.owner_area[o] * c.cloud.owner_normal[o], Vec3::Zero());
+      l.kind = LoadSpec::Kind::pressure;
+      l.value = m.require_double("value");
+      l.selection = read_selection(m, "all", true);
     } else if (type == "body_force") {
-      const Vec3 b = m.require_vec3("value");
-      for (Index p : select(m, "all"))
-        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o)
-          add_force(p, b * c.cloud.owner_area[o], Vec3::Zero());
+      l.kind = LoadSpec::Kind::body_force;
+      l.vector = m.require_vec3("value");
+      l.selection = read_selection(m, "all");
     } else if (type == "gravity") {
-      const Vec3 g = m.require_vec3("acceleration");  // [m/s²]: force ρ A h g per owner
-      for (Index p : select(m, "all"))
-        for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o) {
-          const double rho = c.cloud.materials[c.cloud.owner_material[o]].rho;
-          if (!(rho > 0.0)) m.fail("acceleration", "gravity needs a positive material density rho");
-          add_force(p, rho * c.cloud.owner_area[o] * c.cloud.owner_thickness[o] * g, Vec3::Zero());
-        }
+      l.kind = LoadSpec::Kind::gravity;
+      l.vector = m.require_vec3("acceleration");  // [m/s²]
+      l.selection = read_selection(m, "all");
     } else if (type == "fluid_inertia") {
-      read_fluid_inertia(m);
+      l.kind = LoadSpec::Kind::fluid_inertia;
+      l.value = m.require_double("density");  // [kg/m³]
+      if (!(l.value > 0.0)) m.fail("density", "fluid density must be positive (kg/m^3)");
+      l.vector = m.require_vec3("acceleration");  // [m/s²]
+      if (!(l.vector.norm() > 0.0)) m.fail("acceleration", "must not be zero (m/s^2)");
+      l.selection = read_selection(m, "all");
     } else if (type == "point_force") {
-      const Vec3 f = m.get_vec3("force", Vec3::Zero());
-      const Vec3 mom = m.get_vec3("moment", Vec3::Zero());
+      l.kind = LoadSpec::Kind::point_force;
+      l.vector = m.get_vec3("force", Vec3::Zero());
+      l.moment = m.get_vec3("moment", Vec3::Zero());
       if (!m.has("force") && !m.has("moment")) m.fail("force", "give force and/or moment");
-      const auto pts = select(m, "");
-      for (Index p : pts) add_force(p, f / pts.size(), mom / pts.size());
+      l.selection = read_selection(m, "");
     } else {
-      m.fail("type", "unknown load type '" + type + "' (known: " + join(types) + ")");
+      m.fail("type", "unknown load type '" + type + "' (known: " + join_names(types) + ")");
     }
-    force_target = nullptr;
     m.finish();
+    loads.push_back(std::move(l));
   }
 
   void read_constraint(YamlMap m) {
-    const std::vector<Index> pts = select(m, "");  // first: its keys are then known to fail()
-    const int group = static_cast<int>(c.support_names.size());
-    c.support_names.push_back(m.path());
-    for (Index p : pts)
-      if (c.support_of[p] < 0) c.support_of[p] = group;
-    const std::vector<int> ids = parse_dofs(m, "dofs");
-    const double value = m.get_double("value", 0.0);
-    LoadChannel* ch = open_channel(m);
-    for (Index p : pts)
-      for (int id : ids) {
-        const std::int64_t d = kDofsPerPoint * p + id;
-        c.fixed[d] = 1;
-        c.prescribed[d] = ch ? 0.0 : value;
-        for (auto& other : c.channels) other.prescribed[d] = 0.0;  // the last entry wins
-        if (ch) ch->prescribed[d] = value;
-      }
+    ConstraintSpec cs;
+    cs.where = {m.file(), m.path()};
+    cs.selection = read_selection(m, "");
+    cs.dofs = parse_dofs(m, "dofs");
+    cs.value = m.get_double("value", 0.0);
+    read_history_of(m, cs.has_history, cs.history);
     m.finish();
+    constraints.push_back(std::move(cs));
   }
 
-  // A region overrides the thickness (or scales it) and/or the material of the owners of the
-  // selected points, optionally only those of one part: grooves, notches, stiffer patches.
+  // A region: thickness, thickness_factor, material and/or breakable: false on the owners of
+  // the selected points (of one part with `part`).
   void read_region(YamlMap m) {
-    const std::vector<Index> pts = select(m, "");
+    RegionSpec rs;
+    rs.where = {m.file(), m.path()};
+    rs.selection = read_selection(m, "", true);
     const bool has_h = m.has("thickness"), has_f = m.has("thickness_factor");
     if (has_h && has_f) m.fail("thickness_factor", "give thickness or thickness_factor, not both");
-    Thickness h;
-    if (has_h) h = read_thickness(m, "thickness");
-    const double f = has_f ? m.require_double("thickness_factor") : 1.0;
-    if (has_f && !(f > 0.0)) m.fail("thickness_factor", "must be positive");
-    Index mat = -1;
+    rs.has_thickness = has_h;
+    if (has_h) rs.thickness = read_thickness(m, "thickness");
+    rs.thickness_factor = has_f ? m.require_double("thickness_factor") : 1.0;
+    if (has_f && !(rs.thickness_factor > 0.0)) m.fail("thickness_factor", "must be positive");
     if (m.has("material")) {
       const std::string name = m.require_string("material");
       if (!material_ids.count(name)) m.fail("material", "no material named '" + name + "'");
-      mat = material_ids.at(name);
+      rs.material = material_ids.at(name);
     }
-    const Index part = part_key(m);
-    const bool no_fail = !m.get_bool("breakable", true);
-    if (!has_h && !has_f && mat < 0 && !no_fail)
+    rs.no_fail = !m.get_bool("breakable", true);
+    if (!has_h && !has_f && rs.material < 0 && !rs.no_fail)
       m.fail("", "give thickness, thickness_factor, material or breakable: false");
-    // breakable: false — a no-fail zone (around point loads and supports, where a lattice
-    // concentrates strain): the owners get a copy of their material without Gc. A bond breaks
-    // only if one of its ends can, so bonds inside the zone never break.
-    auto no_fail_copy = [&](Index id) {
-      const std::string name = c.cloud.materials[id].name + " (no fail)";
-      for (std::size_t i = 0; i < c.cloud.materials.size(); ++i)
-        if (c.cloud.materials[i].name == name) return static_cast<Index>(i);
-      Material copy = c.cloud.materials[id];
-      copy.name = name;
-      copy.Gc = 0.0;
-      c.cloud.materials.push_back(copy);
-      return static_cast<Index>(c.cloud.materials.size() - 1);
-    };
-    for (Index p : pts) {
-      const double hp = has_h ? h.draw() : 0.0;  // one draw per selected point
-      for (Index o = c.cloud.owner_offset[p]; o < c.cloud.owner_offset[p + 1]; ++o) {
-        if (part >= 0 && c.cloud.owner_part[o] != part) continue;
-        if (has_h) c.cloud.owner_thickness[o] = hp;
-        c.cloud.owner_thickness[o] *= f;
-        if (mat >= 0) c.cloud.owner_material[o] = mat;
-        if (no_fail) c.cloud.owner_material[o] = no_fail_copy(c.cloud.owner_material[o]);
-      }
-    }
     m.finish();
+    regions.push_back(std::move(rs));
   }
 
   // `temperature`: a number (K), one entry {value | expression, selection, history,
-  // interpolation} or a list of them; the entries add up. Returns the entries with their
-  // per-point ΔT (0 outside their selection); `timed` is set when one has a history.
-  std::vector<TemperatureLoad> read_temperature(YAML::Node n, YamlMap& root, bool& timed) {
-    std::vector<TemperatureLoad> loads;
+  // interpolation} or a list of them; the entries add up. `timed` is set when one has a history.
+  std::vector<TemperatureSpec> read_temperature(YAML::Node n, YamlMap& root, bool& timed) {
+    std::vector<TemperatureSpec> specs;
     timed = false;
-    if (!n || n.IsNull()) return loads;
-    const Index np = c.cloud.n_points();
+    if (!n || n.IsNull()) return specs;
     if (n.IsScalar()) {
-      loads.push_back({std::vector<double>(np, YamlMap::to_double(n, root.where("temperature"))),
-                       {}, false});
-      return loads;
+      TemperatureSpec t;
+      t.where = {file, "temperature"};
+      t.value = YamlMap::to_double(n, root.where("temperature"));
+      specs.push_back(std::move(t));
+      return specs;
     }
     auto entry = [&](YamlMap m) {
-      TemperatureLoad l;
-      l.dT.assign(np, 0.0);
+      TemperatureSpec t;
+      t.where = {m.file(), m.path()};
       if (m.has("value") == m.has("expression"))
         m.fail("", "give exactly one of value (K) or expression (of x, y, z in m)");
-      const bool selected = m.has("set") || m.has("at") || m.has("box") || m.has("where") ||
-                            m.has("nodes") || m.has("elements");
-      std::vector<Index> pts;
-      if (selected) {
-        pts = select(m, "");
-      } else {
-        pts.resize(np);
-        for (Index p = 0; p < np; ++p) pts[p] = p;  // fictitious points too: their bonds see T
-      }
-      if (m.has("value")) {
-        const double v = m.require_double("value");
-        for (Index p : pts) l.dT[p] = v;
-      } else {
-        const std::vector<double> v = point_expression(m, "expression", pts);
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          if (!std::isfinite(v[i])) m.fail("expression", "is not finite at a point");
-          l.dT[pts[i]] = v[i];
-        }
-      }
-      read_history(m, l.history);
-      if (!l.history.empty()) timed = true;
+      t.selected = m.has("set") || m.has("at") || m.has("box") || m.has("where") ||
+                   m.has("nodes") || m.has("elements");
+      if (t.selected) t.selection = read_selection(m, "");
+      t.has_value = m.has("value");
+      if (t.has_value)
+        t.value = m.require_double("value");
+      else
+        t.expression = m.require_string("expression");
+      read_history(m, t.history);
+      if (!t.history.empty()) timed = true;
       const std::string interp = m.get_string("interpolation", "linear");
       if (interp != "linear" && interp != "step")
         m.fail("interpolation", "unknown interpolation '" + interp + "' (known: linear, step)");
-      if (m.has("interpolation") && l.history.empty())
+      if (m.has("interpolation") && t.history.empty())
         m.fail("interpolation", "needs a history");
-      l.step = interp == "step";
+      t.step = interp == "step";
       m.finish();
-      loads.push_back(std::move(l));
+      specs.push_back(std::move(t));
     };
     if (n.IsSequence()) {
       for (std::size_t i = 0; i < n.size(); ++i)
@@ -1122,7 +783,7 @@ struct Reader {
     } else {
       entry(YamlMap(n, file, "temperature"));
     }
-    return loads;
+    return specs;
   }
   bool seed = false;  // model.formulation: seed (the seed's defaults, docs/model.md §12)
   double ks_default() const { return seed ? 5.0 / 6.0 : 1.0; }
@@ -1258,15 +919,15 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       if (c.support_of[p] < 0) c.support_of[p] = group;
   }
 
+  // The entries that act on the points: read into specs, then resolved (loads/loads.hpp).
   if (YAML::Node rg = root.raw("regions"); rg && !rg.IsNull()) {
     if (!rg.IsSequence()) root.fail("regions", "expected a list of {set|at|box|where, thickness}");
     for (std::size_t i = 0; i < rg.size(); ++i)
       r.read_region(YamlMap(rg[i], file, "regions." + std::to_string(i)));
   }
   bool timed_temperature = false;
-  std::vector<TemperatureLoad> temperatures =
+  const std::vector<TemperatureSpec> temperature_specs =
       r.read_temperature(root.raw("temperature"), root, timed_temperature);
-  apply_temperatures(temperatures, 0.0, c.cloud.temperature);
   if (YAML::Node cr = root.raw("cracks"); cr && !cr.IsNull()) {
     if (!cr.IsSequence()) root.fail("cracks", "expected a list of {from: [x, y, z], to: [x, y, z]}");
     for (std::size_t i = 0; i < cr.size(); ++i) {
@@ -1289,22 +950,35 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
         r.read_constraint(item);
     }
   }
-
-  if (YAML::Node iv = root.raw("initial_velocity"); iv && !iv.IsNull()) {
+  const YAML::Node iv = root.raw("initial_velocity");
+  if (iv && !iv.IsNull()) {
     if (!iv.IsSequence()) root.fail("initial_velocity", "expected a list of {set|at|box, velocity, angular}");
-    c.initial_velocity.assign(nd, 0.0);
     for (std::size_t i = 0; i < iv.size(); ++i) {
       YamlMap m(iv[i], file, "initial_velocity." + std::to_string(i));
-      const Vec3 v = m.get_vec3("velocity", Vec3::Zero());      // [m/s]
-      const Vec3 w = m.get_vec3("angular", Vec3::Zero());       // [rad/s]
+      VelocitySpec v;
+      v.where = {m.file(), m.path()};
+      v.velocity = m.get_vec3("velocity", Vec3::Zero());  // [m/s]
+      v.angular = m.get_vec3("angular", Vec3::Zero());    // [rad/s]
       if (!m.has("velocity") && !m.has("angular")) m.fail("velocity", "give velocity and/or angular");
-      for (Index p : r.select(m, "all"))
-        for (int a = 0; a < 3; ++a) {
-          c.initial_velocity[kDofsPerPoint * p + a] = v[a];
-          c.initial_velocity[kDofsPerPoint * p + 3 + a] = w[a];
-        }
+      v.selection = r.read_selection(m, "all");
       m.finish();
+      r.velocities.push_back(std::move(v));
     }
+  }
+
+  // Resolved in the order of loads/loads.hpp.
+  const Selector sel = r.selector();
+  for (RegionSpec& rs : r.regions) apply_region(sel, c.cloud, rs);
+  const std::vector<TemperatureLoad> temperatures =
+      resolve_temperatures(sel, c.cloud, temperature_specs);
+  apply_temperatures(temperatures, 0.0, c.cloud.temperature);
+  LoadTargets targets{c.cloud,    c.f_ext,          c.fixed,        c.prescribed,
+                      c.channels, c.membrane_edge_loads, c.support_names, c.support_of};
+  for (const LoadSpec& l : r.loads) apply_load(sel, targets, l);
+  for (const ConstraintSpec& cs : r.constraints) apply_constraint(sel, targets, cs);
+  if (iv && !iv.IsNull()) {
+    c.initial_velocity.assign(nd, 0.0);
+    apply_initial_velocity(sel, r.velocities, c.initial_velocity);
   }
 
   YamlMap solver = root.get_map("solver");
@@ -1361,7 +1035,7 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
         m.fail("name", "must be a non-empty name without commas or quotes (a CSV column prefix)");
       for (const auto& q : c.output.probes)
         if (q.name == probe.name) m.fail("name", "duplicate probe name '" + probe.name + "'");
-      for (Index p : r.select(m, ""))
+      for (Index p : sel.select(r.read_selection(m, "")))
         if (!c.cloud.fictitious[p]) probe.points.push_back(p);
       if (probe.points.empty()) m.fail("", "the probe selects no material points");
       m.finish();
