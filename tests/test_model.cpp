@@ -676,6 +676,25 @@ TEST(Forces, OneAreaGivesTheGatheredBits) {
 // (Args::family_weight; kernel_paths.shared = false: the per-bond arrays), with the same bits.
 // Plate (ω, planar path, mirrored layers' ω (m_k + m_j)/2) and curved panel (ω and k_n, stored
 // frames).
+// The kernel passes are looked up for the model's own paths (kernel::kernels_for, once when
+// it is built): a single planar plate of one area and material takes every fast path, the
+// owner-as-point one included; a path switched off in ModelOptions::kernel_paths is not taken.
+TEST(Forces, KernelPathsAreTheModelsOwn) {
+  const std::string yaml = kernel_path_plate();
+  auto fast = build(yaml);
+  const kernel::Paths& p = fast.model.kernel_paths();
+  EXPECT_EQ(p.frames, kernel::Frames::planar);
+  EXPECT_TRUE(p.one_owner_per_point);
+  EXPECT_TRUE(p.uniform_coef);
+  EXPECT_TRUE(p.one_area);
+  EXPECT_EQ(p.unit_weight, fast.model.unit_weights());
+  auto slow = build_without(yaml, &ModelOptions::KernelPaths::flat);
+  EXPECT_EQ(slow.model.kernel_paths().frames, kernel::Frames::stored);
+  auto gathered = build_without(yaml, &ModelOptions::KernelPaths::uniform);
+  EXPECT_FALSE(gathered.model.kernel_paths().uniform_coef);
+  EXPECT_TRUE(gathered.model.kernel_paths().one_owner_per_point);
+}
+
 // The kernel_isa_* runs: the instruction set asked for through the test runner's environment
 // hook (tests/main.cpp) is the one the kernels run with (avx2 falls back to the scalar kernel on
 // a CPU without it). The default run has nothing to check.

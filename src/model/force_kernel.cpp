@@ -1,5 +1,7 @@
 #include "model/force_kernel.hpp"
 
+#include "model/bond_measures.hpp"
+
 #include <cstdlib>
 #include <cstring>
 
@@ -63,12 +65,9 @@ void dilatation_force_scalar(const Args& a, Index k0, Index k1, double* theta, d
       const double d[3] = {qj[0] - qk[0], qj[1] - qk[1], qj[2] - qk[2]};
       const double sr[3] = {qj[3] + qk[3], qj[4] + qk[4], qj[5] + qk[5]};
       const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
-      const double e = (d[0] * t[0] + d[1] * t[1] + d[2] * t[2]) * inv;
-      const double lambda = (d[0] * p[0] + d[1] * p[1] + d[2] * p[2]) * inv;
-      const double eb = (dr[0] * p[0] + dr[1] * p[1] + dr[2] * p[2]) * inv;
-      const double gamma = (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]) * inv +
-                           0.5 * (sr[0] * p[0] + sr[1] * p[1] + sr[2] * p[2]);
-      const double drill = 0.5 * (sr[0] * n[0] + sr[1] * n[1] + sr[2] * n[2]) - lambda;
+      const BondStrains<double> m = bond_measures(dot3(d, t), dot3(d, p), dot3(d, n), dot3(dr, p),
+                                                  dot3(sr, p), dot3(sr, n), inv);
+      const double e = m.e, eb = m.eb, gamma = m.gamma, drill = m.drill;
       const Coefficients& cj = a.coef[j];
       const double Aj = cj.area;
       const bool ok = a.intact[i];
@@ -161,15 +160,15 @@ void pi_coefficients_baseline(const Args& a, Index k0, Index k1, const double* t
   pi_coefficients_of(a, k0, k1, theta, theta_b);
 }
 
-using DilatationFn = void (*)(const Args&, Index, Index, double*, double*);
-using PiFn = void (*)(const Args&, Index, Index, const double*, const double*);
-using ForceFn = void (*)(const Args&, Index, Index, double*);
+// The scalar kernel's table: one path (it reads every array).
+Kernels scalar_kernels(const Paths&) {
+  return {dilatations_baseline, dilatations_and_forces_baseline, pi_force_scalar,
+          pi_coefficients_baseline};
+}
+
 struct Impl {
-  DilatationFn dilatations;
-  DilatationFn dilatations_and_forces;
-  ForceFn theta_forces;
+  Kernels (*kernels)(const Paths&);
   const char* name;
-  PiFn pi_coefficients;
 };
 
 }  // namespace
@@ -370,13 +369,10 @@ std::string& requested_isa() {
 }
 
 Impl select_impl() {
-  const Impl baseline{dilatations_baseline, dilatations_and_forces_baseline, pi_force_scalar,
-                      "baseline", pi_coefficients_baseline};
+  const Impl baseline{scalar_kernels, "baseline"};
 #ifdef PDSHELL_KERNEL_X86
-  const Impl avx2{avx2::dilatations, avx2::dilatations_and_forces, avx2::theta_forces, "avx2",
-                  avx2::pi_coefficients};
-  const Impl avx512{avx512::dilatations, avx512::dilatations_and_forces, avx512::theta_forces,
-                    "avx512", avx512::pi_coefficients};
+  const Impl avx2{avx2::kernels, "avx2"};
+  const Impl avx512{avx512::kernels, "avx512"};
   __builtin_cpu_init();
   const bool has_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
@@ -397,19 +393,7 @@ const Impl& impl() {
 
 }  // namespace
 
-void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
-  impl().dilatations(a, k0, k1, theta, theta_b);
-}
-void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b) {
-  impl().dilatations_and_forces(a, k0, k1, theta, theta_b);
-}
-void theta_forces(const Args& a, Index p0, Index p1, double* f) {
-  impl().theta_forces(a, p0, p1, f);
-}
-void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta,
-                     const double* theta_b) {
-  impl().pi_coefficients(a, k0, k1, theta, theta_b);
-}
+Kernels kernels_for(const Paths& paths) { return impl().kernels(paths); }
 const char* isa() { return impl().name; }
 void request_isa(const std::string& name) { requested_isa() = name; }
 

@@ -119,20 +119,41 @@ struct Args {
   const double* ab = nullptr;
 };
 
-// Π and Πb of owners [k0, k1) into a.pi_out from θ, θb (the pass that dilatations_and_forces
-// makes unnecessary where a.pi_out is set; the same arithmetic, so the same bits).
-void pi_coefficients(const Args& a, Index k0, Index k1, const double* theta, const double* theta_b);
+// The kernel paths of one model, decided when it is built (ShellModel::choose_kernel_paths)
+// from the model and ModelOptions::kernel_paths: the bond frames stored, or from the positions
+// of a flat or planar model (Args::flat, Args::planar), and the fast paths of Args
+// (unit_weight, uniform_coef, one_area, one_owner_per_point). The scalar kernel has one path.
+enum class Frames { stored = 0, flat = 1, planar = 2 };
+struct Paths {
+  Frames frames = Frames::stored;
+  bool unit_weight = false, uniform_coef = false, one_area = false, one_owner_per_point = false;
+};
 
-// Phase 1 for owners [k0, k1).
-void dilatations(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
-// Phase 1 for owners [k0, k1) together with the terms of phase 2 that do not depend on θ (B, Bα,
-// S, Bb, C; read from the θ-independent fields of `coef`): the forces and moments they give
-// owner k's point go to a.f_owner[6k .. 6k+5]. One pass over the bonds does both; only the Π
-// terms wait for θ.
-void dilatations_and_forces(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
-// The rest of phase 2 for points [p0, p1), after dilatations_and_forces and the Π, Πb fields of
-// `coef`: f[6p .. 6p+5] = Σ over p's owners of f_owner + their Π terms. Writes those points only.
-void theta_forces(const Args& a, Index p0, Index p1, double* f);
+using DilatationFn = void (*)(const Args& a, Index k0, Index k1, double* theta, double* theta_b);
+using ForceFn = void (*)(const Args& a, Index p0, Index p1, double* f);
+using PiFn = void (*)(const Args& a, Index k0, Index k1, const double* theta,
+                      const double* theta_b);
+
+// One model's kernels: the instantiation of each pass for its paths and the instruction set in
+// force (isa()), looked up once in a table (kernels_for). Args must carry the same paths.
+struct Kernels {
+  // Phase 1 for owners [k0, k1): θ, θb.
+  DilatationFn dilatations = nullptr;
+  // Phase 1 for owners [k0, k1) together with the terms of phase 2 that do not depend on θ (B,
+  // Bα, S, Bb, C; read from the θ-independent fields of `coef`): the forces and moments they
+  // give owner k's point go to a.f_owner[6k .. 6k+5]. One pass over the bonds does both; only
+  // the Π terms wait for θ. With a.pi_out it also sets Π and Πb (see Args::pi_out).
+  DilatationFn dilatations_and_forces = nullptr;
+  // The rest of phase 2 for points [p0, p1), after dilatations_and_forces and the Π, Πb fields
+  // of `coef`: f[6p .. 6p+5] = Σ over p's owners of f_owner + their Π terms. Writes those
+  // points only.
+  ForceFn theta_forces = nullptr;
+  // Π and Πb of owners [k0, k1) into a.pi_out from θ, θb (the pass that dilatations_and_forces
+  // makes unnecessary where a.pi_out is set; the same arithmetic, so the same bits).
+  PiFn pi_coefficients = nullptr;
+};
+Kernels kernels_for(const Paths& paths);
+
 // The instruction set the kernels (and the implicit solver's triangular solves) run with:
 // "avx512", "avx2" or "baseline", chosen at the first call.
 const char* isa();

@@ -3,8 +3,9 @@
 // once per instruction set with
 //   PDSHELL_SIMD_NS      namespace of this variant (holding W, V, M, I and the loads below)
 //   PDSHELL_SIMD_TARGET  function attribute that selects the instruction set
-// The arithmetic is that of the scalar kernel in force_kernel.cpp, bond by bond; only the order
-// of the family sums differs (W lane sums, then the lanes in order), the same for any thread count.
+// The bond measures are model/bond_measures.hpp's; the arithmetic is that of the scalar kernel in
+// force_kernel.cpp, bond by bond; only the order of the family sums differs (W lane sums, then
+// the lanes in order), the same for any thread count.
 
 namespace PDSHELL_SIMD_NS {
 
@@ -255,11 +256,11 @@ PDSHELL_SIMD_TARGET void dilatation_force_body(const Args& a, Index k0, Index k1
       const V d0 = v0 - u0, d1 = v1 - u1, d2 = v2 - u2;
       const V s0 = w0 + r0, s1 = w1 + r1, s2 = w2 + r2;
       const V h0 = w0 - r0, h1 = w1 - r1, h2 = w2 - r2;
-      const V e = dot_t<G>(g, d0, d1, d2) * inv;
-      const V lambda = dot_p<G>(g, d0, d1, d2) * inv;
-      const V eb = dot_p<G>(g, h0, h1, h2) * inv;
-      const V gamma = dot_n<G>(g, d0, d1, d2) * inv + 0.5 * dot_p<G>(g, s0, s1, s2);
-      const V drill = 0.5 * dot_n<G>(g, s0, s1, s2) - lambda;
+      const BondStrains<V> m =
+          bond_measures(dot_t<G>(g, d0, d1, d2), dot_p<G>(g, d0, d1, d2), dot_n<G>(g, d0, d1, d2),
+                        dot_p<G>(g, h0, h1, h2), dot_p<G>(g, s0, s1, s2), dot_n<G>(g, s0, s1, s2),
+                        inv);
+      const V &e = m.e, &eb = m.eb, &gamma = m.gamma, &drill = m.drill;
       const V Aj_all = OneArea ? splat(a.area) : gather(cf + 7, jc);  // equal bits either way
       V Aj = select(ok, Aj_all);
       if constexpr (Dil) Aj *= bond_values(dw, c, ln);  // ν A_j (Args::dil_weight)
@@ -371,97 +372,50 @@ PDSHELL_SIMD_FN void dilatation_runs(Index i0, Index i1, Pred&& dil, Fn&& fn) {
   }
 }
 
-template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea, bool Dil>
+// The paths that vary from call to call: a thermal model (Args::thermal) runs the general owner
+// lookup; otherwise Identity (Args::one_owner_per_point) takes the neighbour's point as its owner
+// index.
+template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea, bool Identity, bool Dil>
 PDSHELL_SIMD_TARGET void dilatations_run(const Args& a, Index k0, Index k1, double* th,
                                          double* thb) {
-  // One owner per point (a single part, no joints): the neighbour's point is its owner index.
   if (a.thermal)
     dilatation_force_body<Forces, true, false, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1, th,
                                                                                      thb);
-  else if (a.one_owner_per_point)
-    dilatation_force_body<Forces, false, true, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1, th,
-                                                                                     thb);
   else
-    dilatation_force_body<Forces, false, false, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1,
-                                                                                      th, thb);
+    dilatation_force_body<Forces, false, Identity, UnitWeight, G, Uniform, OneArea, Dil>(a, k0, k1,
+                                                                                         th, thb);
 }
-template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea = false>
-PDSHELL_SIMD_TARGET void dilatations_of(const Args& a, Index k0, Index k1, double* th,
-                                        double* thb) {
+// Phase 1 (with Forces: dilatations_and_forces) on one model's paths, over runs of owners with
+// and without dilatation weights (dilatation_runs).
+template <bool Forces, bool UnitWeight, int G, bool Uniform, bool OneArea, bool Identity>
+PDSHELL_SIMD_TARGET void dilatation_pass(const Args& a, Index k0, Index k1, double* th,
+                                         double* thb) {
   if (!a.dil_weight)
-    return dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, k0, k1, th, thb);
+    return dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, Identity, false>(a, k0, k1,
+                                                                                     th, thb);
   dilatation_runs(k0, k1, [&](Index k) { return a.dil_owner[k] != 0; },
                   [&](Index r0, Index r1, bool dil) {
-                    dil ? dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, true>(a, r0, r1,
-                                                                                        th, thb)
-                        : dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, false>(a, r0, r1,
-                                                                                         th, thb);
+                    dil ? dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, Identity, true>(
+                              a, r0, r1, th, thb)
+                        : dilatations_run<Forces, UnitWeight, G, Uniform, OneArea, Identity,
+                                          false>(a, r0, r1, th, thb);
                   });
 }
-// With uniform coefficients, also the one-area case (Args::one_area: no coefficient gathered at
-// all in phase 1).
-template <bool Forces, bool UnitWeight, int G>
-PDSHELL_SIMD_TARGET void uniform_dilatations_of(const Args& a, Index k0, Index k1, double* th,
-                                                double* thb) {
-  a.one_area ? dilatations_of<Forces, UnitWeight, G, true, true>(a, k0, k1, th, thb)
-             : dilatations_of<Forces, UnitWeight, G, true, false>(a, k0, k1, th, thb);
-}
 
-template <bool Forces, bool UnitWeight>
-PDSHELL_SIMD_TARGET void dilatations_geometry(const Args& a, Index k0, Index k1, double* th,
-                                              double* thb) {
-  // ω and the coefficients are not read without the forces.
-  const bool uniform = Forces && a.uniform_coef;
-  if (a.planar)
-    uniform ? uniform_dilatations_of<Forces, UnitWeight, kPlanar>(a, k0, k1, th, thb)
-            : dilatations_of<Forces, UnitWeight, kPlanar, false>(a, k0, k1, th, thb);
-  else if (a.flat)
-    uniform ? uniform_dilatations_of<Forces, UnitWeight, kFlat>(a, k0, k1, th, thb)
-            : dilatations_of<Forces, UnitWeight, kFlat, false>(a, k0, k1, th, thb);
-  else
-    uniform ? uniform_dilatations_of<Forces, UnitWeight, kStored>(a, k0, k1, th, thb)
-            : dilatations_of<Forces, UnitWeight, kStored, false>(a, k0, k1, th, thb);
-}
-
-PDSHELL_SIMD_TARGET void dilatations(const Args& a, Index k0, Index k1, double* th, double* thb) {
-  dilatations_geometry<false, true>(a, k0, k1, th, thb);
-}
-
-PDSHELL_SIMD_TARGET void dilatations_and_forces(const Args& a, Index k0, Index k1, double* th,
-                                                double* thb) {
-  a.unit_weight ? dilatations_geometry<true, true>(a, k0, k1, th, thb)
-                : dilatations_geometry<true, false>(a, k0, k1, th, thb);
-}
-
-template <bool OneArea, bool Dil>
-PDSHELL_SIMD_TARGET void theta_forces_run(const Args& a, Index p0, Index p1, double* f) {
-  const bool id = a.one_owner_per_point;
-  if (a.planar)
-    id ? pi_force_body<true, kPlanar, OneArea, Dil>(a, p0, p1, f)
-       : pi_force_body<false, kPlanar, OneArea, Dil>(a, p0, p1, f);
-  else if (a.flat)
-    id ? pi_force_body<true, kFlat, OneArea, Dil>(a, p0, p1, f)
-       : pi_force_body<false, kFlat, OneArea, Dil>(a, p0, p1, f);
-  else
-    id ? pi_force_body<true, kStored, OneArea, Dil>(a, p0, p1, f)
-       : pi_force_body<false, kStored, OneArea, Dil>(a, p0, p1, f);
-}
-// Runs of points with and without an owner that has dilatation weights (dilatation_runs).
-template <bool OneArea>
-PDSHELL_SIMD_TARGET void theta_forces_of(const Args& a, Index p0, Index p1, double* f) {
-  if (!a.dil_weight) return theta_forces_run<OneArea, false>(a, p0, p1, f);
+// Phase 2's Π terms on one model's paths, over runs of points with and without an owner that
+// has dilatation weights.
+template <int G, bool OneArea, bool Identity>
+PDSHELL_SIMD_TARGET void theta_pass(const Args& a, Index p0, Index p1, double* f) {
+  if (!a.dil_weight) return pi_force_body<Identity, G, OneArea, false>(a, p0, p1, f);
   auto dil = [&](Index P) {
     for (Index k = a.owner_offset[P]; k < a.owner_offset[P + 1]; ++k)
       if (a.dil_owner[k]) return true;
     return false;
   };
   dilatation_runs(p0, p1, dil, [&](Index r0, Index r1, bool d) {
-    d ? theta_forces_run<OneArea, true>(a, r0, r1, f) : theta_forces_run<OneArea, false>(a, r0, r1, f);
+    d ? pi_force_body<Identity, G, OneArea, true>(a, r0, r1, f)
+      : pi_force_body<Identity, G, OneArea, false>(a, r0, r1, f);
   });
-}
-
-PDSHELL_SIMD_TARGET void theta_forces(const Args& a, Index p0, Index p1, double* f) {
-  a.one_area ? theta_forces_of<true>(a, p0, p1, f) : theta_forces_of<false>(a, p0, p1, f);
 }
 
 // set_pi (force_kernel.cpp) is inlined here and into dilatation_force_body alike.
@@ -469,6 +423,56 @@ PDSHELL_SIMD_TARGET void pi_coefficients(const Args& a, Index k0, Index k1, cons
                                          const double* theta_b) {
   pi_coefficients_of(a, k0, k1, theta, theta_b);
 }
+
+// The dispatch table of this instruction set: the passes of every combination of paths.
+// Phase 1 alone reads neither ω nor the coefficients (unit weight, general coefficients); one
+// area matters only with uniform coefficients (phase 1) and in the Π pass.
+#define PDSHELL_ID(...) {&__VA_ARGS__<false>, &__VA_ARGS__<true>}
+template <bool UnitWeight, int G, bool Uniform, bool OneArea>
+struct ForcesOf {
+  template <bool Identity>
+  PDSHELL_SIMD_TARGET static void run(const Args& a, Index k0, Index k1, double* th, double* thb) {
+    dilatation_pass<true, UnitWeight, G, Uniform, OneArea, Identity>(a, k0, k1, th, thb);
+  }
+};
+template <int G>
+struct DilatationsOf {
+  template <bool Identity>
+  PDSHELL_SIMD_TARGET static void run(const Args& a, Index k0, Index k1, double* th, double* thb) {
+    dilatation_pass<false, true, G, false, false, Identity>(a, k0, k1, th, thb);
+  }
+};
+template <int G, bool OneArea>
+struct ThetaOf {
+  template <bool Identity>
+  PDSHELL_SIMD_TARGET static void run(const Args& a, Index p0, Index p1, double* f) {
+    theta_pass<G, OneArea, Identity>(a, p0, p1, f);
+  }
+};
+#define PDSHELL_FORCES(UW, G)                                                        \
+  {PDSHELL_ID(ForcesOf<UW, G, false, false>::run), PDSHELL_ID(ForcesOf<UW, G, true, false>::run), \
+   PDSHELL_ID(ForcesOf<UW, G, true, true>::run)}
+inline Kernels kernels(const Paths& p) {
+  // [unit weight][frames][0 general, 1 uniform, 2 uniform + one area][identity]
+  static const DilatationFn forces[2][3][3][2] = {
+      {PDSHELL_FORCES(false, kStored), PDSHELL_FORCES(false, kFlat), PDSHELL_FORCES(false, kPlanar)},
+      {PDSHELL_FORCES(true, kStored), PDSHELL_FORCES(true, kFlat), PDSHELL_FORCES(true, kPlanar)}};
+  // [frames][identity]
+  static const DilatationFn dilatations[3][2] = {PDSHELL_ID(DilatationsOf<kStored>::run),
+                                                 PDSHELL_ID(DilatationsOf<kFlat>::run),
+                                                 PDSHELL_ID(DilatationsOf<kPlanar>::run)};
+  // [frames][one area][identity]
+  static const ForceFn theta[3][2][2] = {
+      {PDSHELL_ID(ThetaOf<kStored, false>::run), PDSHELL_ID(ThetaOf<kStored, true>::run)},
+      {PDSHELL_ID(ThetaOf<kFlat, false>::run), PDSHELL_ID(ThetaOf<kFlat, true>::run)},
+      {PDSHELL_ID(ThetaOf<kPlanar, false>::run), PDSHELL_ID(ThetaOf<kPlanar, true>::run)}};
+  const int g = static_cast<int>(p.frames), id = p.one_owner_per_point;
+  const int u = p.uniform_coef ? (p.one_area ? 2 : 1) : 0;
+  return {dilatations[g][id], forces[p.unit_weight][g][u][id], theta[g][p.one_area][id],
+          pi_coefficients};
+}
+#undef PDSHELL_FORCES
+#undef PDSHELL_ID
 
 #undef PDSHELL_SIMD_FN
 

@@ -168,10 +168,10 @@ ShellModel::ShellModel(PointCloud cloud, ModelOptions options, const CorrectionS
     c.c = 0.5 * c_.A_ct[k] * h;
     c.area = A;
   }
-  choose_kernel_paths([](double v) { return v; });
   one_owner_per_point_ = n_own == cloud_.n_points();
   for (Index k = 0; k < n_own && one_owner_per_point_; ++k)
     one_owner_per_point_ = cloud_.owner_point[k] == k;
+  choose_kernel_paths([](double v) { return v; });  // after one_owner_per_point_ (a path)
 }
 
 void ShellModel::refresh_bond_state() {
@@ -273,6 +273,15 @@ void ShellModel::choose_kernel_paths(const std::function<double(double)>& max) {
   share_families(bonds_.offset, simd_weights(),
                  !unit_weight_ && options_.kernel_paths.shared, weight_store_,
                  weight_start_);
+  // The kernels of these paths, from the dispatch table of the instruction set in force.
+  paths_.frames = planar_ ? kernel::Frames::planar
+                 : flat_  ? kernel::Frames::flat
+                          : kernel::Frames::stored;
+  paths_.unit_weight = unit_weight_;
+  paths_.uniform_coef = uniform_coef_;
+  paths_.one_area = one_area_;
+  paths_.one_owner_per_point = one_owner_per_point_;
+  kernels_ = kernel::kernels_for(paths_);
 }
 
 void ShellModel::detect_flat() {
@@ -609,9 +618,9 @@ void ShellModel::dilatations(const kernel::Args& a, double* theta, double* theta
   for (Index k0 = 0; k0 < n_own; k0 += kBlock) {
     const Index k1 = std::min(n_own, k0 + kBlock);
     if (with_forces)
-      kernel::dilatations_and_forces(a, k0, k1, theta, theta_b);
+      kernels_.dilatations_and_forces(a, k0, k1, theta, theta_b);
     else
-      kernel::dilatations(a, k0, k1, theta, theta_b);
+      kernels_.dilatations(a, k0, k1, theta, theta_b);
   }
   if (dilatation_exchange_) dilatation_exchange_(theta, theta_b);
 }
@@ -643,12 +652,12 @@ void ShellModel::forces_with(kernel::Args a, kernel::Coefficients* coef, double*
     a.pi_out = coef;
 #pragma omp parallel for schedule(static)
     for (Index k0 = 0; k0 < n_own; k0 += kBlock)
-      kernel::pi_coefficients(a, k0, std::min(n_own, k0 + kBlock), theta_.data(), theta_b_.data());
+      kernels_.pi_coefficients(a, k0, std::min(n_own, k0 + kBlock), theta_.data(), theta_b_.data());
   }
   const Index n_pts = cloud_.n_points();
 #pragma omp parallel for schedule(static)
   for (Index p0 = 0; p0 < n_pts; p0 += kBlock)
-    kernel::theta_forces(a, p0, std::min(n_pts, p0 + kBlock), f);
+    kernels_.theta_forces(a, p0, std::min(n_pts, p0 + kBlock), f);
 }
 
 std::vector<double> ShellModel::energy_density(const double* q) const {

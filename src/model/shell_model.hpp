@@ -213,6 +213,8 @@ class ShellModel {
   bool unit_weights() const { return unit_weight_; }
   bool uniform_coefficients() const { return uniform_coef_; }
   bool one_area() const { return one_area_; }  // every owner's area the same, bit for bit
+  // The paths the kernels were looked up for (kernel::kernels_for), the flags above.
+  const kernel::Paths& kernel_paths() const { return paths_; }
   // Chooses the paths above. Each process of a distributed model sees only its own points, so
   // distribute_model calls this again with `max` the maximum over the processes (collective):
   // a path is taken where it holds on every process, with values (the normal, the per-area
@@ -225,7 +227,7 @@ class ShellModel {
 
  private:
   // Phase 1 on prepared kernel arguments (then the distributed θ exchange); with_forces: also
-  // phase 2's θ-independent terms per owner into f_owner_ (kernel::dilatations_and_forces).
+  // phase 2's θ-independent terms per owner into f_owner_ (kernel::Kernels::dilatations_and_forces).
   void dilatations(const kernel::Args& a, double* theta, double* theta_b,
                    bool with_forces = false) const;
   template <class Fn>
@@ -253,6 +255,8 @@ class ShellModel {
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
+  kernel::Paths paths_;      // the kernel paths (choose_kernel_paths)
+  kernel::Kernels kernels_;  // their passes, from the dispatch table
   bool unit_weight_ = false;                         // every ω is 1 (kernel fast path)
   bool uniform_coef_ = false;     // θ-independent coefficients x A_k with one x (fast path)
   std::array<double, 5> unit_{};  // that x for b, ba, s, bb, c

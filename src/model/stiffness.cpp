@@ -38,23 +38,20 @@ BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const do
   const double Vj = cloud.owner_thickness[k] * cloud.owner_area[j];
   const double Vk = cloud.owner_thickness[j] * cloud.owner_area[k];
   BondHessian h{};
+  // The gradients: the measures (bond_measures) of each unit DOF vector. u_Q = e_a gives Δu = e_a,
+  // u_P = e_a gives Δu = −e_a; r_Q = e_a gives Δr = Σr = e_a, r_P = e_a gives Δr = −e_a, Σr = e_a.
   for (int a = 0; a < 3; ++a) {
-    // e = Δu·t/ξ
-    h.g[0][a] = -t[a] * inv;
-    h.g[0][6 + a] = t[a] * inv;
-    // e_b = Δr·p/ξ
-    h.g[1][3 + a] = -p[a] * inv;
-    h.g[1][9 + a] = p[a] * inv;
-    // γ = Δu·n/ξ + (r_P + r_Q)·p/2
-    h.g[2][a] = -n[a] * inv;
-    h.g[2][6 + a] = n[a] * inv;
-    h.g[2][3 + a] = 0.5 * p[a];
-    h.g[2][9 + a] = 0.5 * p[a];
-    // D = (r_P + r_Q)·n/2 − Δu·p/ξ
-    h.g[3][a] = p[a] * inv;
-    h.g[3][6 + a] = -p[a] * inv;
-    h.g[3][3 + a] = 0.5 * n[a];
-    h.g[3][9 + a] = 0.5 * n[a];
+    const BondStrains<double> uP = bond_measures(-t[a], -p[a], -n[a], 0.0, 0.0, 0.0, inv);
+    const BondStrains<double> uQ = bond_measures(t[a], p[a], n[a], 0.0, 0.0, 0.0, inv);
+    const BondStrains<double> rP = bond_measures(0.0, 0.0, 0.0, -p[a], p[a], n[a], inv);
+    const BondStrains<double> rQ = bond_measures(0.0, 0.0, 0.0, p[a], p[a], n[a], inv);
+    const BondStrains<double>* col[4] = {&uP, &rP, &uQ, &rQ};  // columns a, 3 + a, 6 + a, 9 + a
+    for (int c = 0; c < 4; ++c) {
+      h.g[0][3 * c + a] = col[c]->e;
+      h.g[1][3 * c + a] = col[c]->eb;
+      h.g[2][3 * c + a] = col[c]->gamma;
+      h.g[3][3 * c + a] = col[c]->drill;
+    }
   }
   // Energy of the pair: A_k V_j (b ξ e² + bb ξ e_b² + Cs/4 ξ γ² + Ct/2 ξ D²) + (k <-> j).
   const double om = b.weight[i];
