@@ -52,6 +52,7 @@ add_library(pdshell_lib STATIC
   src/geometry/surface.cpp
   src/geometry/gmsh.cpp
   src/geometry/shapes.cpp
+  src/geometry/parts.cpp
   src/io/gmsh_reader.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp

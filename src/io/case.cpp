@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "geometry/gmsh.hpp"
+#include "geometry/parts.hpp"
 #include "geometry/shapes.hpp"
 #include "io/gmsh_reader.hpp"
 #include "geometry/surface.hpp"
@@ -88,6 +89,9 @@ struct Reader {
   std::filesystem::path base_dir;  // relative file names in the case are relative to its folder
   std::vector<std::pair<std::string, std::string>> support_sets;  // (support name, its set)
 
+  // The parts as read (geometry/parts.hpp), built in order by build_case; their names so far.
+  std::vector<PartPlan> plans{};
+  std::vector<std::string> part_names{};
   // Mesh parts, for selections by node or element id (loads/selection.hpp). The maps are
   // made (a second read of the file) only when the case selects by id (`want_ids`).
   std::vector<MeshIds> meshes;
@@ -220,6 +224,9 @@ struct Reader {
   // material}]` several parts joined at their shared nodes (add_gmsh_nodes). `sp.thickness` is
   // 0 and `sp.material` -1 where the enclosing part gives none (allowed with `parts` only).
   void read_mesh_part(YamlMap& part, YamlMap& g, const SurfaceSpec& sp) {
+    PartPlan plan;
+    plan.mesh = true;
+    plan.where = part.where("geometry");
     const std::string points = g.get_string("points", "elements");
     if (points != "elements" && points != "nodes")
       g.fail("points", "unknown value '" + points + "' (known: elements, nodes)");
@@ -235,17 +242,18 @@ struct Reader {
       part.fail("clamped", "a mesh part is clamped by geometry.clamped_groups (2D physical "
                            "groups of fictitious elements or nodes)");
     const double hs_all = part.get_double("horizon_spacing", 0.0);
-    const Index first_point = c.cloud.n_points();
-    std::vector<std::string> id_groups;  // the parts' groups, for gmsh_tag_points
-
-    std::vector<Index> added;
-    std::vector<double> spacing_of;  // per added part: horizon_spacing override (0: automatic)
-    GmshMesh mesh;  // read just before the points are built from it (io/gmsh_reader.hpp)
+    std::vector<std::string>& id_groups = plan.id_groups;  // the parts' groups, for the id maps
+    std::vector<double>& spacing_of = plan.spacing_of;  // per part: horizon_spacing (0: automatic)
+    plan.per_node = points == "nodes";
+    plan.clamped = clamped;
+    plan.file_where = g.where("file");
+    plan.clamped_where = g.where("clamped_groups");
+    plan.want_ids = want_ids;
     if (points == "elements") {
       if (g.has("parts"))
         g.fail("parts", "a mesh of several parts needs 'points: nodes' (parts join at nodes)");
       g.finish();
-      GmshPartSpec ms;
+      GmshPartSpec& ms = plan.elements;
       ms.name = sp.name;
       ms.thickness = sp.thickness;
       ms.material = sp.material;
@@ -254,16 +262,15 @@ struct Reader {
       ms.scale = scale;
       ms.orientation_point = orientation;
       ms.fictitious_groups = clamped;
-      for (const auto& G : clamped) support_sets.push_back({sp.name + "." + G, sp.name + "." + G});
       try {
-        mesh = read_gmsh(f);
-        added.push_back(add_gmsh_part(c.cloud, mesh, ms));
+        plan.data = read_gmsh(f);
       } catch (const Error& e) {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
       }
       spacing_of.push_back(hs_all);
+      part_names.push_back(sp.name);
     } else {
-      GmshNodeMeshSpec ns;
+      GmshNodeMeshSpec& ns = plan.nodes;
       ns.file = f;
       ns.scale = scale;
       ns.horizon_factor = sp.horizon_factor;
@@ -278,8 +285,8 @@ struct Reader {
           YamlMap m(list[i], file, g.path() + ".parts." + std::to_string(i));
           GmshNodePartSpec ps;
           ps.name = m.require_string("name");
-          for (const auto& p : c.cloud.parts)
-            if (p.name == ps.name) m.fail("name", "duplicate part name '" + ps.name + "'");
+          for (const auto& name : part_names)
+            if (name == ps.name) m.fail("name", "duplicate part name '" + ps.name + "'");
           for (const auto& q : ns.parts)
             if (q.name == ps.name) m.fail("name", "duplicate part name '" + ps.name + "'");
           ps.groups = m.get_string_list("groups");
@@ -305,94 +312,21 @@ struct Reader {
           id_groups.insert(id_groups.end(), ps.groups.begin(), ps.groups.end());
           ns.parts.push_back(std::move(ps));
         }
+        for (const auto& ps : ns.parts) part_names.push_back(ps.name);
       } else {
         spacing_of.push_back(hs_all);
+        part_names.push_back(sp.name);
       }
       g.finish();
       try {
-        mesh = read_gmsh(f);
-        added = add_gmsh_nodes(c.cloud, mesh, ns);
+        plan.data = read_gmsh(f);
       } catch (const Error& e) {
         throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
       }
     }
-    MeshIds ids{g.get_string("file", ""), points == "nodes", added, {}};
-    if (want_ids) {
-      try {
-        ids.points = gmsh_tag_points(mesh, ids.per_node, id_groups, c.cloud, first_point,
-                                     c.cloud.n_points(), scale, f.string());
-      } catch (const Error& e) {
-        throw Error(g.where("file") + " (" + e.where() + ")", e.reason());
-      }
-    }
-    meshes.push_back(std::move(ids));
-    std::vector<char> fixed(c.cloud.n_points(), 0);
-    for (Index k : added)
-      for (Index p : c.cloud.sets[c.cloud.parts[k].name + ".fictitious"])
-        if (!fixed[p]) {
-          fixed[p] = 1;
-          layer_dofs.push_back({p, {0, 1, 2, 3, 4, 5}});
-        }
-    for (std::size_t i = 0; i < added.size(); ++i)
-      if (spacing_of[i] > 0.0) c.cloud.parts[added[i]].spacing = spacing_of[i];
-    if (points == "nodes" && !clamped.empty())
-      for (Index k : added)
-        support_sets.push_back({c.cloud.parts[k].name + ".clamped",
-                                c.cloud.parts[k].name + ".fictitious"});
-    for (const std::string& group : clamped)
-      for (Index k : added) warn_narrow_clamp(g, group, k);
+    plan.file_given = g.get_string("file", "");
+    plans.push_back(std::move(plan));
     part.finish();
-  }
-
-  // A clamped group narrower than the horizon leaves the families of the material points next
-  // to it reaching past the clamp (a softer support than intended): a warning. The group's width
-  // is how far its fictitious points of part k lie from the part's nearest material point (N
-  // rows of elements of side h: N h, with points per element or per node).
-  void warn_narrow_clamp(YamlMap& g, const std::string& group, Index k) {
-    const Part& part = c.cloud.parts[k];
-    const auto fict = c.cloud.sets.find(part.name + "." + group);
-    const auto real = c.cloud.sets.find(part.name);
-    if (fict == c.cloud.sets.end() || real == c.cloud.sets.end() || real->second.empty()) return;
-    const double delta = part.delta();
-    // Hash grid of the material points, cell δ: a point within δ is in the 27 cells around.
-    auto cell = [delta](const Vec3& x, int d) {
-      return static_cast<std::int64_t>(std::floor(x[d] / delta));
-    };
-    auto key = [](std::int64_t i, std::int64_t j, std::int64_t l) {
-      return (i * 73856093) ^ (j * 19349663) ^ (l * 83492791);
-    };
-    std::unordered_multimap<std::int64_t, Index> grid;
-    for (Index p : real->second)
-      grid.insert({key(cell(c.cloud.x[p], 0), cell(c.cloud.x[p], 1), cell(c.cloud.x[p], 2)), p});
-    double width = 0.0;
-    for (Index f : fict->second) {
-      if (!c.cloud.fictitious[f]) continue;
-      const Vec3& x = c.cloud.x[f];
-      double d2 = std::numeric_limits<double>::infinity();
-      for (int di = -1; di <= 1; ++di)
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int dl = -1; dl <= 1; ++dl) {
-            const auto range =
-                grid.equal_range(key(cell(x, 0) + di, cell(x, 1) + dj, cell(x, 2) + dl));
-            for (auto it = range.first; it != range.second; ++it)
-              d2 = std::min(d2, (c.cloud.x[it->second] - x).squaredNorm());
-          }
-      if (!(d2 < delta * delta)) return;  // a point at least δ from the material: wide enough
-      width = std::max(width, std::sqrt(d2));
-    }
-    if (width == 0.0 || width >= delta * (1.0 - 1e-9)) return;
-    auto num = [](double v) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", v);
-      return std::string(buf);
-    };
-    c.warnings.push_back(
-        g.where("clamped_groups") + ": the clamped group \"" + group + "\" of part \"" +
-        part.name + "\" is " + num(width) + " m wide (its points lie at most that far from the " +
-        "part's material points), narrower than the horizon delta = " + num(delta) +
-        " m: the families next to it reach past the clamp, a softer support (clamp at least " +
-        std::to_string(static_cast<int>(std::ceil(part.horizon_factor - 1e-9))) +
-        " rows of elements, ceil(m))");
   }
 
   // A part whose geometry is a mesh of several parts (`points: nodes` with `parts`): there the
@@ -427,8 +361,8 @@ struct Reader {
     if (!(sp.horizon_factor >= 1.0))
       part.fail("horizon_factor", "horizon factor m must be >= 1 (the horizon must not be smaller "
                                   "than the spacing)");
-    for (const auto& p : c.cloud.parts)
-      if (p.name == sp.name && !multi) part.fail("name", "duplicate part name '" + sp.name + "'");
+    for (const auto& name : part_names)
+      if (name == sp.name && !multi) part.fail("name", "duplicate part name '" + sp.name + "'");
 
     const double horizon_spacing = part.get_double("horizon_spacing", 0.0);
     if (horizon_spacing < 0.0) part.fail("horizon_spacing", "must be positive");
@@ -552,18 +486,12 @@ struct Reader {
       for (std::size_t k = 0; k < i; ++k)
         if (sp.supports[i].edge == sp.supports[k].edge)
           part.fail("supports", "edge '" + sp.supports[i].edge + "' has two supports");
-    for (const auto& es : sp.supports)
-      support_sets.push_back({sp.name + "." + es.edge, sp.name + "." + es.edge + ".layers"});
-    try {
-      add_surface(c.cloud, sp, &layer_dofs, &c.cloud.ghosts);
-    } catch (const Error& e) {
-      throw Error(part.where("geometry"), e.reason());
-    }
-    if (thick.random) {  // the owners of the new part, in point order
-      const Index id = static_cast<Index>(c.cloud.parts.size()) - 1;
-      for (Index o = 0; o < c.cloud.n_owners(); ++o)
-        if (c.cloud.owner_part[o] == id) c.cloud.owner_thickness[o] = thick.draw();
-    }
+    PartPlan plan;
+    plan.where = part.where("geometry");
+    plan.surface = std::move(sp);
+    plan.thickness = thick;
+    part_names.push_back(plan.surface.name);
+    plans.push_back(std::move(plan));
     part.finish();
   }
 
@@ -833,8 +761,8 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   for (const auto& o : overrides) apply_override(doc, o, file);
   Case c;
   c.file = path;
-  Reader r{c, file, {}, kDefaultHorizonFactor, {}, path.has_parent_path() ? path.parent_path() : ".", {}, {},
-           false};
+  Reader r{c, file, {}, kDefaultHorizonFactor, {},
+           path.has_parent_path() ? path.parent_path() : ".", {}, {}, {}, {}, false};
   r.want_ids = selects_ids(doc);
   YamlMap root(doc, file, "");
 
@@ -880,6 +808,9 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       r.read_part(YamlMap(parts[i], file, "parts." + std::to_string(i)),
                   "part" + std::to_string(i));
   }
+  PartOutputs built{r.layer_dofs, r.support_sets, r.meshes, c.warnings};
+  for (PartPlan& plan : r.plans) add_part(c.cloud, plan, built);
+  r.plans.clear();
   if (c.cloud.parts.size() > 1) {
     double smin = c.cloud.parts[0].spacing;
     for (const auto& p : c.cloud.parts) smin = std::min(smin, p.spacing);

@@ -6,18 +6,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "core/random.hpp"
 
 namespace pdshell {
-
-double Thickness::draw() {
-  if (!random) return mean;
-  if (!normal) return mean + spread * (2.0 * uniform01(gen) - 1.0);
-  for (;;) {
-    const double z = standard_normal(gen);
-    if (std::abs(z) <= 3.0) return mean + spread * z;
-  }
-}
 
 namespace {
 

@@ -10,27 +10,16 @@
 // The consistent in-plane edge loads wait for the model (solver/edge_loads.hpp).
 #pragma once
 #include <cstdint>
-#include <random>
 #include <utility>
 #include <vector>
 
+#include "geometry/parts.hpp"
 #include "loads/selection.hpp"
 #include "solver/edge_loads.hpp"
 #include "solver/explicit.hpp"
 #include "solver/static_problem.hpp"
 
 namespace pdshell {
-
-// A thickness: a number (m) or a random one, uniform in [mean − spread, mean + spread], or
-// normal N(mean, spread²) truncated to mean ± 3 spread (draws outside are redrawn); one draw per
-// point, in point order, from std::mt19937_64(seed) (core/random.hpp).
-struct Thickness {
-  double mean = 0.0, spread = 0.0;
-  bool random = false, normal = false;
-  std::uint64_t seed = 1;
-  std::mt19937_64 gen;
-  double draw();
-};
 
 using History = std::vector<std::pair<double, double>>;  // (time, factor)
 

@@ -2,10 +2,10 @@
 // case entry and resolved on the point cloud. Every error names the entry's file and key.
 #pragma once
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "core/types.hpp"
+#include "geometry/parts.hpp"
 #include "points/point_cloud.hpp"
 
 namespace pdshell {
@@ -15,14 +15,6 @@ struct Where {
   std::string file, path;
   std::string at(const std::string& key) const;
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
-};
-
-// A mesh part's ids, for selections by node or element id: the file's tags -> points.
-struct MeshIds {
-  std::string file;                // as the case gives it, for messages
-  bool per_node = false;           // points: nodes
-  std::vector<Index> parts;        // the parts made of the mesh
-  std::unordered_map<long long, Index> points;
 };
 
 // One of `set`, `at` (the nearest material point), `box` ([min, max] corners), `where` (a
