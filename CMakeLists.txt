@@ -82,6 +82,7 @@ add_library(pdshell_lib STATIC
   src/io/checkpoint.cpp
   src/parallel/partition.cpp
   src/run/problem.cpp
+  src/run/case_build.cpp
 )
 target_compile_features(pdshell_lib PUBLIC cxx_std_20)
 target_include_directories(pdshell_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "io/case.hpp"
+#include "run/case_build.hpp"
 #include "model/shell_model.hpp"
 
 using namespace pdshell;

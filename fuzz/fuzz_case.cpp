@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/limits.hpp"
 #include "io/case.hpp"
+#include "run/case_build.hpp"
 
 namespace {
 bool yaml_fatal = false;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "io/case.hpp"
+#include "run/case_build.hpp"
 #include "model/shell_model.hpp"
 #include "parallel/partition.hpp"
 #include "test_util.hpp"

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io/case.hpp"
+#include "run/case_build.hpp"
 #include "run/problem.hpp"
 #include "model/shell_model.hpp"
 #include "model/stiffness.hpp"

@@ -22,7 +22,6 @@
 #include "geometry/surface.hpp"
 #include "loads/loads.hpp"
 #include "loads/selection.hpp"
-#include "points/joints.hpp"
 #include "core/limits.hpp"
 #include "core/random.hpp"
 #include "core/yaml_map.hpp"
@@ -59,7 +58,7 @@ Material read_material(YamlMap m, const std::string& name, double ks_default) {
 
 
 struct Reader {
-  Case& c;
+  CaseSpec& c;
   std::string file;
   std::map<std::string, Index> material_ids;
   double default_m = kDefaultHorizonFactor;
@@ -67,10 +66,10 @@ struct Reader {
   Index material_of(YamlMap& part) {
     YAML::Node mn = part.raw("material");
     if (mn && mn.IsMap()) {
-      c.cloud.materials.push_back(
+      c.materials.push_back(
           read_material(YamlMap(mn, file, part.path() + ".material"), part.path() + ".material",
                         ks_default()));
-      return static_cast<Index>(c.cloud.materials.size() - 1);
+      return static_cast<Index>(c.materials.size() - 1);
     }
     if (mn && mn.IsScalar()) {
       auto it = material_ids.find(mn.Scalar());
@@ -85,16 +84,12 @@ struct Reader {
     part.fail("material", "missing material: give one here, or a top-level 'material:' section");
   }
 
-  std::vector<std::pair<Index, std::vector<int>>> layer_dofs;  // fictitious point -> fixed DOFs
   std::filesystem::path base_dir;  // relative file names in the case are relative to its folder
-  std::vector<std::pair<std::string, std::string>> support_sets;  // (support name, its set)
 
   // The parts as read (geometry/parts.hpp), built in order by build_case; their names so far.
   std::vector<PartPlan> plans{};
   std::vector<std::string> part_names{};
-  // Mesh parts, for selections by node or element id (loads/selection.hpp). The maps are
-  // made (a second read of the file) only when the case selects by id (`want_ids`).
-  std::vector<MeshIds> meshes;
+  // Mesh parts get id maps (a second read of the file) only when the case selects by id.
   bool want_ids = false;
 
   static std::vector<int> parse_dofs(YamlMap& m, const std::string& key) {
@@ -495,13 +490,6 @@ struct Reader {
     part.finish();
   }
 
-  // Selections and sets on the cloud built so far (loads/selection.hpp).
-  Selector selector() const { return Selector(c.cloud, meshes); }
-  const std::vector<Index>& find_set(YamlMap& m, const std::string& key, const std::string& name,
-                                     bool edges_only) {
-    return selector().find_set({m.file(), m.path()}, key, name, edges_only);
-  }
-
   // A selection as the entry gives it: one of set, at, box, where, nodes, elements (`set`
   // defaults to `default_set`); `with_part`: the entry may restrict it to a part (`part`),
   // which a selection by mesh ids always may.
@@ -755,14 +743,15 @@ bool selects_ids(const YAML::Node& n) {
   return false;
 }
 
-Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::path& path,
-                const std::vector<std::string>& overrides) {
+CaseSpec read_spec(YAML::Node doc, const std::string& file, const std::filesystem::path& path,
+                   const std::vector<std::string>& overrides) {
   if (!doc || !doc.IsMap()) throw Error(file, "expected a YAML map of sections at the top level");
   for (const auto& o : overrides) apply_override(doc, o, file);
-  Case c;
+  CaseSpec c;
   c.file = path;
-  Reader r{c, file, {}, kDefaultHorizonFactor, {},
-           path.has_parent_path() ? path.parent_path() : ".", {}, {}, {}, {}, false};
+  c.where_file = file;
+  Reader r{c, file, {}, kDefaultHorizonFactor,
+           path.has_parent_path() ? path.parent_path() : ".", {}, {}, false};
   r.want_ids = selects_ids(doc);
   YamlMap root(doc, file, "");
 
@@ -775,21 +764,19 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
   ModelSection model;
   YamlMap model_map = root.get_map("model");
   model.read(model_map);
-  c.model = model.options;
   r.default_m = model.horizon_factor;
   r.seed = model.seed();
-  const double join_tol = model.join_tolerance;
 
   if (root.has("material")) {
-    c.cloud.materials.push_back(read_material(root.require_map("material"), "default", r.ks_default()));
+    c.materials.push_back(read_material(root.require_map("material"), "default", r.ks_default()));
     r.material_ids["default"] = 0;
   }
   if (root.has("materials")) {
     YamlMap mats = root.require_map("materials");
     for (const auto& kv : doc["materials"]) {
       const std::string name = kv.first.as<std::string>();
-      c.cloud.materials.push_back(read_material(mats.require_map(name), name, r.ks_default()));
-      r.material_ids[name] = static_cast<Index>(c.cloud.materials.size() - 1);
+      c.materials.push_back(read_material(mats.require_map(name), name, r.ks_default()));
+      r.material_ids[name] = static_cast<Index>(c.materials.size() - 1);
     }
     mats.finish();
   }
@@ -808,48 +795,6 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       r.read_part(YamlMap(parts[i], file, "parts." + std::to_string(i)),
                   "part" + std::to_string(i));
   }
-  PartOutputs built{r.layer_dofs, r.support_sets, r.meshes, c.warnings};
-  for (PartPlan& plan : r.plans) add_part(c.cloud, plan, built);
-  r.plans.clear();
-  if (c.cloud.parts.size() > 1) {
-    double smin = c.cloud.parts[0].spacing;
-    for (const auto& p : c.cloud.parts) smin = std::min(smin, p.spacing);
-    std::vector<Index> joined;
-    join_parts(c.cloud, join_tol * smin, &r.layer_dofs, &c.cloud.ghosts, &joined);
-    for (auto& mesh : r.meshes)
-      for (auto& [tag, p] : mesh.points) p = joined[p];
-  }
-  c.cloud.finalize();
-  {  // The families' size before they are built: π m² bonds per point, at most the part's points.
-    std::vector<double> n_part(c.cloud.parts.size(), 0.0);
-    for (Index o = 0; o < c.cloud.n_owners(); ++o) n_part[c.cloud.owner_part[o]] += 1.0;
-    std::int64_t nb = 0;
-    for (std::size_t k = 0; k < n_part.size(); ++k)
-      nb += estimate_bonds(n_part[k], c.cloud.parts[k].horizon_factor);
-    check_memory(file + ": model", estimate_memory(c.cloud.n_points(), nb), SolverMemory::none, "");
-  }
-  auto& real = c.cloud.sets["all"];
-  for (Index p = 0; p < c.cloud.n_points(); ++p)
-    if (!c.cloud.fictitious[p]) real.push_back(p);
-
-  const std::int64_t nd = std::int64_t{kDofsPerPoint} * c.cloud.n_points();
-  c.f_ext.assign(nd, 0.0);
-  c.fixed.assign(nd, 0);
-  c.prescribed.assign(nd, 0.0);
-  for (const auto& [p, dofs] : r.layer_dofs)
-    for (int a : dofs) c.fixed[kDofsPerPoint * p + a] = 1;
-  for (const auto& g : c.cloud.ghosts)  // dependent DOFs: not unknowns of the solvers
-    for (int a = 0; a < kDofsPerPoint; ++a) c.fixed[kDofsPerPoint * g.point + a] = 1;
-  c.support_of.assign(c.cloud.n_points(), -1);
-  for (const auto& [name, set] : r.support_sets) {
-    const auto it = c.cloud.sets.find(set);
-    if (it == c.cloud.sets.end()) continue;
-    const int group = static_cast<int>(c.support_names.size());
-    c.support_names.push_back(name);
-    for (Index p : it->second)
-      if (c.support_of[p] < 0) c.support_of[p] = group;
-  }
-
   // The entries that act on the points: read into specs, then resolved (loads/loads.hpp).
   if (YAML::Node rg = root.raw("regions"); rg && !rg.IsNull()) {
     if (!rg.IsSequence()) root.fail("regions", "expected a list of {set|at|box|where, thickness}");
@@ -857,15 +802,14 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       r.read_region(YamlMap(rg[i], file, "regions." + std::to_string(i)));
   }
   bool timed_temperature = false;
-  const std::vector<TemperatureSpec> temperature_specs =
-      r.read_temperature(root.raw("temperature"), root, timed_temperature);
+  c.temperatures = r.read_temperature(root.raw("temperature"), root, timed_temperature);
   if (YAML::Node cr = root.raw("cracks"); cr && !cr.IsNull()) {
     if (!cr.IsSequence()) root.fail("cracks", "expected a list of {from: [x, y, z], to: [x, y, z]}");
     for (std::size_t i = 0; i < cr.size(); ++i) {
       YamlMap m(cr[i], file, "cracks." + std::to_string(i));
       const Vec3 a = m.require_vec3("from"), b = m.require_vec3("to");
       if ((b - a).norm() == 0.0) m.fail("to", "the crack has zero length");
-      c.model.cracks.push_back({a, b});
+      model.options.cracks.push_back({a, b});
       m.finish();
     }
   }
@@ -897,35 +841,23 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     }
   }
 
-  // Resolved in the order of loads/loads.hpp.
-  const Selector sel = r.selector();
-  for (RegionSpec& rs : r.regions) apply_region(sel, c.cloud, rs);
-  const std::vector<TemperatureLoad> temperatures =
-      resolve_temperatures(sel, c.cloud, temperature_specs);
-  apply_temperatures(temperatures, 0.0, c.cloud.temperature);
-  LoadTargets targets{c.cloud,    c.f_ext,          c.fixed,        c.prescribed,
-                      c.channels, c.membrane_edge_loads, c.support_names, c.support_of};
-  for (const LoadSpec& l : r.loads) apply_load(sel, targets, l);
-  for (const ConstraintSpec& cs : r.constraints) apply_constraint(sel, targets, cs);
-  if (iv && !iv.IsNull()) {
-    c.initial_velocity.assign(nd, 0.0);
-    apply_initial_velocity(sel, r.velocities, c.initial_velocity);
-  }
-
   YamlMap solver = root.get_map("solver");
   read_solver_section(solver, {c.solver, c.quasi_static, c.explicit_dynamics});
   const SolverKindInfo& kind = solver_kind(c.solver.type);
-  if (!c.channels.empty() && !kind.load_channels)
-    throw Error(c.channels.front().where,
+  const Where* channel = nullptr;  // the first entry with its own history
+  for (const LoadSpec& l : r.loads)
+    if (l.has_history && !channel) channel = &l.where;
+  for (const ConstraintSpec& cs : r.constraints)
+    if (cs.has_history && !channel) channel = &cs.where;
+  if (channel && !kind.load_channels)
+    throw Error(channel->at("history"),
                 "an entry's own history needs solver.type: quasi_static (other solvers scale "
                 "every load by solver.history, or solve once)");
   solver.finish();
-  if (timed_temperature) {
-    if (!kind.dynamic)
-      root.fail("temperature", "a temperature history needs the explicit solver (solver.type: "
-                               "explicit); static solvers take a constant field");
-    c.explicit_dynamics.temperature = temperatures;
-  }
+  if (timed_temperature && !kind.dynamic)
+    root.fail("temperature", "a temperature history needs the explicit solver (solver.type: "
+                             "explicit); static solvers take a constant field");
+  c.timed_temperature = timed_temperature;
   if (YAML::Node ct = root.raw("contact"); ct && !ct.IsNull()) {
     if (!kind.dynamic)
       root.fail("contact", "only the explicit solver (solver.type: explicit) uses contact");
@@ -951,7 +883,8 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
       c.explicit_dynamics.contact.push_back(pl);
     }
   }
-  if (!c.initial_velocity.empty() && !kind.dynamic)
+  c.has_initial_velocity = iv && !iv.IsNull();
+  if (c.has_initial_velocity && !kind.dynamic)
     root.fail("initial_velocity", "only the explicit solver (solver.type: explicit) uses it");
 
   YamlMap out = root.get_map("output");
@@ -960,23 +893,29 @@ Case build_case(YAML::Node doc, const std::string& file, const std::filesystem::
     if (!pr.IsSequence()) out.fail("probes", "expected a list of {name, at|set|box|where}");
     for (std::size_t i = 0; i < pr.size(); ++i) {
       YamlMap m(pr[i], file, "output.probes." + std::to_string(i));
-      OutputSettings::Probe probe;
+      ProbeSpec probe;
+      probe.where = {m.file(), m.path()};
       probe.name = m.require_string("name");
       if (probe.name.empty() || probe.name.find_first_of(",\"\n") != std::string::npos)
         m.fail("name", "must be a non-empty name without commas or quotes (a CSV column prefix)");
-      for (const auto& q : c.output.probes)
+      for (const auto& q : c.probes)
         if (q.name == probe.name) m.fail("name", "duplicate probe name '" + probe.name + "'");
-      for (Index p : sel.select(r.read_selection(m, "")))
-        if (!c.cloud.fictitious[p]) probe.points.push_back(p);
-      if (probe.points.empty()) m.fail("", "the probe selects no material points");
+      probe.selection = r.read_selection(m, "");
       m.finish();
-      c.output.probes.push_back(std::move(probe));
+      c.probes.push_back(std::move(probe));
     }
   }
   out.finish();
   if (c.output.dir.empty()) c.output.dir = std::filesystem::path("out") / c.name;
 
   root.finish();
+  c.model = model;
+  c.want_ids = r.want_ids;
+  c.parts = std::move(r.plans);
+  c.regions = std::move(r.regions);
+  c.loads = std::move(r.loads);
+  c.constraints = std::move(r.constraints);
+  c.velocities = std::move(r.velocities);
   return c;
 }
 
@@ -1018,8 +957,8 @@ void check_quoted_scalars(const YAML::Node& n, const std::string& text, const st
 
 }  // namespace
 
-Case read_case_text(const std::string& text, const std::string& file,
-                    const std::vector<std::string>& overrides) {
+CaseSpec read_case_spec_text(const std::string& text, const std::string& file,
+                             const std::vector<std::string>& overrides) {
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -1040,10 +979,11 @@ Case read_case_text(const std::string& text, const std::string& file,
   }
   check_unique_keys(doc, file);
   check_quoted_scalars(doc, text, file);
-  return build_case(doc, file, std::filesystem::path(file), overrides);
+  return read_spec(doc, file, std::filesystem::path(file), overrides);
 }
 
-Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+CaseSpec read_case_spec(const std::filesystem::path& file,
+                        const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw Error(file.string(), "is a directory, not a case file");
@@ -1056,7 +996,7 @@ Case read_case(const std::filesystem::path& file, const std::vector<std::string>
     throw Error(file.string(), "the case file is empty");
   if (text.find('\0') != std::string::npos)
     throw Error(file.string(), "not a text file (it holds NUL bytes): give a YAML case file");
-  return read_case_text(text, file.string(), overrides);
+  return read_case_spec_text(text, file.string(), overrides);
 }
 
 }  // namespace pdshell

@@ -1,10 +1,13 @@
-// A case file (YAML) turned into a model, loads, constraints and settings. docs/input.md lists
-// every key with its unit and default.
+// A case file (YAML) read into plain specs (CaseSpec: read_case_spec), and the Case that
+// run/case_build.hpp builds from them: the point cloud, the loads and constraints per DOF and the
+// settings the solvers see. docs/input.md lists every key with its unit and default.
 #pragma once
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "geometry/parts.hpp"
+#include "loads/loads.hpp"
 #include "model/shell_model.hpp"
 #include "solver/explicit.hpp"
 #include "solver/edge_loads.hpp"
@@ -63,10 +66,41 @@ struct Case {
   std::vector<std::string> warnings;  // for stderr: inputs that run, but maybe not as meant
 };
 
+// A probe as read: its name and selection (resolved to points by build_case).
+struct ProbeSpec {
+  Where where;
+  std::string name;
+  Selection selection;
+};
+
+// A case as read and validated: every section's plain description, nothing built yet.
+struct CaseSpec {
+  std::filesystem::path file;
+  std::string where_file;  // the file as messages name it
+  std::string name;
+  ModelSection model;      // options, cracks included
+  std::vector<Material> materials;
+  std::vector<PartPlan> parts;  // in order (geometry/parts.hpp)
+  bool want_ids = false;        // the case selects by mesh ids: the mesh parts keep id maps
+  std::vector<RegionSpec> regions;
+  std::vector<TemperatureSpec> temperatures;
+  bool timed_temperature = false;  // one has a history: the explicit solver follows them
+  std::vector<LoadSpec> loads;
+  std::vector<ConstraintSpec> constraints;
+  bool has_initial_velocity = false;
+  std::vector<VelocitySpec> velocities;
+  SolverSettings solver;
+  QuasiStaticSettings quasi_static;
+  ExplicitSettings explicit_dynamics;  // contact planes included
+  OutputSettings output;               // probes: `probes` below
+  std::vector<ProbeSpec> probes;
+};
+
 // Reads and validates a case; `overrides` are "dotted.key=value" strings (--set).
-Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
-// Same, from YAML text (tests); `file` is only used in messages.
-Case read_case_text(const std::string& text, const std::string& file,
-                    const std::vector<std::string>& overrides = {});
+CaseSpec read_case_spec(const std::filesystem::path& file,
+                        const std::vector<std::string>& overrides = {});
+// Same, from YAML text (tests, fuzzing); `file` is only used in messages.
+CaseSpec read_case_spec_text(const std::string& text, const std::string& file,
+                             const std::vector<std::string>& overrides = {});
 
 }  // namespace pdshell

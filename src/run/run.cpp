@@ -22,6 +22,7 @@
 #include "core/limits.hpp"
 #include "core/progress.hpp"
 #include "io/case.hpp"
+#include "run/case_build.hpp"
 #include "io/checkpoint.hpp"
 #include "io/csv.hpp"
 #include "io/output.hpp"
