@@ -1,5 +1,9 @@
 #include "geometry/shapes.hpp"
 
+#include <muParser.h>
+
+#include <memory>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -37,8 +41,33 @@ void cylinder_panel_surface(const CylinderPanelShape& c, SurfaceSpec& sp) {
   sp.flip_normal = c.outward;  // r_axial x r_angle points inward
 }
 
+std::function<Vec3(double, double)> expression_map(const std::array<std::string, 3>& expressions,
+                                                   const std::string& vs, const std::string& vt) {
+  struct Exprs {
+    double s = 0, t = 0;
+    mu::Parser p[3];
+  };
+  auto ex = std::make_shared<Exprs>();
+  for (int c = 0; c < 3; ++c) {
+    try {
+      ex->p[c].DefineVar(vs, &ex->s);
+      ex->p[c].DefineVar(vt, &ex->t);
+      ex->p[c].DefineConst("pi", 3.14159265358979323846);
+      ex->p[c].SetExpr(expressions[c]);
+      ex->p[c].Eval();
+    } catch (const mu::Parser::exception_type& err) {
+      throw ExpressionError(c, err.GetMsg());
+    }
+  }
+  return [ex](double s, double t) {
+    ex->s = s;
+    ex->t = t;
+    return Vec3(ex->p[0].Eval(), ex->p[1].Eval(), ex->p[2].Eval());
+  };
+}
+
 void revolution_surface(const RevolutionShape& v, SurfaceSpec& sp) {
-  sp.r = [prof = v.profile](double phi, double t) {
+  sp.r = [prof = expression_map({v.r, v.z, v.r}, "t", "unused")](double phi, double t) {
     const Vec3 rz = prof(t, 0.0);
     return Vec3(rz[0] * std::cos(phi), rz[0] * std::sin(phi), rz[1]);
   };
@@ -50,7 +79,7 @@ void revolution_surface(const RevolutionShape& v, SurfaceSpec& sp) {
 }
 
 void parametric_surface(const ParametricShape& m, SurfaceSpec& sp) {
-  sp.r = m.r;
+  sp.r = expression_map(m.xyz, "s", "t");
   sp.s0 = m.s0, sp.s1 = m.s1, sp.t0 = m.t0, sp.t1 = m.t1;
   sp.ns = m.ns, sp.nt = m.nt;
   sp.closed_s = m.closed_s, sp.closed_t = m.closed_t;

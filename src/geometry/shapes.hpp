@@ -3,7 +3,10 @@
 // it into the patch's map r(s, t), parameter ranges, cell counts, edge names and orientation.
 // Material, thickness, horizon and supports are the caller's (SurfaceSpec's other fields).
 #pragma once
+#include <array>
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "geometry/surface.hpp"
 
@@ -40,7 +43,7 @@ void cylinder_panel_surface(const CylinderPanelShape& shape, SurfaceSpec& sp);
 // phi in [phi0, phi1] degrees (360: closed), t in [t0, t1], n_phi × n_t cells. Edges: phi_min,
 // phi_max, t_min, t_max.
 struct RevolutionShape {
-  std::function<Vec3(double, double)> profile;  // (t, unused) -> (r, z, ·)
+  std::string r, z;  // muParser expressions of t (and pi)
   double phi0 = 0.0, phi1 = 360.0, t0 = 0.0, t1 = 1.0;
   int n_phi = 0, n_t = 0;
   bool flip_normal = false;
@@ -50,11 +53,24 @@ void revolution_surface(const RevolutionShape& shape, SurfaceSpec& sp);
 // A user map (s, t) -> (x, y, z) on [s0, s1] × [t0, t1], ns × nt cells. Edges: s_min, s_max,
 // t_min, t_max.
 struct ParametricShape {
-  std::function<Vec3(double, double)> r;
+  std::array<std::string, 3> xyz;  // muParser expressions of s, t (and pi)
   double s0 = 0.0, s1 = 1.0, t0 = 0.0, t1 = 1.0;
   int ns = 0, nt = 0;
   bool closed_s = false, closed_t = false, flip_normal = false;
 };
 void parametric_surface(const ParametricShape& shape, SurfaceSpec& sp);
+
+// An expression of a shape that muParser cannot parse or evaluate: `which` of the three (x, y,
+// z; or r, z of a profile), muParser's message in what().
+struct ExpressionError : std::runtime_error {
+  ExpressionError(int which, const std::string& message)
+      : std::runtime_error(message), which(which) {}
+  int which;
+};
+// Three muParser expressions of the variables `vs`, `vt` and the constant pi as a map
+// (s, t) -> (e0, e1, e2); each is evaluated once at (0, 0) here, and the first that fails
+// throws ExpressionError. revolution_surface and parametric_surface make their maps with it.
+std::function<Vec3(double, double)> expression_map(const std::array<std::string, 3>& expressions,
+                                                   const std::string& vs, const std::string& vt);
 
 }  // namespace pdshell

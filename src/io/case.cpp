@@ -1,6 +1,5 @@
 #include "io/case.hpp"
 
-#include <muParser.h>
 
 #include <array>
 #include <functional>
@@ -149,33 +148,17 @@ struct Reader {
     return {a, b};
   }
 
-  // A map (s, t) -> position from three muParser expressions (x, y, z) of named variables.
-  static std::function<Vec3(double, double)> expression_map(YamlMap& g,
-                                                            const std::array<std::string, 3>& keys,
-                                                            const std::string& vs,
-                                                            const std::string& vt) {
-    struct Exprs {
-      double s = 0, t = 0;
-      mu::Parser p[3];
-    };
-    auto ex = std::make_shared<Exprs>();
-    for (int c = 0; c < 3; ++c) {
-      const std::string e = g.require_string(keys[c]);
-      try {
-        ex->p[c].DefineVar(vs, &ex->s);
-        ex->p[c].DefineVar(vt, &ex->t);
-        ex->p[c].DefineConst("pi", 3.14159265358979323846);
-        ex->p[c].SetExpr(e);
-        ex->p[c].Eval();
-      } catch (const mu::Parser::exception_type& err) {
-        g.fail(keys[c], "cannot evaluate '" + e + "': " + err.GetMsg());
-      }
+  // Three muParser expressions of a shape (geometry/shapes.hpp): read from `keys`, checked by
+  // making the shape's surface (`make`), which compiles them.
+  static void expression_shape(YamlMap& g, const std::array<std::string, 3>& keys,
+                               std::array<std::string, 3>& exprs,
+                               const std::function<void()>& make) {
+    for (int c = 0; c < 3; ++c) exprs[c] = g.require_string(keys[c]);
+    try {
+      make();
+    } catch (const ExpressionError& e) {
+      g.fail(keys[e.which], "cannot evaluate '" + exprs[e.which] + "': " + e.what());
     }
-    return [ex](double s, double t) {
-      ex->s = s;
-      ex->t = t;
-      return Vec3(ex->p[0].Eval(), ex->p[1].Eval(), ex->p[2].Eval());
-    };
   }
 
   // A thickness (loads/loads.hpp): a number (m) or {mean, distribution: uniform | normal,
@@ -422,21 +405,24 @@ struct Reader {
       RevolutionShape rs;
       const auto tr = range(g, "t", {0, 1}, true);
       const auto ph = range(g, "phi", {0, 360}, false);
-      rs.profile = expression_map(g, {"r", "z", "r"}, "t", "unused");
+      std::array<std::string, 3> exprs;  // r, z (and r again: the map's third component)
       std::tie(rs.n_phi, rs.n_t) = counts(g, "n_phi", "n_t", 1.0, 1.0);
       rs.phi0 = ph.first, rs.phi1 = ph.second, rs.t0 = tr.first, rs.t1 = tr.second;
       rs.flip_normal = g.get_bool("flip_normal", false);
-      revolution_surface(rs, sp);
+      expression_shape(g, {"r", "z", "r"}, exprs, [&] {
+        rs.r = exprs[0], rs.z = exprs[1];
+        revolution_surface(rs, sp);
+      });
     } else if (type == "parametric") {
       ParametricShape ms;
       const auto sr = range(g, "s", {0, 1}, true), tr = range(g, "t", {0, 1}, true);
-      ms.r = expression_map(g, {"x", "y", "z"}, "s", "t");
+      for (int c = 0; c < 3; ++c) ms.xyz[c] = g.require_string(std::string(1, "xyz"[c]));
       std::tie(ms.ns, ms.nt) = counts(g, "ns", "nt", 1.0, 1.0);
       ms.s0 = sr.first, ms.s1 = sr.second, ms.t0 = tr.first, ms.t1 = tr.second;
       ms.closed_s = g.get_bool("closed_s", false);
       ms.closed_t = g.get_bool("closed_t", false);
       ms.flip_normal = g.get_bool("flip_normal", false);
-      parametric_surface(ms, sp);
+      expression_shape(g, {"x", "y", "z"}, ms.xyz, [&] { parametric_surface(ms, sp); });
     } else {
       g.fail("type", "unknown geometry type '" + type + "' (known: " + join_names(types) + ")");
     }
