@@ -38,12 +38,12 @@ Material read_material(YamlMap m, const std::string& name, double ks_default) {
   mat.nu = m.require_double("nu");
   if (!(mat.nu < 0.5) || !(mat.nu > -1.0))
     m.fail("nu", "Poisson's ratio must satisfy -1 < nu < 0.5");
-  mat.alpha = m.get_double("alpha", 0.0);
-  mat.rho = m.get_double("rho", 0.0);
+  mat.alpha = m.get_double("alpha", mat.alpha);
+  mat.rho = m.get_double("rho", mat.rho);
   if (mat.rho < 0.0) m.fail("rho", "density must not be negative");
   mat.ks = m.get_double("ks", ks_default);
   if (!(mat.ks > 0.0)) m.fail("ks", "shear correction factor must be positive");
-  mat.Gc = m.get_double("Gc", 0.0);
+  mat.Gc = m.get_double("Gc", mat.Gc);
   if (m.has("KIc")) {
     if (mat.Gc != 0.0) m.fail("KIc", "give either Gc or KIc, not both");
     const double K = m.require_double("KIc");
@@ -850,22 +850,8 @@ CaseSpec read_spec(YAML::Node doc, const std::string& file, const std::filesyste
     if (!ct.IsSequence()) root.fail("contact", "expected a list of {type: plane, point, normal}");
     for (std::size_t i = 0; i < ct.size(); ++i) {
       YamlMap m(ct[i], file, "contact." + std::to_string(i));
-      const std::string type = m.get_string("type", "plane");
-      if (type != "plane") m.fail("type", "unknown contact type '" + type + "' (known: plane)");
       ContactPlane pl;
-      pl.point = m.require_vec3("point");
-      const Vec3 nrm = m.require_vec3("normal");
-      if (!(nrm.norm() > 0.0)) m.fail("normal", "must not be zero");
-      pl.normal = nrm.normalized();
-      pl.stiffness = m.get_double("stiffness", 0.0);
-      if (m.has("stiffness") && !(pl.stiffness > 0.0))
-        m.fail("stiffness", "must be positive (N/m per point; leave it out for the automatic one)");
-      pl.stiffness_factor = m.get_double("stiffness_factor", 0.01);
-      if (m.has("stiffness_factor") && m.has("stiffness"))
-        m.fail("stiffness_factor", "give stiffness or stiffness_factor, not both");
-      if (!(pl.stiffness_factor > 0.0 && pl.stiffness_factor <= 1.0))
-        m.fail("stiffness_factor", "must be in (0, 1]");
-      m.finish();
+      pl.read(m);
       c.explicit_dynamics.contact.push_back(pl);
     }
   }

@@ -29,6 +29,8 @@
 
 namespace pdshell {
 
+class YamlMap;
+
 // A prescribed temperature change ΔT(x, t) = factor(t) · dT[point], uniform through the
 // thickness and coupled one way (the kernel's thermal terms, docs/model.md §3). Several add up.
 struct TemperatureLoad {
@@ -48,6 +50,7 @@ struct ContactPlane {
   double stiffness = 0.0;       // k per point [N/m]; 0: κ m_P ω_K² (ω_K: the structure's ω_max)
   double stiffness_factor = 0.01;  // κ: the contact frequency √κ ω_K is a tenth of ω_K, so a
                                    // contact lasts ~20 steps (Verlet stays accurate)
+  void read(YamlMap& contact);     // one entry of the case's `contact` list (finished)
 };
 
 struct ExplicitSettings {

@@ -115,4 +115,22 @@ void ExplicitSettings::read(YamlMap& solver) {
   progress_interval_s = solver.get_double("progress_interval", progress_interval_s);
 }
 
+void ContactPlane::read(YamlMap& m) {
+  const std::string type = m.get_string("type", "plane");
+  if (type != "plane") m.fail("type", "unknown contact type '" + type + "' (known: plane)");
+  point = m.require_vec3("point");
+  const Vec3 nrm = m.require_vec3("normal");
+  if (!(nrm.norm() > 0.0)) m.fail("normal", "must not be zero");
+  normal = nrm.normalized();
+  stiffness = m.get_double("stiffness", stiffness);
+  if (m.has("stiffness") && !(stiffness > 0.0))
+    m.fail("stiffness", "must be positive (N/m per point; leave it out for the automatic one)");
+  stiffness_factor = m.get_double("stiffness_factor", stiffness_factor);
+  if (m.has("stiffness_factor") && m.has("stiffness"))
+    m.fail("stiffness_factor", "give stiffness or stiffness_factor, not both");
+  if (!(stiffness_factor > 0.0 && stiffness_factor <= 1.0))
+    m.fail("stiffness_factor", "must be in (0, 1]");
+  m.finish();
+}
+
 }  // namespace pdshell
