@@ -18,6 +18,7 @@
 #include "core/limits.hpp"
 #include "geometry/gmsh.hpp"
 #include "io/gmsh_reader.hpp"
+#include "run/case_build.hpp"
 #include "points/point_cloud.hpp"
 
 namespace {

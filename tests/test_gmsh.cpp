@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "geometry/gmsh.hpp"
 #include "io/gmsh_reader.hpp"
+#include "run/case_build.hpp"
 #include "test_util.hpp"
 #include <map>
 

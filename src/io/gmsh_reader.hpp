@@ -18,12 +18,4 @@ namespace pdshell {
 // group is a node of its line or point elements (always so in Gmsh's output).
 GmshMesh read_gmsh(const std::filesystem::path& file);
 
-// The builders of geometry/gmsh.hpp on the mesh in spec.file.
-inline Index add_gmsh_part(PointCloud& cloud, const GmshPartSpec& spec) {
-  return add_gmsh_part(cloud, read_gmsh(spec.file), spec);
-}
-inline std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshNodeMeshSpec& spec) {
-  return add_gmsh_nodes(cloud, read_gmsh(spec.file), spec);
-}
-
 }  // namespace pdshell

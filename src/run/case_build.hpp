@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "geometry/gmsh.hpp"
 #include "io/case.hpp"
+#include "io/gmsh_reader.hpp"
 
 namespace pdshell {
 
@@ -14,5 +16,13 @@ Case build_case(CaseSpec spec);
 Case read_case(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 Case read_case_text(const std::string& text, const std::string& file,
                     const std::vector<std::string>& overrides = {});
+
+// The mesh builders of geometry/gmsh.hpp on the mesh in spec.file (read_gmsh, then build).
+inline Index add_gmsh_part(PointCloud& cloud, const GmshPartSpec& spec) {
+  return add_gmsh_part(cloud, read_gmsh(spec.file), spec);
+}
+inline std::vector<Index> add_gmsh_nodes(PointCloud& cloud, const GmshNodeMeshSpec& spec) {
+  return add_gmsh_nodes(cloud, read_gmsh(spec.file), spec);
+}
 
 }  // namespace pdshell
