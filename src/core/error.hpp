@@ -31,6 +31,18 @@ class Error : public std::runtime_error {
   bool collective_ = false;
 };
 
+// Where a case entry is, for messages: file and dotted path, "file: path.key".
+struct Where {
+  std::string file, path;
+  std::string at(const std::string& key) const {
+    const std::string p = path.empty() ? key : (key.empty() ? path : path + "." + key);
+    return p.empty() ? file : file + ": " + p;
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw Error(at(key), reason);
+  }
+};
+
 // "a, b, c": the known names an error message lists.
 inline std::string join_names(const std::vector<std::string>& names) {
   std::string s;

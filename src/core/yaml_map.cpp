@@ -12,10 +12,7 @@ YamlMap::YamlMap(YAML::Node node, std::string file, std::string path)
     throw Error(file_ + (path_.empty() ? "" : ": " + path_), "expected a map of keys");
 }
 
-std::string YamlMap::where(const std::string& key) const {
-  std::string p = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
-  return p.empty() ? file_ : file_ + ": " + p;
-}
+std::string YamlMap::where(const std::string& key) const { return here().at(key); }
 
 void YamlMap::fail(const std::string& key, const std::string& reason) const {
   // A missing key is often a misspelt one: name the keys present that nobody asked for.

@@ -20,6 +20,7 @@ class YamlMap {
 
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
+  Where here() const { return {file_, path_}; }       // this map's place, for later messages
   std::string where(const std::string& key) const;  // "file: path.key"
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
 

@@ -481,7 +481,7 @@ struct Reader {
   // which a selection by mesh ids always may.
   Selection read_selection(YamlMap& m, const std::string& default_set, bool with_part = false) {
     Selection s;
-    s.where = {m.file(), m.path()};
+    s.where = m.here();
     const int given = m.has("set") + m.has("at") + m.has("box") + m.has("where") +
                       m.has("nodes") + m.has("elements");
     if (given > 1) m.fail("", "give only one of set, at, box, where, nodes, elements");
@@ -552,7 +552,7 @@ struct Reader {
     static const std::vector<std::string> types = {"edge_load", "pressure", "point_force",
                                                    "body_force", "gravity", "fluid_inertia"};
     LoadSpec l;
-    l.where = {m.file(), m.path()};
+    l.where = m.here();
     const std::string type = m.require_string("type");
     read_history_of(m, l.has_history, l.history);
     if (type == "edge_load") {
@@ -609,7 +609,7 @@ struct Reader {
 
   void read_constraint(YamlMap m) {
     ConstraintSpec cs;
-    cs.where = {m.file(), m.path()};
+    cs.where = m.here();
     cs.selection = read_selection(m, "");
     cs.dofs = parse_dofs(m, "dofs");
     cs.value = m.get_double("value", 0.0);
@@ -622,7 +622,7 @@ struct Reader {
   // the selected points (of one part with `part`).
   void read_region(YamlMap m) {
     RegionSpec rs;
-    rs.where = {m.file(), m.path()};
+    rs.where = m.here();
     rs.selection = read_selection(m, "", true);
     const bool has_h = m.has("thickness"), has_f = m.has("thickness_factor");
     if (has_h && has_f) m.fail("thickness_factor", "give thickness or thickness_factor, not both");
@@ -657,7 +657,7 @@ struct Reader {
     }
     auto entry = [&](YamlMap m) {
       TemperatureSpec t;
-      t.where = {m.file(), m.path()};
+      t.where = m.here();
       if (m.has("value") == m.has("expression"))
         m.fail("", "give exactly one of value (K) or expression (of x, y, z in m)");
       t.selected = m.has("set") || m.has("at") || m.has("box") || m.has("where") ||
@@ -817,7 +817,7 @@ CaseSpec read_spec(YAML::Node doc, const std::string& file, const std::filesyste
     for (std::size_t i = 0; i < iv.size(); ++i) {
       YamlMap m(iv[i], file, "initial_velocity." + std::to_string(i));
       VelocitySpec v;
-      v.where = {m.file(), m.path()};
+      v.where = m.here();
       v.velocity = m.get_vec3("velocity", Vec3::Zero());  // [m/s]
       v.angular = m.get_vec3("angular", Vec3::Zero());    // [rad/s]
       if (!m.has("velocity") && !m.has("angular")) m.fail("velocity", "give velocity and/or angular");
@@ -866,7 +866,7 @@ CaseSpec read_spec(YAML::Node doc, const std::string& file, const std::filesyste
     for (std::size_t i = 0; i < pr.size(); ++i) {
       YamlMap m(pr[i], file, "output.probes." + std::to_string(i));
       ProbeSpec probe;
-      probe.where = {m.file(), m.path()};
+      probe.where = m.here();
       probe.name = m.require_string("name");
       if (probe.name.empty() || probe.name.find_first_of(",\"\n") != std::string::npos)
         m.fail("name", "must be a non-empty name without commas or quotes (a CSV column prefix)");

@@ -9,15 +9,6 @@
 
 namespace pdshell {
 
-std::string Where::at(const std::string& key) const {
-  std::string p = path.empty() ? key : (key.empty() ? path : path + "." + key);
-  return p.empty() ? file : file + ": " + p;
-}
-
-void Where::fail(const std::string& key, const std::string& reason) const {
-  throw Error(at(key), reason);
-}
-
 const std::vector<Index>& Selector::find_set(const Where& w, const std::string& key,
                                              const std::string& name, bool edges_only) const {
   std::string full = name;

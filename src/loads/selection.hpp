@@ -4,18 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/types.hpp"
 #include "geometry/parts.hpp"
 #include "points/point_cloud.hpp"
 
 namespace pdshell {
-
-// Where a case entry is, for messages: file and dotted path, "file: path.key" (as YamlMap).
-struct Where {
-  std::string file, path;
-  std::string at(const std::string& key) const;
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
-};
 
 // One of `set`, `at` (the nearest material point), `box` ([min, max] corners), `where` (a
 // muParser expression of x, y, z, non-zero where selected), or mesh `nodes` / `elements`.

@@ -239,7 +239,7 @@ int check_case(const std::string& file, const std::vector<std::string>& sets) {
   const std::string solver = kind.name;
   ShellModel model(std::move(c.cloud), c.model);
   check_family_sizes(c, model);
-  const ExplicitSettings xs = c.explicit_dynamics;
+  const ExplicitSettings& xs = c.explicit_dynamics;  // make_problem leaves it
   describe(c, model);
   StaticProblem pb = make_problem(model, c);  // as run_case
   double fsum[6] = {0, 0, 0, 0, 0, 0};

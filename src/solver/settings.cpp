@@ -67,13 +67,15 @@ void QuasiStaticSettings::read(YamlMap& solver) {
   steps = static_cast<int>(solver.get_int("steps", steps));
   if (steps < 1) solver.fail("steps", "must be at least 1");
   const std::string in = solver.get_string("inner", inner_name());
-  if (in == "implicit")
-    inner = Inner::implicit;
-  else if (in == "adr")
-    inner = Inner::adr;
-  else if (in == "adr_steps")
-    inner = Inner::adr_steps;
-  else
+  bool known = false;
+  for (Inner k : {Inner::implicit, Inner::adr, Inner::adr_steps}) {
+    inner = k;
+    if (in == inner_name()) {
+      known = true;
+      break;
+    }
+  }
+  if (!known)
     solver.fail("inner", "unknown equilibrium solver '" + in + "' (known: implicit, adr, adr_steps)");
   iterations_per_step = static_cast<int>(solver.get_int("iterations_per_step", iterations_per_step));
   if (iterations_per_step < 1) solver.fail("iterations_per_step", "must be at least 1");
@@ -110,7 +112,6 @@ void ExplicitSettings::read(YamlMap& solver) {
   if (energy_every < 0) solver.fail("energy_every", "must not be negative (steps)");
   checkpoint_every = solver.get_int("checkpoint_every", checkpoint_every);
   if (checkpoint_every < 0) solver.fail("checkpoint_every", "must not be negative (steps)");
-  history.clear();
   read_history(solver, history);
   progress_interval_s = solver.get_double("progress_interval", progress_interval_s);
 }

@@ -38,9 +38,9 @@ std::optional<SolverKind> find_solver_kind(const std::string& name) {
 }
 
 std::string solver_kind_names() {
-  std::string s;
-  for (const auto& k : solver_kinds()) s += (s.empty() ? "" : ", ") + std::string(k.name);
-  return s;
+  std::vector<std::string> names;
+  for (const auto& k : solver_kinds()) names.push_back(k.name);
+  return join_names(names);
 }
 
 }  // namespace pdshell
