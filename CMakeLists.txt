@@ -56,6 +56,7 @@ add_library(pdshell_lib STATIC
   src/io/gmsh_reader.cpp
   src/family/bonds.cpp
   src/model/shell_model.cpp
+  src/model/shear_correction.cpp
   src/model/model_options.cpp
   src/model/resultants.cpp
   src/model/force_kernel.cpp

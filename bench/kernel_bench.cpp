@@ -163,6 +163,14 @@ void BM_PanelNoDilatation(benchmark::State& state) {
   run(state, "panel", "corrected, dilatation_correction: false");
 }
 
+// The shear correction's three passes (model.shear_correction) on top of the default.
+void BM_PlateShear(benchmark::State& state) {
+  run(state, "plate", "corrected, shear_correction: true, shear_stabilization: 0");
+}
+void BM_PanelShear(benchmark::State& state) {
+  run(state, "panel", "corrected, shear_correction: true, shear_stabilization: 0");
+}
+
 }  // namespace
 
 BENCHMARK(BM_Plate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -171,6 +179,8 @@ BENCHMARK(BM_PlateNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->
 BENCHMARK(BM_Panel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PanelSeed)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PanelNoDilatation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlateShear)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PanelShear)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Google Benchmark's main, with the executables' one environment hook (PDSHELL_KERNEL_ISA).
 int main(int argc, char** argv) {
   if (const char* isa = std::getenv("PDSHELL_KERNEL_ISA")) pdshell::kernel::request_isa(isa);

@@ -5,6 +5,7 @@ add_executable(pdshell_tests
   test_io.cpp
   test_outputs.cpp
   test_model.cpp
+  test_shear_correction.cpp
   test_input.cpp
   test_solvers.cpp
   test_fea_reference.cpp
@@ -65,6 +66,12 @@ add_test(NAME accuracy_corrected COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/
 add_test(NAME accuracy_coarsest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_coarsest --n 100
          "flat L/h=10" "flat L/h=100" "flat L/h=1000")
+# The shear correction (model.shear_correction, no shear stabilisation; docs/model.md §3.4) on
+# the flat plates at N = 100 (measured worst 0.58, 0.49, 0.66 %; at N = 75 L/h = 1000's r1 is
+# 1.66 %).
+add_test(NAME accuracy_shear_correction COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
+         $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_shear_correction
+         --formulation "shear corr" --n 100 "flat L/h=10" "flat L/h=100" "flat L/h=1000")
 # ... and converging with refinement at fixed m (flat L/h = 10, N = 50, 100, 150).
 add_test(NAME accuracy_convergence COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/check_accuracy.py
          $<TARGET_FILE:pdshell> ${CMAKE_CURRENT_BINARY_DIR}/accuracy_convergence --convergence 50,100,150)

@@ -8,8 +8,9 @@ case has a solid (0 otherwise); the stiffened panel group by group (panel, strin
 its own group's shell-vs-solid difference. Exit 0 when every case passes, 1 otherwise (each
 failure listed).
 
-usage: tests/check_accuracy.py PDSHELL WORKDIR [--n N] [CASE_KEY ...]
+usage: tests/check_accuracy.py PDSHELL WORKDIR [--formulation TAG] [--n N] [CASE_KEY ...]
        tests/check_accuracy.py PDSHELL WORKDIR --convergence N1,N2,...
+--formulation TAG: a formulation of tools/accuracy.py other than 'corrected' (e.g. 'shear corr').
 --n N: the flat cases at N x N points instead (the coarsest N at which the bound holds is the
 sharper check: flat L/h = 10, 100, 1000 measure 0.86, 0.86, 0.82 % at N = 100, and 1.14, 1.20,
 1.41 % at N = 75; docs/accuracy.md).
@@ -36,11 +37,14 @@ def main():
         return convergence(exe, work, [int(n) for n in sys.argv[4].split(",")])
     args = sys.argv[3:]
     n = None
+    formulation = "corrected"
+    if args[:1] == ["--formulation"]:
+        formulation, args = args[1], args[2:]
     if args[:1] == ["--n"]:
         n, args = int(args[1]), args[2:]
     keys = args or ["flat L/h=10", "flat L/h=100", "flat L/h=1000", "heated plate",
                             "panel R=3", "panel R=1", "stiffened 2 stringers"]
-    sets = dict((t, s) for t, _, s in A.FORMULATIONS)["corrected"]
+    sets = dict((t, s) for t, _, s in A.FORMULATIONS)[formulation]
     refdir = os.path.join(A.ROOT, "tests", "reference")
     failed = []
     for key in keys:

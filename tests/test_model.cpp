@@ -300,7 +300,7 @@ TEST(Dilatation, HomogeneousAreaStrainAtInteriorPoint) {
 // variational: the corrected formulation's variational drilling (drilling_factor 1, not k0).
 // surface: also the surface correction with the dilatation correction.
 Built random_model(double k0, bool corrected = false, bool coupled = false,
-                   bool variational = false, bool surface = false) {
+                   bool variational = false, bool surface = false, bool shear = false) {
   const std::string drilling = variational ? "drilling_factor: 1, drilling_variational: true"
                                            : "k0: " + std::to_string(k0);
   std::string yaml = plate_yaml(6, 0.6, 0.04, 0.27,
@@ -310,7 +310,7 @@ Built random_model(double k0, bool corrected = false, bool coupled = false,
                                     (surface ? ", surface_correction: true, "
                                                "dilatation_correction: true"
                                              : "") +
-                                    "}\n",
+                                    (shear ? ", shear_correction: true" : "") + "}\n",
                                 "[]", 1.2e-5);
   Case c = read_case_text(yaml, "random.yaml");
   std::mt19937 rng(42);
@@ -332,14 +332,15 @@ Built random_model(double k0, bool corrected = false, bool coupled = false,
 TEST(Forces, AreMinusEnergyGradient) {
   // variant 3: the curvature coupling (the tilted normals give every bond a k_n); variant 4:
   // also the variational drilling term (every row then, u included); variant 5: also the
-  // surface correction with its dilatation weights
-  for (int variant = 0; variant < 6; ++variant) {
+  // surface correction with its dilatation weights; variant 6: also the shear correction (its
+  // forces through every owner's curvature fit)
+  for (int variant = 0; variant < 7; ++variant) {
     const double k0 = variant == 0 ? 0.0 : 1.0;
     const bool variational = variant >= 4;
-    auto b = random_model(k0, variant >= 2, variant >= 3, variational, variant == 5);
+    auto b = random_model(k0, variant >= 2, variant >= 3, variational, variant >= 5, variant == 6);
     const auto& m = b.model;
     if (variant == 3) ASSERT_FALSE(m.bond_curvature().empty());
-    if (variant == 5) {
+    if (variant >= 5) {
       ASSERT_FALSE(m.bonds().dil_weight.empty());
       ASSERT_TRUE(std::any_of(m.bonds().dil_weight.begin(), m.bonds().dil_weight.end(),
                               [](double v) { return std::abs(v - 1.0) > 1e-3; }));
@@ -364,6 +365,11 @@ TEST(Forces, AreMinusEnergyGradient) {
       err_max = std::max(err_max, std::abs(f[i] + g));
     }
     EXPECT_LT(err_max / fmax, 1e-6) << "variant " << variant;
+    if (variant == 6) {  // the correction is there to check: it changes the energy
+      auto b5 = random_model(k0, true, true, true, true, false);
+      const double U6 = m.strain_energy(q.data()), U5 = b5.model.strain_energy(q.data());
+      EXPECT_GT(std::abs(U6 - U5), 1e-5 * std::abs(U5));
+    }
   }
 }
 

@@ -191,8 +191,10 @@ TEST(Reactions, BalanceTheLoadsOnFixedLayers) {
 }
 
 // The same with the corrected default's mirrored clamps, and on the seed's formulation.
+// With the shear correction the clamp images also carry the normal coupling (Ghost::coupling),
+// whose forces fold onto the partners' rotations.
 TEST(Reactions, BalanceTheLoadsOnClampsOfBothFormulations) {
-  for (const char* f : {"corrected", "seed"})
+  for (const char* f : {"corrected", "seed", "corrected, shear_correction: true, shear_stabilization: 0"})
     expect_balance(plate_yaml(20, 1.0, 0.05, 0.3,
                               std::string("model: {formulation: ") + f + "}\n"
                               "loads:\n  - {type: pressure, value: 1.0e4}\n"

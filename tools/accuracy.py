@@ -61,6 +61,7 @@ FORMULATIONS = [
     ("corrected", "`model.formulation: corrected`, the default (docs/model.md §12)", lambda c: ["model.formulation=corrected"]),
     ("ks 5/6", "corrected with the transverse shear factor 5/6", lambda c: ["model.formulation=corrected", "material.ks=0.8333333333333334"]),
     ("no coupling", "corrected without the curvature coupling", lambda c: ["model.formulation=corrected", "model.curvature_coupling=false"]),
+    ("shear corr", "corrected with the shear correction and no stabilisation", lambda c: ["model.formulation=corrected", "model.shear_correction=true", "model.shear_stabilization=0"]),
 ]
 
 
@@ -199,7 +200,12 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--cases", nargs="+", help="only the cases whose key contains one of these "
                     "strings (default: all; the shell-vs-solid table and the study are kept)")
+    ap.add_argument("--formulations", nargs="+", help="only these formulations (tags)")
+    ap.add_argument("--study", default="corrected", help="the formulation of the convergence study")
+    ap.add_argument("--study-points", default=None, help="N:m,N:m,... (default: all nine)")
     a = ap.parse_args()
+    if a.formulations:
+        FORMULATIONS[:] = [f for f in FORMULATIONS if f[0] in a.formulations]
     os.makedirs(a.work, exist_ok=True)
     t_all = time.time()
     lines = ["# Accuracy of the formulations against CalculiX", "",
@@ -270,7 +276,7 @@ def main():
                 lines.append(f"| {case['key']}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
                 print(lines[-1], flush=True)
     if not a.quick:
-        best = next(f for f in FORMULATIONS if f[0] == "corrected")
+        best = next(f for f in FORMULATIONS if f[0] == a.study)
         lines += ["", f"## Convergence of the flat plates, formulation {best[0]}", "",
                   "Refinement at fixed m = 3.015 (N = 50 … 300), the horizon factor at N = 150 "
                   "(m = 3.015, 4.015, 5.015: δ grows with m), and the horizon factor at a fixed "
@@ -279,11 +285,14 @@ def main():
                   "| case | N | m | " + " | ".join(NAMES) + " | worst judged |",
                   "|---|---|---|" + "---|" * (len(NAMES) + 1)]
         for case in CASES[:5]:
-            if case["kind"] != "flat":
+            if case["kind"] != "flat" or (a.cases and not any(c in case["key"] for c in a.cases)):
                 continue
             ref = read(os.path.join(ROOT, "tests", "reference", case["ref"]))
-            for n, m in [(50, 3.015), (75, 3.015), (100, 3.015), (150, 3.015), (300, 3.015),
-                         (150, 4.015), (150, 5.015), (200, 4.015), (250, 5.015)]:
+            points = [(50, 3.015), (75, 3.015), (100, 3.015), (150, 3.015), (300, 3.015),
+                      (150, 4.015), (150, 5.015), (200, 4.015), (250, 5.015)]
+            if a.study_points:
+                points = [(int(p.split(":")[0]), float(p.split(":")[1])) for p in a.study_points.split(",")]
+            for n, m in points:
                 sets = best[2](case) + [f"{case['n'][0]}={n}", f"{case['n'][1]}={n}", f"model.horizon_factor={m}"]
                 tag = case["key"].replace(" ", "_").replace("/", "")
                 pts, _ = run(a.pdshell, case, sets, a.work, f"conv_{tag}_{n}_{m}")

@@ -212,6 +212,17 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
           gh.rot[3 * a + b] = fg[0][a] * fp[0][b] + fg[1][a] * fp[1][b] + fg[2][a] * fp[2][b];
       gh.rotated = true;
     }
+    // A clamp's image across one edge (every DOF flipped once): the normal coupling of
+    // Ghost::coupling, with s = half the point–partner distance and e towards the partner.
+    const int flips = (g.i < 0 || g.i >= sp.ns) + (g.j < 0 || g.j >= sp.nt);
+    const bool clamp = std::all_of(gh.sign.begin(), gh.sign.end(), [](double v) { return v == -1.0; });
+    if (flips == 1 && clamp) {
+      const Vec3 d = cloud.x[gh.partner] - cloud.x[gh.point];
+      const Vec3 e = (d - d.dot(np) * np).normalized();
+      const Vec3 c = -0.5 * d.norm() * np.cross(e);
+      for (int a = 0; a < 3; ++a) gh.coupling[a] = c[a], gh.normal[a] = ng[a];
+      gh.coupled = true;
+    }
     if (ghosts) ghosts->push_back(gh);
   }
   return part;

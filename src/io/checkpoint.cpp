@@ -109,6 +109,7 @@ Fingerprint case_fingerprint(const Case& c) {
   if (o.curvature_coupling) model.add(o.curvature_coupling);  // (older checkpoints stay valid)
   if (o.drilling_variational) model.add(o.drilling_variational).add(o.drilling_variational);
   if (o.dilatation_correction) model.add(o.dilatation_correction).add(2.0);
+  if (o.shear_correction) model.add(o.shear_correction).add(3.0);
   for (const auto& cr : o.cracks) model.add(cr[0]).add(cr[1]);
   loads.add(c.f_ext).add(c.fixed).add(c.prescribed).add(cl.temperature);
   const ExplicitSettings& ex = c.explicit_dynamics;

@@ -43,6 +43,7 @@ void ModelSection::read(YamlMap& model) {
   o.shear_stabilization = model.get_double("shear_stabilization", d.shear_stabilization);
   if (!(o.shear_stabilization >= 0.0))
     model.fail("shear_stabilization", "must not be negative (0: none; about 1 for thin shells)");
+  o.shear_correction = model.get_bool("shear_correction", d.shear_correction);
   // A dimensionless drilling stiffness, unless the seed's k0 is given.
   o.drilling_factor = model.get_double("drilling_factor", model.has("k0") ? 0.0 : d.drilling_factor);
   if (!(o.drilling_factor >= 0.0))

@@ -658,12 +658,17 @@ void ShellModel::forces_with(kernel::Args a, kernel::Coefficients* coef, double*
 #pragma omp parallel for schedule(static)
   for (Index p0 = 0; p0 < n_pts; p0 += kBlock)
     kernels_.theta_forces(a, p0, std::min(n_pts, p0 + kBlock), f);
+  if (options_.shear_correction) {
+    shear_curvatures(a.q);
+    add_shear_correction_forces(a.q, f);
+  }
 }
 
 std::vector<double> ShellModel::energy_density(const double* q) const {
   const Index n_own = cloud_.n_owners();
   std::vector<double> theta(n_own), theta_b(n_own), W(n_own);
   dilatations(q, theta.data(), theta_b.data());
+  if (options_.shear_correction) shear_curvatures(q);
   const auto& op = cloud_.owner_point;
   const double* T = cloud_.temperature.data();
 #pragma omp parallel for schedule(static)
@@ -679,10 +684,11 @@ std::vector<double> ShellModel::energy_density(const double* q) const {
       const Index j = bonds_.nbr[i];
       const Index Q = op[j];
       const double xi = bonds_.xi[i];
-      const BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
-                                     &bonds_.t[3 * i], &bonds_.n[3 * i], xi);
+      BondMeasures m = measure(q + kDofsPerPoint * P, q + kDofsPerPoint * Q,
+                               &bonds_.t[3 * i], &bonds_.n[3 * i], xi);
       const double eps = m.e - c_.alpha[k] * 0.5 * (Tk + T[Q]);
       const double kn = kn_.empty() ? 0.0 : kn_[i];
+      if (options_.shear_correction) m.gamma += shear_correction(i, k, j);
       Wb += xi * cloud_.owner_thickness[k] * cloud_.owner_area[j] * bonds_.weight[i] *
             (c_.A_b[k] * eps * eps + c_.A_bb[k] * m.eb * (m.eb - 2.0 * kn * eps) +
              0.25 * c_.A_cs[k] * m.gamma * m.gamma + 0.5 * c_.A_ct[k] * m.drill * m.drill);
@@ -708,6 +714,7 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
   // The total-strain reading measures the deformation alone: no temperature anywhere.
   const double* T = options_.damage_from_mechanical_strain ? cloud_.temperature.data() : nullptr;
   dilatations(kernel_args(q, T), theta.data(), theta_b.data());
+  if (options_.shear_correction) shear_curvatures(q);
   const auto& op = cloud_.owner_point;
   auto temp = [T](Index P) { return T ? T[P] : 0.0; };
   // One-sided micropotential of bond i seen from owner k (per unit area of k, per unit
@@ -738,9 +745,10 @@ void ShellModel::visit_energy_release_rates(const double* q, Fn&& fn) const {
       if (!bonds_.intact[i]) continue;
       const Index j = bonds_.nbr[i];
       const double xi = bonds_.xi[i];
-      const BondMeasures m =
+      BondMeasures m =
           measure(q + kDofsPerPoint * P, q + kDofsPerPoint * op[j], &bonds_.t[3 * i],
                   &bonds_.n[3 * i], xi);
+      if (options_.shear_correction) m.gamma += shear_correction(i, k, j);
       // The reverse bond's measures: e, e_b equal, γ changes sign (squared: equal).
       const double Tkj = 0.5 * (temp(P) + temp(op[j]));
       const double om = bonds_.weight[i];

@@ -54,6 +54,13 @@ struct ModelOptions {
   // (Lyly, Stenberg & Vihinen): the bond-averaged rotation makes a linearly varying curvature
   // carry a spurious shear ∝ ξ², which locks thin shells when δ ≫ h.
   double shear_stabilization = 0.0;
+  // Not in the seed (off by default): the transverse shear measure without its parasitic part.
+  // A bond's γ = Δw/ξ + (ψ_k + ψ_j)/2 (ψ = r·p) is not zero for a Kirchhoff field with a
+  // varying curvature: −ξ² w'''/12. With each owner's curvature tensor K (the least-squares fit
+  // of its bonds' e_b), γ − (ξ/12) t·(K_j − K_k)·t vanishes for every cubic Kirchhoff field and
+  // keeps homogeneous transverse shear as it is, so thin shells do not lock and need no
+  // shear_stabilization (model/shear_correction.cpp; docs/model.md §3.4).
+  bool shear_correction = false;
   // Not in the seed (0: the seed's kT = k0 h²/6, in m²): a dimensionless drilling stiffness kT,
   // so that the drilling penalty is G h kT (r_n − ω_n)² per unit area, independent of the
   // thickness and the unit system.
@@ -241,6 +248,15 @@ class ShellModel {
   // Phase 1 and 2 with the kernel arguments `a`, whose coefficient records are `coef` (written).
   void forces_with(kernel::Args a, kernel::Coefficients* coef, double* f) const;
   kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
+  // The transverse shear correction (ModelOptions::shear_correction; model/shear_correction.cpp).
+  // shear_curvatures: every owner's curvature tensor K (global axes, 9 values) from q, into
+  // shear_K_ (and the fits' inverse normal matrices, shear_R_). Then
+  // shear_correction(i, k, j) = −(ξ/12) t·(K_j − K_k)·t of bond i = k→j, and
+  // add_shear_correction_forces adds to f the correction's forces: −∂ΔU/∂q of the energy it adds
+  // to the bond terms' (Cs/4) γ², through γ directly and through K.
+  void shear_curvatures(const double* q) const;
+  double shear_correction(BondIndex i, Index k, Index j) const;
+  void add_shear_correction_forces(const double* q, double* f) const;
 
   PointCloud cloud_;
   ModelOptions options_;
@@ -254,6 +270,10 @@ class ShellModel {
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)
+  // The shear correction's scratch: K (9 per owner), λ (7), forces (6); the fits' first three
+  // rows of G⁻¹ (21 per owner), kept while the owner's intact bonds stay the same (shear_key_).
+  mutable std::vector<double> shear_K_, shear_R_, shear_L_, shear_f_;
+  mutable std::vector<std::uint64_t> shear_key_;
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   kernel::Paths paths_;      // the kernel paths (choose_kernel_paths)
   kernel::Kernels kernels_;  // their passes, from the dispatch table

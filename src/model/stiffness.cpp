@@ -59,6 +59,14 @@ BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const do
   h.w[0] = 2.0 * xi * (sk * c.A_b[k] * Vj + sj * c.A_b[j] * Vk);
   h.w[1] = 2.0 * xi * (sk * c.A_bb[k] * Vj + sj * c.A_bb[j] * Vk);
   h.w[2] = 0.5 * xi * (sk * c.A_cs[k] * Vj + sj * c.A_cs[j] * Vk);
+  if (model.options().shear_correction) {
+    // The bond terms without the shear correction's K-coupling (model/shear_correction.cpp) lock
+    // a thin shell that the corrected operator does not: as a preconditioner of it, their shear
+    // is softened as shear_stabilization 0.5 would (Cs h²/(h² + δ²/2)).
+    const double hh = std::min(cloud.owner_thickness[k], cloud.owner_thickness[j]);
+    const double d = cloud.parts[cloud.owner_part[k]].delta();
+    h.w[2] *= hh * hh / (hh * hh + 0.02 * d * d);
+  }
   h.w[3] = xi * (sk * c.A_ct[k] * Vj + sj * c.A_ct[j] * Vk);
   h.rotation_rows_only[0] = h.rotation_rows_only[1] = h.rotation_rows_only[2] = false;
   // The drilling term's u rows only where it is variational (the kernel applies no reaction on

@@ -44,6 +44,15 @@ struct Ghost {
   std::array<double, 6> sign{};
   std::array<double, 9> rot{1, 0, 0, 0, 1, 0, 0, 0, 1};
   bool rotated = false;
+  // A clamp's image (every DOF antisymmetric) also moves the point along its normal by
+  // coupling·r_partner (global axes): w_g = −w_p − s ψ_p, s the partner's distance from the edge
+  // and ψ_p = r_p·(n_p × e) the partner's fibre slope towards the edge's inside (e): the image
+  // of a clamped Kirchhoff field w = a s² is then its even continuation a s², whose shear
+  // vanishes, instead of −a s², whose shear 2 w' stiffens thin shells near the clamp. Zero
+  // elsewhere.
+  std::array<double, 3> coupling{};
+  std::array<double, 3> normal{};  // the point's normal, with coupling
+  bool coupled = false;
 
   // q_point from q_partner (6 values each).
   void expand(const double* qp, double* qg) const {
@@ -56,6 +65,10 @@ struct Ghost {
       for (int a = 0; a < 3; ++a)
         qg[b + a] = rot[3 * a] * s[0] + rot[3 * a + 1] * s[1] + rot[3 * a + 2] * s[2];
     }
+    if (coupled) {
+      const double w = coupling[0] * qp[3] + coupling[1] * qp[4] + coupling[2] * qp[5];
+      for (int a = 0; a < 3; ++a) qg[a] += normal[a] * w;
+    }
   }
   // fp += Tᵀ fg: the point's force acting on its partner's DOFs (the chain rule of expand).
   void fold(const double* fg, double* fp) const {
@@ -65,10 +78,14 @@ struct Ghost {
                                  : fg[b + a];
         fp[b + a] += sign[b + a] * t;
       }
+    if (coupled) {
+      const double fn = normal[0] * fg[0] + normal[1] * fg[1] + normal[2] * fg[2];
+      for (int a = 0; a < 3; ++a) fp[3 + a] += coupling[a] * fn;
+    }
   }
   // T[c][d] (c: the point's DOF, d: the partner's).
   double T(int c, int d) const {
-    if (c / 3 != d / 3) return 0.0;
+    if (c / 3 != d / 3) return coupled && c < 3 ? normal[c] * coupling[d - 3] : 0.0;
     const double r = rotated ? rot[3 * (c % 3) + d % 3] : (c == d ? 1.0 : 0.0);
     return r * sign[d];
   }

@@ -29,6 +29,10 @@ Case build_case(CaseSpec s) {
     for (auto& mesh : meshes)
       for (auto& [tag, p] : mesh.points) p = joined[p];
   }
+  // A clamp image's normal coupling (Ghost::coupling) belongs to the shear correction: with the
+  // bond shear of the other formulations it would only move where the clamp's shear sits.
+  if (!c.model.shear_correction)
+    for (auto& g : c.cloud.ghosts) g.coupled = false;
   c.cloud.finalize();
   {  // The families' size before they are built: π m² bonds per point, at most the part's points.
     std::vector<double> n_part(c.cloud.parts.size(), 0.0);
