@@ -94,6 +94,12 @@ add_test(NAME resultants_fea_150 COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/
          --pdshell $<TARGET_FILE:pdshell> --n 150 --cases L10 --formulations corrected
          --check judged=1.0 --check-fixed 0.0804 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_150)
 set_tests_properties(resultants_fea_150 PROPERTIES SKIP_RETURN_CODE 77)
+# The same with the shear correction (model.shear_correction, shear_stabilization 0), on L/h = 10
+# and 100: measured worst N22 0.51 % on both, L/h = 100 Q2 0.40 % (2.00 % with the default).
+add_test(NAME resultants_fea_shear_150 COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/verify_resultants.py
+         --pdshell $<TARGET_FILE:pdshell> --n 150 --cases L10,L100 --formulations "shear corr"
+         --check judged=1.0 --check-fixed 0.0804 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_shear_150)
+set_tests_properties(resultants_fea_shear_150 PROPERTIES SKIP_RETURN_CODE 77)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")

@@ -201,7 +201,8 @@ def main():
     ap.add_argument("--cases", nargs="+", help="only the cases whose key contains one of these "
                     "strings (default: all; the shell-vs-solid table and the study are kept)")
     ap.add_argument("--formulations", nargs="+", help="only these formulations (tags)")
-    ap.add_argument("--study", default="corrected", help="the formulation of the convergence study")
+    ap.add_argument("--study", nargs="+", default=["corrected", "shear corr"],
+                    help="the formulations of the convergence study")
     ap.add_argument("--study-points", default=None, help="N:m,N:m,... (default: all nine)")
     a = ap.parse_args()
     if a.formulations:
@@ -275,8 +276,8 @@ def main():
                 res = errors(pts, read(os.path.join(ROOT, "tests", "reference", case["solid"])), case["kind"])
                 lines.append(f"| {case['key']}, vs solid | {tag} | {fmt(res)} | {worst(res):.2f} | |")
                 print(lines[-1], flush=True)
-    if not a.quick:
-        best = next(f for f in FORMULATIONS if f[0] == a.study)
+    for study in ([] if a.quick else a.study):
+        best = next(f for f in FORMULATIONS if f[0] == study)
         lines += ["", f"## Convergence of the flat plates, formulation {best[0]}", "",
                   "Refinement at fixed m = 3.015 (N = 50 … 300), the horizon factor at N = 150 "
                   "(m = 3.015, 4.015, 5.015: δ grows with m), and the horizon factor at a fixed "
@@ -294,7 +295,7 @@ def main():
                 points = [(int(p.split(":")[0]), float(p.split(":")[1])) for p in a.study_points.split(",")]
             for n, m in points:
                 sets = best[2](case) + [f"{case['n'][0]}={n}", f"{case['n'][1]}={n}", f"model.horizon_factor={m}"]
-                tag = case["key"].replace(" ", "_").replace("/", "")
+                tag = (case["key"] + "_" + study).replace(" ", "_").replace("/", "")
                 pts, _ = run(a.pdshell, case, sets, a.work, f"conv_{tag}_{n}_{m}")
                 res = errors(pts, ref, case["kind"])
                 lines.append(f"| {case['key']} | {n} | {m} | {fmt(res)} | {worst(res):.2f} |")
@@ -353,7 +354,8 @@ def main():
               "from 2.4 % (the 'ks 5/6' rows) to 0.6 %, and is also closer to the C3D20R solid, not "
               "only to the one-layer S8R whose kinematics give ks = 1; the edge load on the edge "
               "line helps only with it; the curvature coupling takes the R = 1 panel's u2 from 8 % "
-              "to 0.9 % and the stiffened panel's u2 from 3.2 % to 0.7 % (the 'no coupling' rows)."]
+              "to 0.9 % and the stiffened panel's u2 from 3.2 % to 0.7 % (the 'no coupling' rows).",
+              "* `shear corr` (`model.shear_correction: true`, `shear_stabilization: 0`; off by default, docs/model.md §3.4) takes the parasitic shear −ξ² w‴/12 out of the bond shear instead of softening the shear, and gives the clamp the image that continues a clamped Kirchhoff field evenly. At 150² the flat plates' worst judged component is 0.32, 0.27, 0.23 % (L/h = 10, 100, 1000; un of L/h = 1000 0.02 % against 0.58 %), the curved and stiffened cases as with the default (R = 3 0.36 %, R = 1 1.00 %); ctest accuracy_shear_correction asserts the flat plates at N = 100 (0.58, 0.49, 0.66 %). It converges monotonically at fixed m from N = 75 on, faster than the default on the thin plates (L/h = 1000: 1.66, 0.66, 0.23, 0.09 % at N = 75, 100, 150, 300, against 1.41, 0.82, 0.58, 0.30 %), but locks at N = 50 (5.81 %, δ = 60 h: the clamp image's coupling acts along the edge normal only, and the error sits at the clamp's corners with the free edges). The horizon study still grows with m at fixed N (L/h = 10: 0.32, 0.48, 0.63 %; L/h = 1000: 0.23, 0.49, 1.22 %) and stays at fixed δ (0.32, 0.32, 0.31 %; 0.23, 0.23, 0.25 %): the growth is r1 in the free-edge layers (at L/h = 100, m = 5.015, 89 % of r1's squared error lies within 0.05 of the two free edges), where a truncated family's bond sums cannot be first-order consistent with non-negative weights. Its cost: the three passes are scalar code, 6.7× (plate) and 3.3× (panel) the default kernel's time per force evaluation at 300², 1 thread (bench/kernel_bench.cpp BM_PlateShear, BM_PanelShear), and GMRES needs 152 iterations at L/h = 1000 (36 with the default), whose preconditioner lacks the curvature coupling."]
     lines += ["", f"The whole script took {time.time() - t_all:.0f} s."]
     with open(a.md, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -33,59 +33,74 @@
 
 #include <Eigen/Dense>
 
-#include "model/bond_measures.hpp"
 #include "model/shell_model.hpp"
 
 namespace pdshell {
 
 namespace {
 constexpr int kFit = 7;  // unknowns of an owner's curvature fit
+constexpr int kFrame = 7;  // per owner: a1, a2 (the tangent frame), 1/δ
 
-// t·M·t of a 3 × 3 matrix stored row by row.
-inline double quad(const double* M, const double* t) {
-  double s = 0.0;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) s += t[a] * M[3 * a + b] * t[b];
-  return s;
+// t·K·t of a symmetric tensor stored as (xx, yy, zz, xy, xz, yz).
+[[gnu::always_inline]] inline double quad(const double* K, const double* t) {
+  return K[0] * t[0] * t[0] + K[1] * t[1] * t[1] + K[2] * t[2] * t[2] +
+         2.0 * (K[3] * t[0] * t[1] + K[4] * t[0] * t[2] + K[5] * t[1] * t[2]);
 }
 
-// The fit's basis of a bond with direction t (global), length ξ, in the frame (a1, a2); δ the
-// owner's horizon.
-inline void basis(const double* t, double xi, double delta, const Vec3& a1, const Vec3& a2,
-                  double* B) {
-  const double c = a1[0] * t[0] + a1[1] * t[1] + a1[2] * t[2];
-  const double s = a2[0] * t[0] + a2[1] * t[1] + a2[2] * t[2];
-  const double r = xi / delta;
+// The fit's basis of a bond with direction t (global) and length ξ in an owner's frame F
+// (a1, a2, 1/δ).
+[[gnu::always_inline]] inline void basis(const double* t, double xi, const double* F, double* B) {
+  const double c = F[0] * t[0] + F[1] * t[1] + F[2] * t[2];
+  const double s = F[3] * t[0] + F[4] * t[1] + F[5] * t[2];
+  const double r = xi * F[6];
   B[0] = c * c, B[1] = s * s, B[2] = 2.0 * c * s;
-  B[3] = r * c * c * c, B[4] = r * c * c * s, B[5] = r * c * s * s, B[6] = r * s * s * s;
+  const double rc = r * c, rs = r * s;
+  B[3] = rc * B[0], B[4] = rs * B[0], B[5] = rc * B[1], B[6] = rs * B[1];
+}
+
+[[gnu::always_inline]] inline void cross(const double* a, const double* b, double* c) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
 }
 }  // namespace
 
 void ShellModel::shear_curvatures(const double* q) const {
   const Index n_own = cloud_.n_owners();
-  shear_K_.assign(9 * std::size_t(n_own), 0.0);
-  if (shear_key_.size() != std::size_t(n_own)) {
+  if (shear_key_.size() != std::size_t(n_own)) {  // first call: frames, empty fits
     shear_key_.assign(n_own, ~std::uint64_t{0});
     shear_R_.assign(3 * kFit * std::size_t(n_own), 0.0);
+    shear_frame_.resize(kFrame * std::size_t(n_own));
+    for (Index k = 0; k < n_own; ++k) {
+      const Vec3 n = cloud_.owner_normal[k], a1 = cloud_.owner_tangent[k], a2 = n.cross(a1);
+      double* F = &shear_frame_[kFrame * std::size_t(k)];
+      for (int a = 0; a < 3; ++a) F[a] = a1[a], F[3 + a] = a2[a];
+      F[6] = 1.0 / cloud_.parts[cloud_.owner_part[k]].delta();
+    }
+    shear_K_.resize(6 * std::size_t(n_own));
+    shear_L_.resize(kFit * std::size_t(n_own));
+    shear_f_.resize(6 * std::size_t(n_own));
   }
   const auto& op = cloud_.owner_point;
+  const double* const area = cloud_.owner_area.data();
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
-    const Vec3 n = cloud_.owner_normal[k], a1 = cloud_.owner_tangent[k], a2 = n.cross(a1);
-    const double delta = cloud_.parts[cloud_.owner_part[k]].delta();
+    const double* F = &shear_frame_[kFrame * std::size_t(k)];
+    const BondIndex b0 = bonds_.offset[k], b1 = bonds_.offset[k + 1];
     // The fit's normal matrix changes only with the family's intact bonds.
     std::uint64_t key = 0;
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i)
-      if (bonds_.intact[i]) key = key * 1000003u + std::uint64_t(i - bonds_.offset[k] + 1);
+    for (BondIndex i = b0; i < b1; ++i)
+      if (bonds_.intact[i]) key = key * 1000003u + std::uint64_t(i - b0 + 1);
     double* R = &shear_R_[3 * kFit * std::size_t(k)];
     if (key != shear_key_[k]) {
       Eigen::Matrix<double, kFit, kFit> G = Eigen::Matrix<double, kFit, kFit>::Zero();
-      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+      for (BondIndex i = b0; i < b1; ++i) {
         if (!bonds_.intact[i]) continue;
         Eigen::Matrix<double, kFit, 1> B;
-        basis(&bonds_.t[3 * i], bonds_.xi[i], delta, a1, a2, B.data());
-        G += cloud_.owner_area[bonds_.nbr[i]] * B * B.transpose();
+        basis(&bonds_.t[3 * i], bonds_.xi[i], F, B.data());
+        G += area[bonds_.nbr[i]] * B * B.transpose();
       }
+      // A pseudo-inverse: a family with too few bond directions gets the least-norm fit.
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kFit, kFit>> eig(G);
       const auto& ev = eig.eigenvalues();
       const double top = ev.maxCoeff();
@@ -99,65 +114,76 @@ void ShellModel::shear_curvatures(const double* q) const {
     }
     const double* qk = q + kDofsPerPoint * op[k];
     double r[kFit] = {};
-    for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      if (!bonds_.intact[i]) continue;
+    for (BondIndex i = b0; i < b1; ++i) {
       const Index j = bonds_.nbr[i];
       const double* t = &bonds_.t[3 * i];
       double p[3];
-      cross3(&bonds_.n[3 * i], t, p);
+      cross(&bonds_.n[3 * i], t, p);
       const double* qj = q + kDofsPerPoint * op[j];
-      const double dr[3] = {qj[3] - qk[3], qj[4] - qk[4], qj[5] - qk[5]};
-      const double web = cloud_.owner_area[j] * dot3(dr, p) * bonds_.inv_xi[i];
+      const double eb = ((qj[3] - qk[3]) * p[0] + (qj[4] - qk[4]) * p[1] + (qj[5] - qk[5]) * p[2]) *
+                        bonds_.inv_xi[i];
+      const double web = bonds_.intact[i] ? area[j] * eb : 0.0;
       double B[kFit];
-      basis(t, bonds_.xi[i], delta, a1, a2, B);
+      basis(t, bonds_.xi[i], F, B);
       for (int x = 0; x < kFit; ++x) r[x] += web * B[x];
     }
     double kap[3] = {};
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < kFit; ++b) kap[a] += R[kFit * a + b] * r[b];
-    double* K = &shear_K_[9 * std::size_t(k)];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        K[3 * a + b] = kap[0] * a1[a] * a1[b] + kap[1] * a2[a] * a2[b] +
-                       kap[2] * (a1[a] * a2[b] + a2[a] * a1[b]);
+    // K = κ11 a1 a1ᵀ + κ22 a2 a2ᵀ + κ12 (a1 a2ᵀ + a2 a1ᵀ), as (xx, yy, zz, xy, xz, yz).
+    const double* a1 = F;
+    const double* a2 = F + 3;
+    auto comp = [&](int a, int b) {
+      return kap[0] * a1[a] * a1[b] + kap[1] * a2[a] * a2[b] + kap[2] * (a1[a] * a2[b] + a2[a] * a1[b]);
+    };
+    double* K = &shear_K_[6 * std::size_t(k)];
+    K[0] = comp(0, 0), K[1] = comp(1, 1), K[2] = comp(2, 2);
+    K[3] = comp(0, 1), K[4] = comp(0, 2), K[5] = comp(1, 2);
   }
 }
 
 double ShellModel::shear_correction(BondIndex i, Index k, Index j) const {
   const double* t = &bonds_.t[3 * i];
   return -bonds_.xi[i] / 12.0 *
-         (quad(&shear_K_[9 * std::size_t(j)], t) - quad(&shear_K_[9 * std::size_t(k)], t));
+         (quad(&shear_K_[6 * std::size_t(j)], t) - quad(&shear_K_[6 * std::size_t(k)], t));
 }
 
 void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
   const Index n_own = cloud_.n_owners();
-  shear_L_.assign(kFit * std::size_t(n_own), 0.0);
-  shear_f_.assign(6 * std::size_t(n_own), 0.0);
   const auto& op = cloud_.owner_point;
+  const double* const K = shear_K_.data();
   // Pass 2: the direct forces of γc − γ, and σ_k → λ_k = G⁻¹ (σ_k, 0).
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
-    const Vec3 n = cloud_.owner_normal[k], a1 = cloud_.owner_tangent[k], a2 = n.cross(a1);
+    const double* F = &shear_frame_[kFrame * std::size_t(k)];
     const double* qk = q + kDofsPerPoint * op[k];
     const double Sk = coef_[k].s, Ak = coef_[k].area;
+    const double* Kk = K + 6 * std::size_t(k);
     double sig[3] = {}, fk[6] = {};
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      if (!bonds_.intact[i]) continue;
       const Index j = bonds_.nbr[i];
       const double* t = &bonds_.t[3 * i];
       const double* nb = &bonds_.n[3 * i];
       const double xi = bonds_.xi[i];
-      const BondMeasures m = measure(qk, q + kDofsPerPoint * op[j], t, nb, xi);
-      const double corr = shear_correction(i, k, j);
-      const double cs = bonds_.weight[i] * (Sk * coef_[j].area + coef_[j].s * Ak);
+      double p[3];
+      cross(nb, t, p);
+      const double* qj = q + kDofsPerPoint * op[j];
+      const double gamma =
+          ((qj[0] - qk[0]) * nb[0] + (qj[1] - qk[1]) * nb[1] + (qj[2] - qk[2]) * nb[2]) *
+              bonds_.inv_xi[i] +
+          0.5 * ((qj[3] + qk[3]) * p[0] + (qj[4] + qk[4]) * p[1] + (qj[5] + qk[5]) * p[2]);
+      const double corr = -xi / 12.0 * (quad(K + 6 * std::size_t(j), t) - quad(Kk, t));
+      const double cs = bonds_.intact[i]
+                            ? bonds_.weight[i] * (Sk * coef_[j].area + coef_[j].s * Ak)
+                            : 0.0;
       const double dws = cs * corr;
       for (int c = 0; c < 3; ++c) {
         fk[c] += dws * nb[c];
-        fk[3 + c] -= 0.5 * xi * dws * m.p[c];
+        fk[3 + c] -= 0.5 * xi * dws * p[c];
       }
-      const double g = cs * (m.gamma + corr) * xi * xi / 12.0;
-      const double c = a1[0] * t[0] + a1[1] * t[1] + a1[2] * t[2];
-      const double s = a2[0] * t[0] + a2[1] * t[1] + a2[2] * t[2];
+      const double g = cs * (gamma + corr) * xi * xi / 12.0;
+      const double c = F[0] * t[0] + F[1] * t[1] + F[2] * t[2];
+      const double s = F[3] * t[0] + F[4] * t[1] + F[5] * t[2];
       sig[0] += g * c * c;
       sig[1] += g * s * s;
       sig[2] += g * 2.0 * c * s;
@@ -171,27 +197,25 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
   // Pass 3: the forces through K (k's fit and, by the reverse bond, j's), then per point.
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
-    const Vec3 n = cloud_.owner_normal[k], a1 = cloud_.owner_tangent[k], a2 = n.cross(a1);
-    const double dk = cloud_.parts[cloud_.owner_part[k]].delta();
+    const double* Fk = &shear_frame_[kFrame * std::size_t(k)];
     const double Ak = coef_[k].area;
     const double* lk = &shear_L_[kFit * std::size_t(k)];
     double fr[3] = {};
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-      if (!bonds_.intact[i]) continue;
       const Index j = bonds_.nbr[i];
       const double* t = &bonds_.t[3 * i];
       const double xi = bonds_.xi[i];
-      const Vec3 nj = cloud_.owner_normal[j], b1 = cloud_.owner_tangent[j], b2 = nj.cross(b1);
       const double mt[3] = {-t[0], -t[1], -t[2]};
       double Bk[kFit], Bj[kFit];
-      basis(t, xi, dk, a1, a2, Bk);
-      basis(mt, xi, cloud_.parts[cloud_.owner_part[j]].delta(), b1, b2, Bj);
+      basis(t, xi, Fk, Bk);
+      basis(mt, xi, &shear_frame_[kFrame * std::size_t(j)], Bj);
       const double* lj = &shear_L_[kFit * std::size_t(j)];
       double own = 0.0, rev = 0.0;
       for (int b = 0; b < kFit; ++b) own += lk[b] * Bk[b], rev += lj[b] * Bj[b];
-      const double P = (coef_[j].area * own + Ak * rev) * bonds_.inv_xi[i];
+      const double P =
+          bonds_.intact[i] ? (coef_[j].area * own + Ak * rev) * bonds_.inv_xi[i] : 0.0;
       double p[3];
-      cross3(&bonds_.n[3 * i], t, p);
+      cross(&bonds_.n[3 * i], t, p);
       for (int c = 0; c < 3; ++c) fr[c] += P * p[c];
     }
     for (int c = 0; c < 3; ++c) shear_f_[6 * std::size_t(k) + 3 + c] += fr[c];

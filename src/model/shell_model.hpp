@@ -249,7 +249,7 @@ class ShellModel {
   void forces_with(kernel::Args a, kernel::Coefficients* coef, double* f) const;
   kernel::Args kernel_args(const double* q, const double* T) const;  // T: per point; nullptr: none
   // The transverse shear correction (ModelOptions::shear_correction; model/shear_correction.cpp).
-  // shear_curvatures: every owner's curvature tensor K (global axes, 9 values) from q, into
+  // shear_curvatures: every owner's curvature tensor K (global axes, 6 values) from q, into
   // shear_K_ (and the fits' inverse normal matrices, shear_R_). Then
   // shear_correction(i, k, j) = −(ξ/12) t·(K_j − K_k)·t of bond i = k→j, and
   // add_shear_correction_forces adds to f the correction's forces: −∂ΔU/∂q of the energy it adds
@@ -270,9 +270,10 @@ class ShellModel {
   mutable std::vector<double> theta_, theta_b_;
   mutable std::vector<kernel::Coefficients> coef_;  // phase 2 scratch, per owner
   mutable std::vector<double> f_owner_;  // phase 2's θ-independent forces, 6 per owner (scratch)
-  // The shear correction's scratch: K (9 per owner), λ (7), forces (6); the fits' first three
-  // rows of G⁻¹ (21 per owner), kept while the owner's intact bonds stay the same (shear_key_).
-  mutable std::vector<double> shear_K_, shear_R_, shear_L_, shear_f_;
+  // The shear correction's scratch: K (6 per owner: xx, yy, zz, xy, xz, yz), λ (7), forces (6),
+  // the tangent frames (a1, a2, 1/δ); the fits' first three rows of G⁻¹ (21 per owner), kept
+  // while the owner's intact bonds stay the same (shear_key_).
+  mutable std::vector<double> shear_K_, shear_R_, shear_L_, shear_f_, shear_frame_;
   mutable std::vector<std::uint64_t> shear_key_;
   bool one_owner_per_point_ = false;                 // owner k is point k (kernel fast path)
   kernel::Paths paths_;      // the kernel paths (choose_kernel_paths)
