@@ -25,7 +25,8 @@ struct BondHessian {
   int count = 4;
 };
 
-BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const double* scale) {
+BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const double* scale,
+                         bool preconditioner) {
   const auto& b = model.bonds();
   const auto& c = model.constants();
   const Index j = b.nbr[i];
@@ -59,10 +60,11 @@ BondHessian bond_hessian(const ShellModel& model, Index k, BondIndex i, const do
   h.w[0] = 2.0 * xi * (sk * c.A_b[k] * Vj + sj * c.A_b[j] * Vk);
   h.w[1] = 2.0 * xi * (sk * c.A_bb[k] * Vj + sj * c.A_bb[j] * Vk);
   h.w[2] = 0.5 * xi * (sk * c.A_cs[k] * Vj + sj * c.A_cs[j] * Vk);
-  if (model.options().shear_correction) {
+  if (preconditioner && model.options().shear_correction) {
     // The bond terms without the shear correction's K-coupling (model/shear_correction.cpp) lock
-    // a thin shell that the corrected operator does not: as a preconditioner of it, their shear
-    // is softened as shear_stabilization 0.5 would (Cs h²/(h² + δ²/2)).
+    // a thin shell that the corrected operator does not: as its preconditioner their shear is
+    // softened, Cs h²/(h² + 0.02 δ²) (L/h = 1000 at 150²: 152 GMRES iterations, 197 unsoftened,
+    // 361 with 0.5 δ²). Not in the Gershgorin row sums (ADR masses, explicit step bound).
     const double hh = std::min(cloud.owner_thickness[k], cloud.owner_thickness[j]);
     const double d = cloud.parts[cloud.owner_part[k]].delta();
     h.w[2] *= hh * hh / (hh * hh + 0.02 * d * d);
@@ -107,7 +109,8 @@ void add_bond_rows(const BondHessian& h, bool symmetric_drilling, Block& pp, Blo
 std::vector<std::pair<Index, Block>> point_row_blocks(const ShellModel& model, Index P,
                                                       bool symmetric_drilling,
                                                       const double* scale = nullptr,
-                                                      const double* keep = nullptr) {
+                                                      const double* keep = nullptr,
+                                                      bool preconditioner = false) {
   const auto& cloud = model.cloud();
   const auto& b = model.bonds();
   std::vector<std::pair<Index, Block>> blocks;
@@ -117,7 +120,7 @@ std::vector<std::pair<Index, Block>> point_row_blocks(const ShellModel& model, I
       if (!b.intact[i]) continue;
       if (keep && b.xi[i] > keep[cloud.owner_part[k]]) continue;
       blocks.push_back({cloud.owner_point[b.nbr[i]], Block{}});
-      add_bond_rows(bond_hessian(model, k, i, scale), symmetric_drilling, blocks[0].second,
+      add_bond_rows(bond_hessian(model, k, i, scale, preconditioner), symmetric_drilling, blocks[0].second,
                     blocks.back().second);
     }
   }
@@ -179,7 +182,7 @@ SparseMatrix assemble_bond_stiffness(const ShellModel& model,
     std::vector<std::pair<Index, const Ghost*>> sources{{P, nullptr}};
     for (const Ghost* g : ghosts_of[P]) sources.push_back({g->point, g});
     for (const auto& [S, g] : sources) {
-      const auto blocks = point_row_blocks(model, S, symmetric_drilling, sp, kp);
+      const auto blocks = point_row_blocks(model, S, symmetric_drilling, sp, kp, symmetric_drilling);
       for (int r = 0; r < 6; ++r) {  // the target row: P's DOF r
         const std::int64_t row = dof_map[kDofsPerPoint * P + r];
         if (row < 0) continue;

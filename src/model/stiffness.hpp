@@ -3,8 +3,9 @@
 // K_bond is the Hessian of the bond-sum energies (membrane stretch, bending stretch, transverse
 // shear, drilling) — everything except the two dilatation terms a1 θ² and ab θb², which couple
 // second neighbours and are left to the matrix-free kernel. With `symmetric_drilling` the full
-// drilling energy's Hessian is used (SPD: a preconditioner); otherwise the drilling rows follow the
-// kernel exactly (rotations only, unsymmetric).
+// drilling energy's Hessian is used (SPD: a preconditioner), and with the shear correction
+// (ModelOptions::shear_correction, which the bond terms do not contain) the shear is softened;
+// otherwise the drilling rows follow the kernel exactly (rotations only, unsymmetric).
 #pragma once
 #include <Eigen/SparseCore>
 #include <vector>
