@@ -100,6 +100,21 @@ for f in points.csv result.vtu result.pvd; do
   else echo "FAIL: $f differs after the 2 → 1 process restart"; fail=1; fi
 done
 
+# The shear correction (model.shear_correction): its curvature fits K and their adjoints λ of the
+# halo owners come from their processes. The explicit plate (with breaking) on 1 and 2
+# processes: the same bits (measured 0 difference on 1, 2 and 3).
+for np in 1 2; do
+  run $np "$tmp/explicit.yaml" -o "$tmp/sc$np" --set model.shear_correction=true \
+      --set model.shear_stabilization=0 --set solver.end_time=3.0e-4 2>"$tmp/sc$np.log" ||
+    { echo "FAIL: shear correction on $np"; cat "$tmp/sc$np.log"; exit 1; }
+done
+if cmp -s "$tmp/sc1/points.csv" "$tmp/sc2/points.csv"; then
+  echo "ok   shear correction: points.csv identical on 1 and 2 processes"
+else
+  echo "FAIL: shear correction: 1 and 2 processes differ"
+  compare "$tmp/sc1/points.csv" "$tmp/sc2/points.csv" 1e-10 1e-10 1e-10; fail=1
+fi
+
 # Two separate plates, one turned out of the xy-plane: each process holds one of them, so on
 # its own it would see a flat model (or a planar one) and take that kernel path, with other
 # round-off than the whole model's stored frames. The paths are agreed over the processes

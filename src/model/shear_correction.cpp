@@ -28,8 +28,12 @@
 // reverse bond ji, whose t is −t).
 //
 // Three passes over the bonds (K; the direct forces and σ; the forces through K), each in
-// parallel over owners with per-owner results, so results do not depend on the thread count.
+// parallel over owners with per-owner results, so results do not depend on the thread count. A
+// distributed model completes K and λ of its halo owners from their processes after the first
+// two (the dilatation exchange, as θ).
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -56,6 +60,24 @@ constexpr int kFrame = 7;  // per owner: a1, a2 (the tangent frame), 1/δ
   B[0] = c * c, B[1] = s * s, B[2] = 2.0 * c * s;
   const double rc = r * c, rs = r * s;
   B[3] = rc * B[0], B[4] = rs * B[0], B[5] = rc * B[1], B[6] = rs * B[1];
+}
+
+// Completes the owners of a distributed model's halo (whose families live on other processes) in a
+// per-owner array of `n` values each, through the dilatation exchange (pairs of per-owner arrays).
+void exchange_owner_values(const std::function<void(double*, double*)>& exchange, double* v,
+                           int n, Index n_own) {
+  std::vector<double> a(n_own), b(n_own);
+  for (int c = 0; c < n; c += 2) {
+    for (Index k = 0; k < n_own; ++k) {
+      a[k] = v[std::size_t(n) * k + c];
+      b[k] = c + 1 < n ? v[std::size_t(n) * k + c + 1] : 0.0;
+    }
+    exchange(a.data(), b.data());
+    for (Index k = 0; k < n_own; ++k) {
+      v[std::size_t(n) * k + c] = a[k];
+      if (c + 1 < n) v[std::size_t(n) * k + c + 1] = b[k];
+    }
+  }
 }
 
 [[gnu::always_inline]] inline void cross(const double* a, const double* b, double* c) {
@@ -140,6 +162,7 @@ void ShellModel::shear_curvatures(const double* q) const {
     K[0] = comp(0, 0), K[1] = comp(1, 1), K[2] = comp(2, 2);
     K[3] = comp(0, 1), K[4] = comp(0, 2), K[5] = comp(1, 2);
   }
+  if (dilatation_exchange_) exchange_owner_values(dilatation_exchange_, shear_K_.data(), 6, n_own);
 }
 
 double ShellModel::shear_correction(BondIndex i, Index k, Index j) const {
@@ -194,6 +217,7 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
       lam[b] = R[b] * sig[0] + R[kFit + b] * sig[1] + R[2 * kFit + b] * sig[2];
     for (int c = 0; c < 6; ++c) shear_f_[6 * std::size_t(k) + c] = fk[c];
   }
+  if (dilatation_exchange_) exchange_owner_values(dilatation_exchange_, shear_L_.data(), kFit, n_own);
   // Pass 3: the forces through K (k's fit and, by the reverse bond, j's), then per point.
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {

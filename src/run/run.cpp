@@ -519,10 +519,6 @@ int run_case(const std::string& file, const std::string& outdir,
 #else
     const bool implicit_distributed = false;
 #endif
-    if (c.model.shear_correction)
-      throw Error("model.shear_correction",
-                  "is not distributed yet (its curvature fits need the neighbours' families); "
-                  "run it with one process (mpirun -np 1), or switch it off");
     if (!kind.distributed || (kind.kind == SolverKind::implicit && !implicit_distributed))
       throw Error("solver.type",
                   fmt::format("'{}' is not distributed yet; run it with one process (mpirun -np "
