@@ -146,29 +146,3 @@ TEST(ShearCorrection, CurvatureFitsFollowBrokenBonds) {
 
 }  // namespace
 }  // namespace pdshell
-
-namespace pdshell {
-namespace {
-
-// ADR (masses from the Gershgorin rows of the bond terms, which do not contain the correction)
-// converges to the implicit solution with the shear correction and its clamp images: a clamped
-// thin plate (L/h = 100) under pressure.
-TEST(ShearCorrection, AdrMatchesImplicit) {
-  auto b = build(plate_yaml(16, 1.0, 0.01, 0.3,
-                            "model: {shear_correction: true, shear_stabilization: 0}\n"
-                            "loads:\n  - {type: pressure, value: 1.0}\n",
-                            "[left]"));
-  SolverSettings s;
-  s.progress_interval_s = 0;
-  s.tolerance = 1e-10;
-  const SolveResult imp = solve_implicit(b.problem(), s, nullptr);
-  s.tolerance = 1e-8;
-  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
-  double num = 0.0, den = 0.0;
-  for (std::size_t i = 2; i < imp.q.size(); i += 6)
-    num += (adr.q[i] - imp.q[i]) * (adr.q[i] - imp.q[i]), den += imp.q[i] * imp.q[i];
-  EXPECT_LT(std::sqrt(num / den), 1e-5) << "uz, relative L2";
-}
-
-}  // namespace
-}  // namespace pdshell

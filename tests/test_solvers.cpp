@@ -142,6 +142,23 @@ TEST(Solvers, AdrMatchesImplicitWithMirroredLayers) {
   for (int d = 0; d < 6; ++d) EXPECT_LT(rel_diff(b.model, adr.q, imp.q, d), 1e-6) << kDofNames[d];
 }
 
+// ... and with the shear correction and its clamp images (model.shear_correction: ADR's masses
+// come from the Gershgorin rows of the bond terms, which do not contain the correction): a
+// clamped thin plate (L/h = 100) under pressure.
+TEST(Solvers, AdrMatchesImplicitWithTheShearCorrection) {
+  auto b = test::build(test::plate_yaml(16, 1.0, 0.01, 0.3,
+                                        "model: {shear_correction: true, shear_stabilization: 0}\n"
+                                        "loads:\n  - {type: pressure, value: 1.0}\n",
+                                        "[left]"));
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  s.tolerance = 1e-10;
+  const SolveResult imp = solve_implicit(b.problem(), s, nullptr);
+  s.tolerance = 1e-8;
+  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  for (int d : {2, 3, 4}) EXPECT_LT(rel_diff(b.model, adr.q, imp.q, d), 1e-5) << kDofNames[d];
+}
+
 }  // namespace
 }  // namespace pdshell
 
