@@ -37,6 +37,7 @@
 
 #include <Eigen/Dense>
 
+#include "model/bond_measures.hpp"
 #include "model/shell_model.hpp"
 
 namespace pdshell {
@@ -80,11 +81,6 @@ void exchange_owner_values(const std::function<void(double*, double*)>& exchange
   }
 }
 
-[[gnu::always_inline]] inline void cross(const double* a, const double* b, double* c) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
 }  // namespace
 
 void ShellModel::shear_curvatures(const double* q) const {
@@ -140,7 +136,7 @@ void ShellModel::shear_curvatures(const double* q) const {
       const Index j = bonds_.nbr[i];
       const double* t = &bonds_.t[3 * i];
       double p[3];
-      cross(&bonds_.n[3 * i], t, p);
+      cross3(&bonds_.n[3 * i], t, p);
       const double* qj = q + kDofsPerPoint * op[j];
       const double eb = ((qj[3] - qk[3]) * p[0] + (qj[4] - qk[4]) * p[1] + (qj[5] - qk[5]) * p[2]) *
                         bonds_.inv_xi[i];
@@ -189,7 +185,7 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
       const double* nb = &bonds_.n[3 * i];
       const double xi = bonds_.xi[i];
       double p[3];
-      cross(nb, t, p);
+      cross3(nb, t, p);
       const double* qj = q + kDofsPerPoint * op[j];
       const double gamma =
           ((qj[0] - qk[0]) * nb[0] + (qj[1] - qk[1]) * nb[1] + (qj[2] - qk[2]) * nb[2]) *
@@ -239,7 +235,7 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
       const double P =
           bonds_.intact[i] ? (coef_[j].area * own + Ak * rev) * bonds_.inv_xi[i] : 0.0;
       double p[3];
-      cross(&bonds_.n[3 * i], t, p);
+      cross3(&bonds_.n[3 * i], t, p);
       for (int c = 0; c < 3; ++c) fr[c] += P * p[c];
     }
     for (int c = 0; c < 3; ++c) shear_f_[6 * std::size_t(k) + 3 + c] += fr[c];

@@ -826,8 +826,10 @@ std::size_t ShellModel::memory_bytes() const {
   using Doubles = const std::vector<double>*;
   for (Doubles v : std::initializer_list<Doubles>{&c_.d, &c_.a1, &c_.a2, &c_.a3, &c_.ab, &c_.alpha,
                                                   &c_.volume, &c_.A_b, &c_.A_bb, &c_.A_cs, &c_.A_ct,
-                                                  &theta_, &theta_b_, &f_owner_})
+                                                  &theta_, &theta_b_, &f_owner_, &shear_K_,
+                                                  &shear_R_, &shear_L_, &shear_f_, &shear_frame_})
     total += bytes(*v);
+  total += bytes(shear_key_);
   total += bytes(coef_);
   const std::size_t per_point = sizeof(double) * (3 + 1 + 6 * 6) + 1;
   const std::size_t per_owner = sizeof(double) * 6 + sizeof(Index) * 4;  // cloud's owner arrays
