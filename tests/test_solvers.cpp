@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <utility>
 
 #include "core/error.hpp"
 #include "test_util.hpp"
@@ -33,15 +34,21 @@ double rel_diff(const ShellModel& m, const std::vector<double>& a, const std::ve
   return std::sqrt(num / den);
 }
 
-// (f) ADR and implicit agree to 1e-5 (relative, every DOF) on §7.1 at 30×30.
-TEST(Solvers, AdrMatchesImplicitOnFlatShell30) {
-  auto b = build_example({"shell.geometry.nx=30", "shell.geometry.ny=30"});
+// The implicit solution (relative residual 1e-10) and the ADR one (1e-8) of a built case.
+std::pair<SolveResult, SolveResult> implicit_and_adr(const test::Built& b) {
   SolverSettings s;
   s.progress_interval_s = 0;
   s.tolerance = 1e-10;
-  const SolveResult imp = solve_implicit(b.problem(), s, nullptr);
+  SolveResult imp = solve_implicit(b.problem(), s, nullptr);
   s.tolerance = 1e-8;
-  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  return {std::move(imp), std::move(adr)};
+}
+
+// (f) ADR and implicit agree to 1e-5 (relative, every DOF) on §7.1 at 30×30.
+TEST(Solvers, AdrMatchesImplicitOnFlatShell30) {
+  auto b = build_example({"shell.geometry.nx=30", "shell.geometry.ny=30"});
+  const auto [imp, adr] = implicit_and_adr(b);
   EXPECT_LT(imp.residual, 1e-10);
   EXPECT_LT(adr.residual, 1e-8);
   for (int d = 0; d < 6; ++d) {
@@ -133,12 +140,7 @@ TEST(Solvers, AdrMatchesImplicitWithMirroredLayers) {
   auto b = test::build_file("examples/02_scordelis_lo/case.yaml",
                             {"shell.geometry.n_axial=23", "shell.geometry.n_hoop=16"});
   ASSERT_FALSE(b.model.cloud().ghosts.empty());
-  SolverSettings s;
-  s.progress_interval_s = 0;
-  s.tolerance = 1e-10;
-  const SolveResult imp = solve_implicit(b.problem(), s, nullptr);
-  s.tolerance = 1e-8;
-  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  const auto [imp, adr] = implicit_and_adr(b);
   for (int d = 0; d < 6; ++d) EXPECT_LT(rel_diff(b.model, adr.q, imp.q, d), 1e-6) << kDofNames[d];
 }
 
@@ -150,12 +152,7 @@ TEST(Solvers, AdrMatchesImplicitWithTheShearCorrection) {
                                         "model: {shear_correction: true, shear_stabilization: 0}\n"
                                         "loads:\n  - {type: pressure, value: 1.0}\n",
                                         "[left]"));
-  SolverSettings s;
-  s.progress_interval_s = 0;
-  s.tolerance = 1e-10;
-  const SolveResult imp = solve_implicit(b.problem(), s, nullptr);
-  s.tolerance = 1e-8;
-  const SolveResult adr = solve_adr(b.problem(), s, nullptr);
+  const auto [imp, adr] = implicit_and_adr(b);
   for (int d : {2, 3, 4}) EXPECT_LT(rel_diff(b.model, adr.q, imp.q, d), 1e-5) << kDofNames[d];
 }
 

@@ -190,9 +190,11 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
     };
     // A mirror image beyond the opposite edge (fewer rows than layers) has no partner; that
     // edge may also have no support to flip by.
+    int flips = 0, flipped = -1;  // the edges mirrored across, and the last of them
     auto flip = [&](int e) {
       if (!support[e]) throw too_few_rows();
       for (int d : support[e]->dofs) gh.sign[d] = -gh.sign[d];
+      ++flips, flipped = e;
     };
     if (i < 0) i = -1 - i, flip(0);
     if (i >= sp.ns) i = 2 * sp.ns - 1 - i, flip(1);
@@ -212,11 +214,9 @@ Index add_surface(PointCloud& cloud, const SurfaceSpec& sp,
           gh.rot[3 * a + b] = fg[0][a] * fp[0][b] + fg[1][a] * fp[1][b] + fg[2][a] * fp[2][b];
       gh.rotated = true;
     }
-    // A clamp's image across one edge (every DOF flipped once): the normal coupling of
-    // Ghost::coupling, with s = half the point–partner distance and e towards the partner.
-    const int flips = (g.i < 0 || g.i >= sp.ns) + (g.j < 0 || g.j >= sp.nt);
-    const bool clamp = std::all_of(gh.sign.begin(), gh.sign.end(), [](double v) { return v == -1.0; });
-    if (flips == 1 && clamp) {
+    // A clamp's image across one edge that asks for it: the normal coupling of Ghost::coupling,
+    // with s = half the point–partner distance and e towards the partner.
+    if (flips == 1 && support[flipped]->even_clamp_image && gh.antisymmetric()) {
       const Vec3 d = cloud.x[gh.partner] - cloud.x[gh.point];
       const Vec3 e = (d - d.dot(np) * np).normalized();
       const Vec3 c = -0.5 * d.norm() * np.cross(e);

@@ -24,6 +24,9 @@ struct EdgeSupport {
   // (free). A diaphragm across the axis x is mirror {uy, uz, rx}; a symmetry plane normal to x
   // is mirror {ux, ry, rz}.
   bool mirror = false;
+  // A mirrored clamp (every DOF antisymmetric) whose image continues a clamped Kirchhoff field
+  // evenly (Ghost::coupling): set for the shear correction (ModelOptions::shear_correction).
+  bool even_clamp_image = false;
 };
 
 

@@ -170,14 +170,12 @@ double ShellModel::shear_correction(BondIndex i, Index k, Index j) const {
 void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
   const Index n_own = cloud_.n_owners();
   const auto& op = cloud_.owner_point;
-  const double* const K = shear_K_.data();
   // Pass 2: the direct forces of γc − γ, and σ_k → λ_k = G⁻¹ (σ_k, 0).
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k) {
     const double* F = &shear_frame_[kFrame * std::size_t(k)];
     const double* qk = q + kDofsPerPoint * op[k];
     const double Sk = coef_[k].s, Ak = coef_[k].area;
-    const double* Kk = K + 6 * std::size_t(k);
     double sig[3] = {}, fk[6] = {};
     for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
       const Index j = bonds_.nbr[i];
@@ -191,7 +189,7 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
           ((qj[0] - qk[0]) * nb[0] + (qj[1] - qk[1]) * nb[1] + (qj[2] - qk[2]) * nb[2]) *
               bonds_.inv_xi[i] +
           0.5 * ((qj[3] + qk[3]) * p[0] + (qj[4] + qk[4]) * p[1] + (qj[5] + qk[5]) * p[2]);
-      const double corr = -xi / 12.0 * (quad(K + 6 * std::size_t(j), t) - quad(Kk, t));
+      const double corr = shear_correction(i, k, j);
       const double cs = bonds_.intact[i]
                             ? bonds_.weight[i] * (Sk * coef_[j].area + coef_[j].s * Ak)
                             : 0.0;
@@ -201,11 +199,9 @@ void ShellModel::add_shear_correction_forces(const double* q, double* f) const {
         fk[3 + c] -= 0.5 * xi * dws * p[c];
       }
       const double g = cs * (gamma + corr) * xi * xi / 12.0;
-      const double c = F[0] * t[0] + F[1] * t[1] + F[2] * t[2];
-      const double s = F[3] * t[0] + F[4] * t[1] + F[5] * t[2];
-      sig[0] += g * c * c;
-      sig[1] += g * s * s;
-      sig[2] += g * 2.0 * c * s;
+      double B[kFit];  // (c², s², 2cs) of k's frame: ∂(t·K_k·t)/∂κ_k
+      basis(t, xi, F, B);
+      for (int x = 0; x < 3; ++x) sig[x] += g * B[x];
     }
     const double* R = &shear_R_[3 * kFit * std::size_t(k)];
     double* lam = &shear_L_[kFit * std::size_t(k)];

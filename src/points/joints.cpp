@@ -139,9 +139,6 @@ Index join_parts(PointCloud& cloud, double tol,
     if (layer_dofs)
       for (const auto& [p, d] : *layer_dofs)
         if (d.size() == kDofsPerPoint) held.insert(p);
-    auto clamp = [](const Ghost& g) {
-      return std::all_of(g.sign.begin(), g.sign.end(), [](double v) { return v == -1.0; });
-    };
     std::vector<Ghost> kept;
     std::vector<Index> to_fix;
     for (std::size_t i = 0; i < ghosts->size();) {
@@ -152,7 +149,7 @@ Index join_parts(PointCloud& cloud, double tol,
         kept.push_back((*ghosts)[i]);
       } else {
         for (std::size_t k = i; k < e; ++k)
-          if (!clamp((*ghosts)[k]) || !layer_dofs)
+          if (!(*ghosts)[k].antisymmetric() || !layer_dofs)
             throw Error("parts", "a mirrored layer point is shared by two parts; use fixed layers there");
         if (!held.count((*ghosts)[i].point)) to_fix.push_back((*ghosts)[i].point);
       }

@@ -54,6 +54,13 @@ struct Ghost {
   std::array<double, 3> normal{};  // the point's normal, with coupling
   bool coupled = false;
 
+  // Every DOF antisymmetric: a clamp's image.
+  bool antisymmetric() const {
+    for (double s : sign)
+      if (s != -1.0) return false;
+    return true;
+  }
+
   // q_point from q_partner (6 values each).
   void expand(const double* qp, double* qg) const {
     for (int b = 0; b < 6; b += 3) {

@@ -19,6 +19,11 @@ Case build_case(CaseSpec s) {
   std::vector<std::pair<std::string, std::string>> support_sets;  // (support name, its set)
   std::vector<MeshIds> meshes;
   PartOutputs built{layer_dofs, support_sets, meshes, c.warnings};
+  // The even clamp image (Ghost::coupling) belongs to the shear correction: with the bond shear
+  // of the other formulations it would only move where the clamp's shear sits.
+  if (s.model.options.shear_correction)
+    for (PartPlan& plan : s.parts)
+      for (EdgeSupport& es : plan.surface.supports) es.even_clamp_image = es.mirror;
   for (PartPlan& plan : s.parts) add_part(c.cloud, plan, built);
   s.parts.clear();
   if (c.cloud.parts.size() > 1) {
@@ -29,10 +34,6 @@ Case build_case(CaseSpec s) {
     for (auto& mesh : meshes)
       for (auto& [tag, p] : mesh.points) p = joined[p];
   }
-  // A clamp image's normal coupling (Ghost::coupling) belongs to the shear correction: with the
-  // bond shear of the other formulations it would only move where the clamp's shear sits.
-  if (!c.model.shear_correction)
-    for (auto& g : c.cloud.ghosts) g.coupled = false;
   c.cloud.finalize();
   {  // The families' size before they are built: π m² bonds per point, at most the part's points.
     std::vector<double> n_part(c.cloud.parts.size(), 0.0);
