@@ -120,6 +120,18 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
 // partner (Ghost::expand). The 6 × 6 Gram matrix of those residuals then has a zero
 // eigenvalue per free combination. (A singular stiffness found by the factorisation depends on
 // round-off: the sign of a pivot of order 1e-16.)
+// A preconditioner this executable has (before any heavy work).
+void check_preconditioner(const Case& c) {
+#ifndef PDSHELL_HAVE_PETSC
+  if (c.solver.preconditioner == SolverSettings::Preconditioner::multigrid)
+    throw Error(c.file.string() + ": solver.preconditioner",
+                "multigrid needs pdshell_mpi built with PETSc (docs/cluster.md); this executable "
+                "has the factor preconditioner only");
+#else
+  (void)c;
+#endif
+}
+
 void check_supported(const Case& c) {
   if (!solver_kind(c.solver.type).is_static) return;  // a free body moves
   const std::string why = "the model is not sufficiently constrained: ";
@@ -233,6 +245,7 @@ int n_threads() {
 
 int check_case(const std::string& file, const std::vector<std::string>& sets) {
   Case c = read_case(file, sets);
+  check_preconditioner(c);
   check_supported(c);
   const std::string name = c.name;
   const SolverKindInfo& kind = solver_kind(c.solver.type);
@@ -444,7 +457,7 @@ void log_static(const SolveResult& res) {
 SolveResult run_implicit(RunContext& r) {
   SolveResult res;
 #ifdef PDSHELL_HAVE_PETSC
-  if (r.pb.partition)
+  if (r.pb.partition || r.c.solver.multigrid(1))
     res = solve_implicit_petsc(r.pb, r.c.solver, log);
   else
 #endif
@@ -490,6 +503,7 @@ int run_case(const std::string& file, const std::string& outdir,
   const SolverKindInfo& kind = solver_kind(c.solver.type);
   if (!restart.empty() && kind.kind != SolverKind::explicit_dynamics)
     throw Error("--restart", "only explicit runs (solver.type: explicit) restart from a checkpoint");
+  check_preconditioner(c);
   check_supported(c);
   if (!outdir.empty()) c.output.dir = outdir;
   const Comm comm = Comm::world();

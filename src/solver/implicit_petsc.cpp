@@ -34,6 +34,11 @@ void check(PetscErrorCode ierr, const char* call) {
 struct KernelOperator {
   const StaticProblem* problem = nullptr;
   std::vector<std::int64_t> free_dofs;  // local DOF of unknown a
+  // Multigrid: the fixed DOFs of points with free ones are unknowns too (6 x 6 point blocks,
+  // which the aggregation keeps whole), pinned: K row and column `pin_scale` on the diagonal,
+  // zero right-hand side, so they stay zero.
+  std::vector<std::uint8_t> pinned;  // per unknown (empty: none)
+  double pin_scale = 1.0;
   std::vector<double> q0, r0;           // base state and its residual (size n_dofs)
   std::vector<double> f0;               // f_int(0) on free DOFs (thermal forces), else 0
   std::vector<double> full, fbuf;
@@ -41,12 +46,14 @@ struct KernelOperator {
 
   void apply(const double* x, double* y) {
     std::fill(full.begin(), full.end(), 0.0);
-    for (std::size_t a = 0; a < free_dofs.size(); ++a) full[free_dofs[a]] = x[a];
+    for (std::size_t a = 0; a < free_dofs.size(); ++a)
+      if (!is_pinned(a)) full[free_dofs[a]] = x[a];
     problem->residual(full.data(), fbuf.data(), 0.0);  // refreshes the halo from the owners
     for (std::size_t a = 0; a < free_dofs.size(); ++a)
-      y[a] = -(fbuf[free_dofs[a]] - f0[free_dofs[a]]);
+      y[a] = is_pinned(a) ? pin_scale * x[a] : -(fbuf[free_dofs[a]] - f0[free_dofs[a]]);
     ++products;
   }
+  bool is_pinned(std::size_t a) const { return !pinned.empty() && pinned[a]; }
 };
 
 PetscErrorCode kernel_mult(Mat A, Vec x, Vec y) {
@@ -102,6 +109,54 @@ void default_option(const char* name, const char* value) {
   if (!set) check(PetscOptionsSetValue(nullptr, name, value), "PetscOptionsSetValue");
 }
 
+// The six rigid-body motions (translations; rotations about the points' centroid) on the free
+// DOFs (zero on pinned ones), orthonormalised, as P's near null space: what the multigrid's
+// coarse grids must represent.
+void set_rigid_body_modes(Mat P, const PointCloud& cl, const KernelOperator& op, Index n_owned,
+                          const Comm& comm) {
+  const std::vector<std::int64_t>& free_dofs = op.free_dofs;
+  double c[4] = {0, 0, 0, double(n_owned)};
+  for (Index p = 0; p < n_owned; ++p)
+    for (int d = 0; d < 3; ++d) c[d] += cl.x[p][d];
+  comm.sum(c, 4);
+  for (int d = 0; d < 3; ++d) c[d] /= std::max(c[3], 1.0);
+  constexpr int kModes = 6;
+  Vec modes[kModes];
+  for (int m = 0; m < kModes; ++m) {
+    check(MatCreateVecs(P, &modes[m], nullptr), "MatCreateVecs");
+    PetscScalar* v = nullptr;
+    check(VecGetArray(modes[m], &v), "VecGetArray");
+    for (std::size_t a = 0; a < free_dofs.size(); ++a) {
+      const Index p = Index(free_dofs[a] / kDofsPerPoint);
+      const int comp = int(free_dofs[a] % kDofsPerPoint);
+      if (op.is_pinned(a)) {
+        v[a] = 0.0;
+      } else if (m < 3) {
+        v[a] = comp == m ? 1.0 : 0.0;
+      } else {
+        const int axis = m - 3;  // u = e_axis × (x − c), r = e_axis
+        const Vec3 d = cl.x[p] - Vec3(c[0], c[1], c[2]);
+        const Vec3 e = Vec3::Unit(axis), u = e.cross(d);
+        v[a] = comp < 3 ? u[comp] : (comp - 3 == axis ? 1.0 : 0.0);
+      }
+    }
+    check(VecRestoreArray(modes[m], &v), "VecRestoreArray");
+    for (int l = 0; l < m; ++l) {  // Gram–Schmidt against the earlier modes
+      PetscScalar dot = 0.0;
+      check(VecDot(modes[m], modes[l], &dot), "VecDot");
+      check(VecAXPY(modes[m], -dot, modes[l]), "VecAXPY");
+    }
+    PetscReal norm = 0.0;
+    check(VecNormalize(modes[m], &norm), "VecNormalize");
+  }
+  MatNullSpace nsp = nullptr;
+  check(MatNullSpaceCreate(PetscObjectComm(PetscObject(P)), PETSC_FALSE, kModes, modes, &nsp),
+        "MatNullSpaceCreate");
+  check(MatSetNearNullSpace(P, nsp), "MatSetNearNullSpace");
+  check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
+  for (int m = 0; m < kModes; ++m) check(VecDestroy(&modes[m]), "VecDestroy");
+}
+
 }  // namespace
 
 PetscSession::PetscSession() {
@@ -125,10 +180,18 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   const Comm comm = problem.partition ? problem.partition->comm : Comm{};
   const bool verbose = progress && settings.progress_interval_s > 0.0;
 
+  const bool multigrid = settings.multigrid(comm.size());
   KernelOperator op;
   op.problem = &problem;
-  for (std::int64_t i = 0; i < n_owned; ++i)
-    if (!problem.fixed[i]) op.free_dofs.push_back(i);
+  for (std::int64_t p = 0; p < n_owned / kDofsPerPoint; ++p) {
+    bool any_free = false;
+    for (int c = 0; c < kDofsPerPoint; ++c) any_free = any_free || !problem.fixed[kDofsPerPoint * p + c];
+    for (int c = 0; c < kDofsPerPoint; ++c) {
+      const std::int64_t i = kDofsPerPoint * p + c;
+      if (!problem.fixed[i] || (multigrid && any_free)) op.free_dofs.push_back(i);
+      if (multigrid && any_free) op.pinned.push_back(problem.fixed[i]);
+    }
+  }
   const auto n_local = static_cast<std::int64_t>(op.free_dofs.size());
   // Unknowns numbered process by process: this one's start is the sizes of those before it.
   const std::vector<std::int64_t> sizes = comm.all_gather({n_local});
@@ -151,7 +214,7 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   op.f0.assign(n, 0.0);
   problem.residual(op.full.data(), op.f0.data(), 0.0);
   double bnorm = 0.0;
-  for (std::int64_t i : op.free_dofs) bnorm += op.r0[i] * op.r0[i];
+  for (std::int64_t i : op.free_dofs) bnorm += op.r0[i] * op.r0[i];  // 0 on pinned DOFs
   bnorm = std::sqrt(comm.sum(bnorm));
   if (n_global == 0 || bnorm == 0.0) {
     problem.expand(res.q.data());
@@ -161,31 +224,48 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
 
   // Global unknown of every local DOF (−1: fixed), the halo's from its owners.
   std::vector<double> gid(n, -1.0);
-  for (std::int64_t a = 0; a < n_local; ++a) gid[op.free_dofs[a]] = double(start + a);
+  for (std::int64_t a = 0; a < n_local; ++a)
+    if (!op.is_pinned(a)) gid[op.free_dofs[a]] = double(start + a);
   problem.exchange(gid.data());
   // Preconditioner rows: the owned unknowns (0..n_local), columns also the halo's unknowns.
   std::vector<std::int64_t> dof_map(n, -1), col_global;
-  for (std::int64_t a = 0; a < n_local; ++a) dof_map[op.free_dofs[a]] = a;
+  for (std::int64_t a = 0; a < n_local; ++a)
+    if (!op.is_pinned(a)) dof_map[op.free_dofs[a]] = a;
   for (std::int64_t i = n_owned; i < n; ++i)
     if (gid[i] >= 0.0) {
       dof_map[i] = n_local + static_cast<std::int64_t>(col_global.size());
       col_global.push_back(static_cast<std::int64_t>(gid[i]));
     }
-  const SparseMatrix Kb = assemble_bond_stiffness(
+  SparseMatrix Kb = assemble_bond_stiffness(
       model, dof_map, n_local + static_cast<std::int64_t>(col_global.size()),
       /*symmetric_drilling=*/true, settings.preconditioner_radius, &problem.ghosts());
   auto global_col = [&](std::int64_t c) {
     return static_cast<PetscInt>(c < n_local ? start + c : col_global[c - n_local]);
   };
 
+  if (!op.pinned.empty()) {  // the pinned rows' diagonal: the mean of the others'
+    double d[2] = {0.0, 0.0};
+    for (std::int64_t a = 0; a < n_local; ++a)
+      if (!op.pinned[a]) d[0] += Kb.coeff(a, a), d[1] += 1.0;
+    comm.sum(d, 2);
+    if (d[0] > 0.0) op.pin_scale = d[0] / d[1];
+  }
+
   Handles h;
   const auto nl = static_cast<PetscInt>(n_local), ng = static_cast<PetscInt>(n_global);
   {
     std::vector<PetscInt> d_nnz(nl, 0), o_nnz(nl, 0);
-    for (PetscInt a = 0; a < nl; ++a)
+    for (PetscInt a = 0; a < nl; ++a) {
       for (SparseMatrix::InnerIterator it(Kb, a); it; ++it) ++(it.col() < n_local ? d_nnz : o_nnz)[a];
-    check(MatCreateAIJ(PETSC_COMM_WORLD, nl, nl, ng, ng, 0, d_nnz.data(), 0, o_nnz.data(), &h.P),
-          "MatCreateAIJ");
+      if (op.is_pinned(a)) d_nnz[a] = 1;
+    }
+    check(MatCreate(PETSC_COMM_WORLD, &h.P), "MatCreate");
+    check(MatSetSizes(h.P, nl, nl, ng, ng), "MatSetSizes");
+    if (multigrid) check(MatSetBlockSize(h.P, kDofsPerPoint), "MatSetBlockSize");
+    check(MatSetType(h.P, MATAIJ), "MatSetType");
+    check(MatSeqAIJSetPreallocation(h.P, 0, d_nnz.data()), "MatSeqAIJSetPreallocation");
+    check(MatMPIAIJSetPreallocation(h.P, 0, d_nnz.data(), 0, o_nnz.data()),
+          "MatMPIAIJSetPreallocation");
     std::vector<PetscInt> cols;
     std::vector<PetscScalar> vals;
     for (PetscInt a = 0; a < nl; ++a) {
@@ -195,6 +275,7 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
         cols.push_back(global_col(it.col()));
         vals.push_back(it.value());
       }
+      if (op.is_pinned(a)) cols.push_back(global_col(a)), vals.push_back(op.pin_scale);
       const PetscInt row = static_cast<PetscInt>(start) + a;
       check(MatSetValues(h.P, 1, &row, static_cast<PetscInt>(cols.size()), cols.data(),
                          vals.data(), INSERT_VALUES),
@@ -202,15 +283,23 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
     }
     check(MatAssemblyBegin(h.P, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     check(MatAssemblyEnd(h.P, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    Kb = SparseMatrix();  // PETSc holds it now
     // A row's sparsification scale of a halo neighbour is that of its partial local family, so
     // the rows of two processes differ slightly where they meet: (P + Pᵀ)/2 is symmetric, as
     // the overlapping subdomains' Cholesky factorisations need.
-    Mat Pt = nullptr;
-    check(MatTranspose(h.P, MAT_INITIAL_MATRIX, &Pt), "MatTranspose");
-    check(MatAXPY(h.P, 1.0, Pt, DIFFERENT_NONZERO_PATTERN), "MatAXPY");
-    check(MatDestroy(&Pt), "MatDestroy");
-    check(MatScale(h.P, 0.5), "MatScale");
+    // One process's matrix is symmetric already.
+    if (comm.distributed()) {
+      Mat Pt = nullptr;
+      check(MatTranspose(h.P, MAT_INITIAL_MATRIX, &Pt), "MatTranspose");
+      check(MatAXPY(h.P, 1.0, Pt, DIFFERENT_NONZERO_PATTERN), "MatAXPY");
+      check(MatDestroy(&Pt), "MatDestroy");
+      check(MatScale(h.P, 0.5), "MatScale");
+    }
     check(MatSetOption(h.P, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+    if (multigrid) {
+      check(MatSetBlockSize(h.P, kDofsPerPoint), "MatSetBlockSize");
+      set_rigid_body_modes(h.P, model.cloud(), op, problem.n_owned_points(), comm);
+    }
   }
   check(MatCreateShell(PETSC_COMM_WORLD, nl, nl, ng, ng, &op, &h.K), "MatCreateShell");
   check(MatShellSetOperation(h.K, MATOP_MULT, reinterpret_cast<void (*)(void)>(kernel_mult)),
@@ -243,14 +332,22 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
         "KSPSetTolerances");
   PC pc = nullptr;
   check(KSPGetPC(h.ksp, &pc), "KSPGetPC");
-  check(PCSetType(pc, PCASM), "PCSetType");
-  check(PCASMSetOverlap(pc, 3), "PCASMSetOverlap");  // ≈ the horizon (3 spacings): docs/cluster.md
+  if (multigrid) {
+    // Tuned on the examples (docs/cluster.md): a coarser aggregation graph (drop couplings
+    // below 0.05 of the diagonal's) and three Chebyshev smoothing steps per level.
+    default_option("-pc_gamg_threshold", "0.05");
+    default_option("-mg_levels_ksp_max_it", "3");
+    check(PCSetType(pc, PCGAMG), "PCSetType");
+  } else {
+    check(PCSetType(pc, PCASM), "PCSetType");
+    check(PCASMSetOverlap(pc, 3), "PCASMSetOverlap");  // ≈ the horizon (3 spacings): docs/cluster.md
+  }
   Monitor mon{&progress, settings.progress_interval_s, bnorm, Clock::now()};
   if (verbose) check(KSPMonitorSet(h.ksp, monitor, &mon, nullptr), "KSPMonitorSet");
   check(KSPSetFromOptions(h.ksp), "KSPSetFromOptions");
   check(KSPSetUp(h.ksp), "KSPSetUp");
   try {
-    check(PCSetUpOnBlocks(pc), "PCSetUpOnBlocks (factorising the preconditioner)");
+    if (!multigrid) check(PCSetUpOnBlocks(pc), "PCSetUpOnBlocks (factorising the preconditioner)");
   } catch (const Error& e) {
     throw Error("solver.preconditioner", e.reason());
   }
@@ -260,9 +357,9 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
     PCType pt = nullptr;
     KSPGetType(h.ksp, &kt);
     PCGetType(pc, &pt);
-    progress(fmt::format("implicit (PETSc {} / {}): {} unknowns on {} processes, preconditioner "
+    progress(fmt::format("implicit (PETSc {} / {}): {} unknowns on {} process{}, preconditioner "
                          "ready in {:.2f} s",
-                         kt, pt, n_global, comm.size(), res.setup_s));
+                         kt, pt, n_global, comm.size(), comm.size() == 1 ? "" : "es", res.setup_s));
   }
 
   check(KSPSolve(h.ksp, h.b, h.x), "KSPSolve");
@@ -279,7 +376,8 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   {
     const PetscScalar* xa = nullptr;
     check(VecGetArrayRead(h.x, &xa), "VecGetArrayRead");
-    for (std::int64_t a = 0; a < n_local; ++a) res.q[op.free_dofs[a]] += xa[a];
+    for (std::int64_t a = 0; a < n_local; ++a)
+      if (!op.is_pinned(a)) res.q[op.free_dofs[a]] += xa[a];
     check(VecRestoreArrayRead(h.x, &xa), "VecRestoreArrayRead");
   }
   problem.expand(res.q.data());

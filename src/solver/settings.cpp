@@ -30,6 +30,16 @@ void SolverSettings::read(YamlMap& solver) {
   preconditioner_radius = solver.get_double("preconditioner_radius", preconditioner_radius);
   if (preconditioner_radius != 0.0 && preconditioner_radius < 1.0)
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
+  if (solver.has("preconditioner")) {
+    const std::string pc = solver.get_string("preconditioner", "auto");
+    if (pc == "auto") preconditioner = Preconditioner::automatic;
+    else if (pc == "factor") preconditioner = Preconditioner::factor;
+    else if (pc == "multigrid") preconditioner = Preconditioner::multigrid;
+    else solver.fail("preconditioner", "unknown preconditioner '" + pc + "' (known: auto, factor, multigrid)");
+    if (preconditioner == Preconditioner::multigrid && type != SolverKind::implicit)
+      solver.fail("preconditioner", std::string("multigrid is for solver.type implicit, not ") +
+                                        solver_name(type));
+  }
   petsc_options = solver.get_string("petsc_options", petsc_options);
 }
 

@@ -107,6 +107,18 @@ struct SolverSettings {
   // 1.5 keeps the 8 nearest neighbours: ~17x fewer factorisation flops than the full family
   // for ~4x more GMRES iterations (measured on §7.1 at 150x150), a net gain.
   double preconditioner_radius = 1.5;
+  // Implicit preconditioner kind: `factor` = CHOLMOD of that matrix (one process), one-level
+  // additive Schwarz with CHOLMOD subdomains (several); `multigrid` = PETSc's smoothed
+  // aggregation (GAMG) on it, with the rigid-body motions as its near null space, on any number
+  // of processes (pdshell_mpi with PETSc only); `automatic`: factor on one process, multigrid on
+  // several.
+  enum class Preconditioner { automatic, factor, multigrid };
+  Preconditioner preconditioner = Preconditioner::automatic;
+  // Whether a solve with `n_processes` uses multigrid.
+  bool multigrid(int n_processes) const {
+    return preconditioner == Preconditioner::multigrid ||
+           (preconditioner == Preconditioner::automatic && n_processes > 1);
+  }
   double progress_interval_s = 2.0; // 0 disables progress output
   // Distributed implicit solves (PETSc, solver/implicit_petsc.hpp): extra PETSc options.
   std::string petsc_options;
