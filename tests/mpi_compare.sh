@@ -92,6 +92,33 @@ for np in 2 3; do
   else echo "FAIL: result.vtu cells differ between 1 and $np processes"; fail=1; fi
 done
 grep -q "distributed over 2 processes" "$tmp/e2.log" || { echo "FAIL: no distribution line"; fail=1; }
+# The communication per step (docs/cluster.md): without bond breaking, two exchange rounds with
+# the one neighbour, 64 B per halo point (6 DOFs + θ, θb), one reduction.
+cat > "$tmp/comm.yaml" <<'YAML'
+material: {E: 200.0e9, nu: 0.3, rho: 7850.0}
+shell:
+  geometry: {type: plate, length: 1.0, width: 1.0, nx: 40, ny: 40}
+  thickness: 0.01
+  clamped: [left]
+initial_velocity:
+  - {velocity: [0, 0, 1.0]}
+solver: {type: explicit, dt: 1.0e-8, end_time: 2.0e-6, energy_every: 1000000}
+output: {plots: false, vtu: false}
+YAML
+run 2 "$tmp/comm.yaml" -o "$tmp/comm" 2>"$tmp/comm.log" || { echo "FAIL: comm plate on 2"; cat "$tmp/comm.log"; fail=1; }
+python3 - "$tmp/comm.log" <<'PY' || fail=1
+import re, sys
+m = re.search(r"communication per step of rank 0 \((\d+) owned \+ (\d+) halo points\): ([0-9.]+) "
+              r"exchange rounds, ([0-9.]+) messages, ([0-9.]+) kB sent, ([0-9.]+) reductions",
+              open(sys.argv[1]).read())
+if not m:
+    print("FAIL: no communication line"); sys.exit(1)
+halo, rounds, kb, red = int(m.group(2)), float(m.group(3)), float(m.group(5)), float(m.group(6))
+ok = 2.0 <= rounds <= 2.1 and abs(kb - 0.064 * halo) <= 0.05 * 0.064 * halo and 1.0 <= red <= 1.1
+print(("ok  " if ok else "FAIL") + f" communication per step: {rounds} rounds, {kb} kB for {halo} "
+      f"halo points (64 B each: {0.064 * halo:.1f} kB), {red} reductions")
+sys.exit(0 if ok else 1)
+PY
 # Restart across process counts: half on 2 processes, the rest on 1.
 run 2 "$tmp/explicit.yaml" -o "$tmp/r" --set solver.end_time=3.44e-4 2>/dev/null || { echo "FAIL: first half"; fail=1; }
 run 1 "$tmp/explicit.yaml" -o "$tmp/r" --restart "$tmp/r/checkpoint.bin" 2>/dev/null || { echo "FAIL: restart"; fail=1; }

@@ -16,6 +16,10 @@ the solver's summary line, as they arrive) over the number of steps, a mean over
 history (the steps where the crack runs take more rounds), with the run's solver iterations and
 preconditioner factorisations.
     tools/scaling.py --static 100 150 300 --explicit 100 200 300 --quasi-static 40 80 --threads 2
+Processes: with --processes 1 2 4 8 the explicit plate runs on pdshell_mpi (mpirun beyond one),
+--threads OpenMP threads each, with the speed-up and efficiency against the first count and rank
+0's halo and communication per step (from its log line).
+    tools/scaling.py --static --explicit 400 --processes 1 2 4 8 --threads 1
 """
 import argparse
 import math
@@ -28,6 +32,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PDSHELL = os.environ.get("PDSHELL", os.path.join(ROOT, "build", "app", "pdshell"))
+PDSHELL_MPI = os.environ.get("PDSHELL_MPI", os.path.join(ROOT, "build", "app", "pdshell_mpi"))
 
 
 def load():
@@ -84,10 +89,12 @@ output: {{plots: false, vtu: false}}
 """
 
 
-def explicit(sizes, threads, d, seconds):
+def explicit(sizes, threads, d, seconds, processes=None):
     """Time per step from the solver's own progress lines (every 2 s): the steps between the
     first and the last line over the time between them, read as the lines arrive. This leaves
-    out the set-up (model build, stable-step power iteration), which dominates short runs."""
+    out the set-up (model build, stable-step power iteration), which dominates short runs.
+    processes = NP: pdshell_mpi on NP processes (mpirun; NP = 1 without it), whose log also
+    gives rank 0's halo and communication per step."""
     rows = []
     for n in sizes:
         # Enough steps for about `seconds` of stepping at ~1.5e8 bond evaluations/s (2 threads,
@@ -98,9 +105,14 @@ def explicit(sizes, threads, d, seconds):
             f.write(PLATE.format(n=n, end=f"{k * 1e-9:.6e}"))
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         env.setdefault("OMP_WAIT_POLICY", "passive")
+        cmd = [PDSHELL, "run", path, "-o", os.path.join(d, f"e{n}")]
+        if processes is not None:
+            cmd[0] = PDSHELL_MPI
+            if processes > 1:
+                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
+                       "-x", "OMP_NUM_THREADS", "-x", "OMP_WAIT_POLICY"] + cmd
         t_start = time.monotonic()
-        p = subprocess.Popen(["/usr/bin/time", "-f", "TIME %e %M", PDSHELL, "run", path, "-o",
-                              os.path.join(d, f"e{n}")], env=env, cwd=d, text=True,
+        p = subprocess.Popen(["/usr/bin/time", "-f", "TIME %e %M"] + cmd, env=env, cwd=d, text=True,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         marks, log, setup = [], [], None
         for line in p.stdout:
@@ -120,9 +132,13 @@ def explicit(sizes, threads, d, seconds):
         else:  # a short run: from the stable-step line to the end (includes the final output)
             per_step = (time.monotonic() - t_start - setup) / k
             over = f"over all {k} steps (fewer than two progress lines: coarse; raise --seconds)"
-        rows.append((n, n * n, per_step, setup, int(rss) * 1024, load()))
+        comm = re.search(r"communication per step of rank 0 \((\d+) owned \+ (\d+) halo points\): "
+                         r"([0-9.]+) exchange rounds, ([0-9.]+) messages, ([0-9.]+) kB sent, "
+                         r"([0-9.]+) reductions", "".join(log))
+        rows.append((n, n * n, per_step, setup, int(rss) * 1024, load()) +
+                    ((comm.groups() if comm else None),) * (processes is not None))
         print(f"explicit {n}x{n}: {per_step * 1e3:.1f} ms/step {over}, set-up {setup:.1f} s, "
-              f"total {float(wall):.1f} s, load {rows[-1][-1]}", file=sys.stderr)
+              f"total {float(wall):.1f} s, load {rows[-1][5]}", file=sys.stderr)
     return rows
 
 
@@ -175,6 +191,8 @@ def main():
     ap.add_argument("--quasi-static", type=int, nargs="*", default=[])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=15.0, help="explicit: seconds of stepping")
+    ap.add_argument("--processes", type=int, nargs="*", default=[],
+                    help="explicit only: pdshell_mpi on each of these process counts instead")
     a = ap.parse_args()
     print(f"threads {a.threads}; load average (1 min) at start {load()}")
     with tempfile.TemporaryDirectory() as d:
@@ -187,7 +205,21 @@ def main():
                 print(f"\nfitted exponent, wall time ∝ points^b: b = "
                       f"{fit_exponent([r[1] for r in rows], [r[2] for r in rows]):.2f}; peak RSS: b = "
                       f"{fit_exponent([r[1] for r in rows], [r[3] for r in rows]):.2f}")
-        if a.explicit:
+        if a.explicit and a.processes:
+            print("\n| N × N | processes | time per step | speed-up | efficiency | rank 0: owned + halo "
+                  "points | exchange rounds / step | messages / step | kB sent / step | reductions / step "
+                  "| load |\n|---|---|---|---|---|---|---|---|---|---|---|")
+            for n in a.explicit:
+                base = None
+                for np_ in a.processes:
+                    (_, _, s, _, _, l, c), = explicit([n], a.threads, d, a.seconds, np_)
+                    base = base or (s * np_ if np_ == a.processes[0] else None)
+                    speed = base / s if base else float("nan")
+                    cells = (f"{c[0]} + {c[1]} | {c[2]} | {c[3]} | {c[4]} | {c[5]}" if c else
+                             "– | – | – | – | –")
+                    print(f"| {n} × {n} | {np_} | {s * 1e3:.1f} ms | {speed:.2f} | "
+                          f"{speed / np_:.2f} | {cells} | {l} |", flush=True)
+        elif a.explicit:
             rows = explicit(a.explicit, a.threads, d, a.seconds)
             print("\n| N × N | points | time per step | set-up (build + stable step) | peak RSS | load |\n"
                   "|---|---|---|---|---|---|")

@@ -8,6 +8,11 @@
 
 namespace pdshell {
 
+namespace {
+Comm::Traffic g_traffic;  // this process's (MPI calls are made outside parallel regions)
+}  // namespace
+Comm::Traffic Comm::traffic() { return g_traffic; }
+
 #ifdef PDSHELL_HAVE_MPI
 
 namespace {
@@ -29,18 +34,18 @@ Comm Comm::world() {
 }
 
 void Comm::sum(double* v, int n) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD), ++g_traffic.reductions;
 }
 double Comm::sum(double v) const {
   sum(&v, 1);
   return v;
 }
 std::int64_t Comm::sum(std::int64_t v) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD), ++g_traffic.reductions;
   return v;
 }
 double Comm::max(double v) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), ++g_traffic.reductions;
   return v;
 }
 void Comm::broadcast(double* v, int n, int root) const {
@@ -53,6 +58,9 @@ void Comm::barrier() const {
 void Comm::exchange(const std::vector<int>& peers, const std::vector<std::vector<double>>& send,
                     std::vector<std::vector<double>>& recv) const {
   if (peers.empty()) return;
+  ++g_traffic.exchanges;
+  g_traffic.messages += std::int64_t(peers.size());
+  for (const auto& m : send) g_traffic.bytes += std::int64_t(sizeof(double) * m.size());
   std::vector<MPI_Request> req(2 * peers.size());
   for (std::size_t i = 0; i < peers.size(); ++i)
     MPI_Irecv(recv[i].data(), static_cast<int>(recv[i].size()), MPI_DOUBLE, peers[i], 7,

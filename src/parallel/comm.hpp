@@ -34,6 +34,14 @@ class Comm {
   // Every process gets the concatenation of every process's `local`, in rank order.
   std::vector<std::int64_t> all_gather(const std::vector<std::int64_t>& local) const;
 
+  // This process's communication so far (counted when distributed): point-to-point exchange
+  // rounds, the messages and bytes it sent in them, and reductions (sums and maxima). The
+  // explicit solver reports them per step (docs/cluster.md, communication model).
+  struct Traffic {
+    std::int64_t exchanges = 0, messages = 0, bytes = 0, reductions = 0;
+  };
+  static Traffic traffic();
+
  private:
   int rank_ = 0, size_ = 1;
 };

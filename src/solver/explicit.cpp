@@ -637,6 +637,7 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
   broken_total = problem.sum(broken_total);
   Dynamics::NextDrift next;  // the fused pass's results, for the step after it
   bool drifted = false;      // this step's kick and drift were done by the previous step's end
+  const Comm::Traffic traffic0 = Comm::traffic();
   while (st.step < n_steps) {
     const long step = st.step + 1;
     const double t_new = step * dt;
@@ -699,6 +700,16 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
                                               "steps")));
       }
     }
+  }
+  if (problem.partition && cb.progress && st.step > first_step) {  // docs/cluster.md
+    const Comm::Traffic t = Comm::traffic();
+    const double k = 1.0 / double(st.step - first_step);
+    cb.progress(fmt::format(
+        "explicit: communication per step of rank 0 ({} owned + {} halo points): {:.2f} exchange "
+        "rounds, {:.2f} messages, {:.1f} kB sent, {:.2f} reductions",
+        problem.partition->n_owned, model.n_points() - problem.partition->n_owned,
+        k * double(t.exchanges - traffic0.exchanges), k * double(t.messages - traffic0.messages),
+        k * double(t.bytes - traffic0.bytes) / 1e3, k * double(t.reductions - traffic0.reductions)));
   }
   st.intact = model.bonds().intact;
   SolveResult res;
