@@ -20,6 +20,8 @@ Processes: with --processes 1 2 4 8 the explicit plate runs on pdshell_mpi (mpir
 --threads OpenMP threads each, with the speed-up and efficiency against the first count and rank
 0's halo and communication per step (from its log line).
     tools/scaling.py --static --explicit 400 --processes 1 2 4 8 --threads 1
+and with --static the implicit solve of both preconditioners (docs/cluster.md):
+    tools/scaling.py --static 100 --explicit --processes 1 2 4 8 --threads 1 [--static-case thin.yaml]
 """
 import argparse
 import math
@@ -58,13 +60,21 @@ def fit_exponent(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
 
-def static(sizes, threads, d):
+def static(sizes, threads, d, processes=None, preconditioner=None, case_yaml="case.yaml"):
+    """processes = NP: pdshell_mpi on NP processes (mpirun beyond one) with
+    solver.preconditioner = preconditioner; peak RSS is then that of the largest process."""
     rows = []
-    case = os.path.join(ROOT, "examples", "01_flat_shell", "case.yaml")
+    case = os.path.join(ROOT, "examples", "01_flat_shell", case_yaml)
     for n in sizes:
-        wall, rss, log = timed([PDSHELL, "run", case, "-o", os.path.join(d, f"s{n}"), "--set",
-                                f"shell.geometry.nx={n}", f"shell.geometry.ny={n}",
-                                "output.plots=false"], threads, d)
+        cmd = [PDSHELL, "run", case, "-o", os.path.join(d, f"s{n}"), "--set",
+               f"shell.geometry.nx={n}", f"shell.geometry.ny={n}", "output.plots=false"]
+        if processes is not None:
+            cmd[0] = PDSHELL_MPI
+            cmd += ["output.vtu=false", f"solver.preconditioner={preconditioner}"]
+            if processes > 1:
+                cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(processes),
+                       "-x", "OMP_NUM_THREADS", "-x", "OMP_WAIT_POLICY"] + cmd
+        wall, rss, log = timed(cmd, threads, d)
         m = re.search(r"(\d+) material points", log)
         pts = int(m.group(1)) if m else n * n
         ready = re.search(r"preconditioner ready in ([0-9.]+) s", log)
@@ -192,11 +202,32 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=15.0, help="explicit: seconds of stepping")
     ap.add_argument("--processes", type=int, nargs="*", default=[],
-                    help="explicit only: pdshell_mpi on each of these process counts instead")
+                    help="pdshell_mpi on each of these process counts instead: the explicit "
+                         "plate's speed-up and traffic, or with --static the implicit "
+                         "iterations of both preconditioners (one process with factor: the "
+                         "serial pdshell)")
+    ap.add_argument("--static-case", default="case.yaml",
+                    help="the examples/01_flat_shell case of --static (thin.yaml: L/h = 100)")
     a = ap.parse_args()
     print(f"threads {a.threads}; load average (1 min) at start {load()}")
     with tempfile.TemporaryDirectory() as d:
-        if a.static:
+        if a.static and a.processes:
+            print(f"\n§7.1 ({a.static_case}), implicit: GMRES iterations (solve s) per process count\n\n"
+                  "| N × N | preconditioner | " + " | ".join(f"{p} process{'es' if p > 1 else ''}"
+                                                         for p in a.processes) +
+                  " |\n|---|---|" + "---|" * len(a.processes))
+            for n in a.static:
+                for pc in ("multigrid", "factor"):
+                    cells = []
+                    for np_ in a.processes:
+                        if pc == "factor" and np_ == 1:  # the serial solver (CHOLMOD)
+                            (_, _, _, _, s, _), = static([n], a.threads, d, None, None, a.static_case)
+                        else:
+                            (_, _, _, _, s, _), = static([n], a.threads, d, np_, pc, a.static_case)
+                        m = re.search(r"(\d+) GMRES it\. to \S+ in ([0-9.]+) s", s)
+                        cells.append(f"{m.group(1)} ({m.group(2)} s)" if m else "–")
+                    print(f"| {n} × {n} | {pc} | " + " | ".join(cells) + " |", flush=True)
+        elif a.static:
             rows = static(a.static, a.threads, d)
             print("\n| N × N | points | wall time | peak RSS | load | solver |\n|---|---|---|---|---|---|")
             for n, p, w, r, s, l in rows:
