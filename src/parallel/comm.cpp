@@ -34,18 +34,24 @@ Comm Comm::world() {
 }
 
 void Comm::sum(double* v, int n) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD), ++g_traffic.reductions;
+  if (size_ == 1) return;
+  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  ++g_traffic.reductions;
 }
 double Comm::sum(double v) const {
   sum(&v, 1);
   return v;
 }
 std::int64_t Comm::sum(std::int64_t v) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD), ++g_traffic.reductions;
+  if (size_ == 1) return v;
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  ++g_traffic.reductions;
   return v;
 }
 double Comm::max(double v) const {
-  if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), ++g_traffic.reductions;
+  if (size_ == 1) return v;
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  ++g_traffic.reductions;
   return v;
 }
 void Comm::broadcast(double* v, int n, int root) const {

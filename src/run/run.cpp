@@ -111,15 +111,6 @@ void describe(const Case& c, const ShellModel& model, const Partition* part = nu
                   model.bonds().n_bonds(), model.n_dofs()));
 }
 
-// A static solve of a structure that nothing holds is singular: refuse it before the solve
-// (the implicit solver would find it after assembling; ADR would iterate until max_iterations).
-// Supports that hold some DOFs but leave a rigid-body motion free (only uz held on a plate: the
-// in-plane translations and the rotation about z) are found from the six rigid motions
-// themselves: a motion m (a translation, or a small rotation about the centroid) is left free
-// where it vanishes on every fixed DOF and every mirrored layer point follows it from its
-// partner (Ghost::expand). The 6 × 6 Gram matrix of those residuals then has a zero
-// eigenvalue per free combination. (A singular stiffness found by the factorisation depends on
-// round-off: the sign of a pivot of order 1e-16.)
 // A preconditioner this executable has (before any heavy work).
 void check_preconditioner(const Case& c) {
 #ifndef PDSHELL_HAVE_PETSC
@@ -132,6 +123,15 @@ void check_preconditioner(const Case& c) {
 #endif
 }
 
+// A static solve of a structure that nothing holds is singular: refuse it before the solve
+// (the implicit solver would find it after assembling; ADR would iterate until max_iterations).
+// Supports that hold some DOFs but leave a rigid-body motion free (only uz held on a plate: the
+// in-plane translations and the rotation about z) are found from the six rigid motions
+// themselves: a motion m (a translation, or a small rotation about the centroid) is left free
+// where it vanishes on every fixed DOF and every mirrored layer point follows it from its
+// partner (Ghost::expand). The 6 × 6 Gram matrix of those residuals then has a zero
+// eigenvalue per free combination. (A singular stiffness found by the factorisation depends on
+// round-off: the sign of a pivot of order 1e-16.)
 void check_supported(const Case& c) {
   if (!solver_kind(c.solver.type).is_static) return;  // a free body moves
   const std::string why = "the model is not sufficiently constrained: ";

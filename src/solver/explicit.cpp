@@ -709,7 +709,8 @@ SolveResult solve_explicit(const StaticProblem& problem, ShellModel& model,
         "rounds, {:.2f} messages, {:.1f} kB sent, {:.2f} reductions",
         problem.partition->n_owned, model.n_points() - problem.partition->n_owned,
         k * double(t.exchanges - traffic0.exchanges), k * double(t.messages - traffic0.messages),
-        k * double(t.bytes - traffic0.bytes) / 1e3, k * double(t.reductions - traffic0.reductions)));
+        k * double(t.bytes - traffic0.bytes) / 1e3,
+        k * double(t.reductions - traffic0.reductions)));
   }
   st.intact = model.bonds().intact;
   SolveResult res;

@@ -185,7 +185,8 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
   op.problem = &problem;
   for (std::int64_t p = 0; p < n_owned / kDofsPerPoint; ++p) {
     bool any_free = false;
-    for (int c = 0; c < kDofsPerPoint; ++c) any_free = any_free || !problem.fixed[kDofsPerPoint * p + c];
+    for (int c = 0; c < kDofsPerPoint; ++c)
+      any_free = any_free || !problem.fixed[kDofsPerPoint * p + c];
     for (int c = 0; c < kDofsPerPoint; ++c) {
       const std::int64_t i = kDofsPerPoint * p + c;
       if (!problem.fixed[i] || (multigrid && any_free)) op.free_dofs.push_back(i);
@@ -340,7 +341,8 @@ SolveResult solve_once(const StaticProblem& problem, const SolverSettings& setti
     check(PCSetType(pc, PCGAMG), "PCSetType");
   } else {
     check(PCSetType(pc, PCASM), "PCSetType");
-    check(PCASMSetOverlap(pc, 3), "PCASMSetOverlap");  // ≈ the horizon (3 spacings): docs/cluster.md
+    // Overlap 3 ≈ the horizon (3 spacings): docs/cluster.md.
+    check(PCASMSetOverlap(pc, 3), "PCASMSetOverlap");
   }
   Monitor mon{&progress, settings.progress_interval_s, bnorm, Clock::now()};
   if (verbose) check(KSPMonitorSet(h.ksp, monitor, &mon, nullptr), "KSPMonitorSet");

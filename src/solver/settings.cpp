@@ -32,10 +32,15 @@ void SolverSettings::read(YamlMap& solver) {
     solver.fail("preconditioner_radius", "must be 0 (whole family) or >= 1 (in spacings)");
   if (solver.has("preconditioner")) {
     const std::string pc = solver.get_string("preconditioner", "auto");
-    if (pc == "auto") preconditioner = Preconditioner::automatic;
-    else if (pc == "factor") preconditioner = Preconditioner::factor;
-    else if (pc == "multigrid") preconditioner = Preconditioner::multigrid;
-    else solver.fail("preconditioner", "unknown preconditioner '" + pc + "' (known: auto, factor, multigrid)");
+    if (pc == "auto")
+      preconditioner = Preconditioner::automatic;
+    else if (pc == "factor")
+      preconditioner = Preconditioner::factor;
+    else if (pc == "multigrid")
+      preconditioner = Preconditioner::multigrid;
+    else
+      solver.fail("preconditioner",
+                  "unknown preconditioner '" + pc + "' (known: auto, factor, multigrid)");
     if (preconditioner == Preconditioner::multigrid && type != SolverKind::implicit)
       solver.fail("preconditioner", std::string("multigrid is for solver.type implicit, not ") +
                                         solver_name(type));
