@@ -152,16 +152,7 @@ void check_supported(const Case& c) {
   for (const Vec3& x : cl.x) L = std::max(L, (x - x0).norm());
   if (!(L > 0.0)) L = 1.0;
   // DOFs of point p in rigid motion m: translation e_m (m < 3), or rotation e_(m−3)/L about x0.
-  auto motion = [&](Index p, int m, double* q) {
-    for (int a = 0; a < 6; ++a) q[a] = 0.0;
-    if (m < 3) {
-      q[m] = 1.0;
-      return;
-    }
-    const Vec3 w = Vec3::Unit(m - 3) / L;
-    const Vec3 u = w.cross(cl.x[p] - x0);
-    for (int a = 0; a < 3; ++a) q[a] = u[a], q[3 + a] = w[a];
-  };
+  auto motion = [&](Index p, int m, double* q) { rigid_motion(cl.x[p], x0, m, L, q); };
   // A mirrored layer point's DOFs are marked fixed too (they are not unknowns), but they follow
   // the partner: they count through Ghost::expand below, not as zeros.
   std::vector<std::uint8_t> ghost(n, 0);

@@ -120,6 +120,7 @@ void set_rigid_body_modes(Mat P, const PointCloud& cl, const KernelOperator& op,
     for (int d = 0; d < 3; ++d) c[d] += cl.x[p][d];
   comm.sum(c, 4);
   for (int d = 0; d < 3; ++d) c[d] /= std::max(c[3], 1.0);
+  const Vec3 x0(c[0], c[1], c[2]);
   constexpr int kModes = 6;
   Vec modes[kModes];
   for (int m = 0; m < kModes; ++m) {
@@ -127,18 +128,9 @@ void set_rigid_body_modes(Mat P, const PointCloud& cl, const KernelOperator& op,
     PetscScalar* v = nullptr;
     check(VecGetArray(modes[m], &v), "VecGetArray");
     for (std::size_t a = 0; a < free_dofs.size(); ++a) {
-      const Index p = Index(free_dofs[a] / kDofsPerPoint);
-      const int comp = int(free_dofs[a] % kDofsPerPoint);
-      if (op.is_pinned(a)) {
-        v[a] = 0.0;
-      } else if (m < 3) {
-        v[a] = comp == m ? 1.0 : 0.0;
-      } else {
-        const int axis = m - 3;  // u = e_axis × (x − c), r = e_axis
-        const Vec3 d = cl.x[p] - Vec3(c[0], c[1], c[2]);
-        const Vec3 e = Vec3::Unit(axis), u = e.cross(d);
-        v[a] = comp < 3 ? u[comp] : (comp - 3 == axis ? 1.0 : 0.0);
-      }
+      double q[kDofsPerPoint];
+      rigid_motion(cl.x[free_dofs[a] / kDofsPerPoint], x0, m, 1.0, q);
+      v[a] = op.is_pinned(a) ? 0.0 : q[free_dofs[a] % kDofsPerPoint];
     }
     check(VecRestoreArray(modes[m], &v), "VecRestoreArray");
     for (int l = 0; l < m; ++l) {  // Gram–Schmidt against the earlier modes
