@@ -233,5 +233,36 @@ TEST(Reactions, SymmetricClampsShareTheLoad) {
   EXPECT_NEAR(rs[1].force[2], -0.5 * total, 1e-6 * total);
 }
 
+// A DOF's reaction belongs to the support that fixes it, not to the first support listing its
+// point: an in-plane strip whose out-of-plane DOFs are all fixed by a first `set: all` entry
+// (a common set-up) still reports each edge's in-plane reaction as that edge's own. (Grouped by
+// point, the first entry took every reaction and the edges read 0.)
+TEST(Reactions, EachFixedDofReportsToItsOwnSupport) {
+  const std::string yaml =
+      "material: {E: 200.0e9, nu: 0.3}\n"
+      "shell:\n  geometry: {type: plate, length: 1.0, width: 0.2, nx: 20, ny: 4}\n"
+      "  thickness: 0.01\n"
+      "constraints:\n  - {set: all, dofs: [uz, rx, ry]}\n"
+      "  - {set: left, dofs: [ux, uy]}\n"
+      "  - {set: right, dofs: [ux], value: 1.0e-5}\n"
+      "solver: {type: implicit}\n";
+  const auto b = build(yaml);
+  const StaticProblem pb = b.problem();
+  std::vector<double> q = solve_static(pb, b.c.solver, nullptr).q;
+  pb.expand(q.data());
+  const auto rs = compute_reactions(pb, q.data());
+  ASSERT_EQ(rs.size(), 3u);
+  // The support pulling the right edge out pushes it along +x (a reaction is the support's force
+  // on the body), the left edge's holds it back equally; the stretch loads no out-of-plane DOF.
+  const double P = rs[2].force[0];
+  EXPECT_GT(P, 0.0);
+  EXPECT_GT(std::abs(P), 0.5 * 200.0e9 * 0.2 * 0.01 * 1.0e-5);  // at least half of E A ε
+  EXPECT_NEAR(rs[1].force[0], -P, 1e-7 * std::abs(P));
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(rs[0].force[a], 0.0, 1e-7 * std::abs(P)) << a;
+    EXPECT_NEAR(rs[0].force[a] + rs[1].force[a] + rs[2].force[a], 0.0, 1e-7 * std::abs(P)) << a;
+  }
+}
+
 }  // namespace
 }  // namespace pdshell

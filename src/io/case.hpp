@@ -59,8 +59,8 @@ struct Case {
   // (or their channel) once the model is built (solver/edge_loads.hpp: run/run.cpp, check_case, tests/test_util.hpp).
   std::vector<MembraneEdgeLoad> membrane_edge_loads;
   // Supports, for their reactions: "<part>.<edge>" (fixed or mirrored layers), "<part>.<group>"
-  // (a mesh's clamped groups), "constraints.<i>"; per point the first support it belongs to
-  // (−1: none).
+  // (a mesh's clamped groups), "constraints.<i>"; per DOF (6 per point) the first support that
+  // fixes it (−1: none).
   std::vector<std::string> support_names;
   std::vector<int> support_of;
   std::vector<std::string> warnings;  // for stderr: inputs that run, but maybe not as meant

@@ -230,8 +230,11 @@ void apply_constraint(const Selector& sel, LoadTargets& t, const ConstraintSpec&
   const std::vector<Index> pts = sel.select(cs.selection);
   const int group = static_cast<int>(t.support_names.size());
   t.support_names.push_back(cs.where.path);
+  // A DOF's reaction goes to the first entry that fixes it: `{set: all, dofs: [uz, rx, ry]}`
+  // claims only those DOFs, and a later support's ux, uy of the same points stay its own.
   for (Index p : pts)
-    if (t.support_of[p] < 0) t.support_of[p] = group;
+    for (int id : cs.dofs)
+      if (t.support_of[kDofsPerPoint * p + id] < 0) t.support_of[kDofsPerPoint * p + id] = group;
   LoadChannel* ch = cs.has_history ? open_channel(t, cs.where, cs.history) : nullptr;
   for (Index p : pts)
     for (int id : cs.dofs) {

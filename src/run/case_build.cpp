@@ -56,14 +56,15 @@ Case build_case(CaseSpec s) {
     for (int a : dofs) c.fixed[kDofsPerPoint * p + a] = 1;
   for (const auto& g : c.cloud.ghosts)  // dependent DOFs: not unknowns of the solvers
     for (int a = 0; a < kDofsPerPoint; ++a) c.fixed[kDofsPerPoint * g.point + a] = 1;
-  c.support_of.assign(c.cloud.n_points(), -1);
+  c.support_of.assign(nd, -1);
   for (const auto& [name, set] : support_sets) {
     const auto it = c.cloud.sets.find(set);
     if (it == c.cloud.sets.end()) continue;
     const int group = static_cast<int>(c.support_names.size());
     c.support_names.push_back(name);
     for (Index p : it->second)
-      if (c.support_of[p] < 0) c.support_of[p] = group;
+      for (int a = 0; a < kDofsPerPoint; ++a)
+        if (c.support_of[kDofsPerPoint * p + a] < 0) c.support_of[kDofsPerPoint * p + a] = group;
   }
 
   // The entries that act on the points, in the order of loads/loads.hpp.

@@ -72,7 +72,7 @@ std::unique_ptr<Partition> distribute_case(Case& c, const Comm& comm, PointCloud
   take(c.fixed, kDofsPerPoint);
   take(c.prescribed, kDofsPerPoint);
   take(c.initial_velocity, kDofsPerPoint);
-  take(c.support_of, 1);
+  take(c.support_of, kDofsPerPoint);
   for (auto& l : c.explicit_dynamics.temperature) take(l.dT, 1);
   c.channels.clear();  // quasi-static only
   return part;

@@ -36,26 +36,25 @@ std::vector<Reaction> reactions_from_forces(const StaticProblem& pb, const std::
   }
   const int n_groups = static_cast<int>(pb.support_names.size());
   std::vector<double> sums(6 * std::size_t(n_groups + 1), 0.0);  // the last: "other"
-  auto group_of = [&](Index p) {
-    const int k = p < static_cast<Index>(pb.support_of.size()) ? pb.support_of[p] : -1;
+  auto group_of = [&](std::int64_t dof) {
+    const int k = dof < static_cast<std::int64_t>(pb.support_of.size()) ? pb.support_of[dof] : -1;
     return k >= 0 && k < n_groups ? k : n_groups;
   };
   const Index n_owned = pb.n_owned_points();
   for (Index p = 0; p < n_owned; ++p) {
     if (is_ghost[p]) continue;
-    double r[6] = {0, 0, 0, 0, 0, 0};
-    bool any = false;
+    // Each fixed DOF's reaction goes to its own support (a point's DOFs may have several).
     for (int a = 0; a < kDofsPerPoint; ++a) {
       const std::int64_t i = std::int64_t{kDofsPerPoint} * p + a;
       if (!pb.fixed[i]) continue;
+      double r[6] = {0, 0, 0, 0, 0, 0};
       r[a] = -(folded[i] + load_factor * pb.f_ext[i]);
-      any = true;
+      add_at(cl.x[p], r, &sums[6 * std::size_t(group_of(i))]);
     }
-    if (any) add_at(cl.x[p], r, &sums[6 * std::size_t(group_of(p))]);
   }
   for (const auto& g : pb.ghosts()) {
     if (g.point >= n_owned) continue;
-    double* s = &sums[6 * std::size_t(group_of(g.point))];
+    double* s = &sums[6 * std::size_t(group_of(std::int64_t{kDofsPerPoint} * g.point))];
     double at_g[6], at_p[6] = {0, 0, 0, 0, 0, 0};
     for (int a = 0; a < kDofsPerPoint; ++a) at_g[a] = -f[kDofsPerPoint * g.point + a];
     g.fold(&f[std::size_t(kDofsPerPoint) * g.point], at_p);
@@ -65,9 +64,8 @@ std::vector<Reaction> reactions_from_forces(const StaticProblem& pb, const std::
   // "other" is listed where the constraints leave DOFs outside the groups (not where their
   // reaction happens to vanish), so that every call lists the same supports.
   double other = 0.0;
-  for (Index p = 0; p < n_owned; ++p)
-    if (group_of(p) == n_groups)
-      for (int a = 0; a < kDofsPerPoint; ++a) other += pb.fixed[std::int64_t{kDofsPerPoint} * p + a];
+  for (std::int64_t i = 0; i < std::int64_t{kDofsPerPoint} * n_owned; ++i)
+    if (group_of(i) == n_groups) other += pb.fixed[i];
   sums.push_back(other);
   pb.sum(sums.data(), static_cast<int>(sums.size()));
   std::vector<Reaction> out;

@@ -19,7 +19,7 @@
 
 namespace pdshell {
 
-// One per entry of problem.support_names (a point's reaction goes to its support_of group),
+// One per entry of problem.support_names (a fixed DOF's reaction goes to its support_of group),
 // plus "other" when some fixed DOF (or mirrored layer) lies outside every group; the same on every
 // process of a distributed run (a collective call). q: expanded, halo fresh (as after
 // residual()). `load_factor` scales f_ext as in residual().

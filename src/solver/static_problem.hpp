@@ -27,8 +27,8 @@ struct StaticProblem {
   std::vector<std::uint8_t> fixed;      // 1: DOF prescribed
   std::vector<double> prescribed;       // value of fixed DOFs (others ignored)
   std::vector<LoadChannel> channels;    // entries with their own history (quasi-static only)
-  // Supports, for their reactions (solver/reactions.hpp): names, and per point the index of the
-  // support it belongs to (−1: none; empty: no groups).
+  // Supports, for their reactions (solver/reactions.hpp): names, and per DOF (6 per point) the
+  // index of the support that fixes it (−1: none; empty: no groups).
   std::vector<std::string> support_names;
   std::vector<int> support_of;
   // Mirrored layer points (model->cloud().ghosts): q_ghost = sign ∘ q_partner. Their DOFs are
