@@ -100,6 +100,18 @@ add_test(NAME resultants_fea_shear_150 COMMAND /usr/bin/python3 ${PROJECT_SOURCE
          --pdshell $<TARGET_FILE:pdshell> --n 150 --cases L10,L100 --formulations "shear corr"
          --check judged=1.0 --check-fixed 0.0804 --work ${CMAKE_CURRENT_BINARY_DIR}/resultants_fea_shear_150)
 set_tests_properties(resultants_fea_shear_150 PROPERTIES SKIP_RETURN_CODE 77)
+# Fracture against LEFM (docs/verification.md "Fracture", (d)): under force control the load at
+# which a crack grows unstably does not depend on where its tip sits in the lattice (N = 30,
+# tips 0.2 and 0.6 of a spacing past a mid-column: measured 1.12 / 1.14 sigma_c centre, 1.15 /
+# 1.19 edge), unlike the first tip bonds' pop-in (1.00 / 0.91, 1.03 / 0.93).
+add_test(NAME lefm_onset_positions COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/lefm_onset.py
+         --pdshell $<TARGET_FILE:pdshell> --n 30 --fracs 0.2,0.6 --check 0.03
+         --work ${CMAKE_CURRENT_BINARY_DIR}/lefm_onset_positions)
+# ... and (e) the energy books of stable growth (a double cantilever beam, displacement control):
+# every spacing of advance breaks Nc bonds and dissipates at least Gc per unit area (measured
+# 36.0 bonds and 1.62 Gc: the lattice's snaps release more than the broken bonds hold).
+add_test(NAME fracture_energy_balance COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/fracture_energy.py
+         --pdshell $<TARGET_FILE:pdshell> --check --work ${CMAKE_CURRENT_BINARY_DIR}/fracture_energy)
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")
