@@ -6,8 +6,19 @@ benchmark on a flat plate and on a cylindrical panel (build/bench/pdshell_bench,
 per geometry so that its resident memory is its own), and optionally LAMMPS pair_style
 peri/lps on a simple-cubic lattice. Prints one Markdown table and the machine's load.
 
+With --all it then runs the solver rows of the speed issue's table in the same go, through
+tools/scaling.py and tools/accuracy.py, and prints every row side by side with its target
+(docs/performance.md, "Current figures against the targets"): the explicit step, set-up and
+memory at PDSHELL_BENCH_N^2 points; the static solve at 150^2, its wall time against N (150^2,
+300^2, 600^2); time to accuracy on §7.1 (N = 75, 100); the quasi-static load step against N
+(40 x 60, 80 x 120); and, where build/app/pdshell_mpi exists, the implicit iterations on 1, 2,
+4 and 8 processes (multigrid and factor, §7.1 at 100^2). --million adds the 10^6-point static
+solve (pdshell_mpi, 2 processes, multigrid: about 5 minutes and 18 GB here).
+
 Environment: PDSHELL_BENCH_N (points per side, default 1000 = 10^6 points), LAMMPS_L (lattice
-cells per side, default 40), LAMMPS_STEPS (default 10).
+cells per side, default 40), LAMMPS_STEPS (default 10), PDSHELL_BENCH_STATIC (with --all: the
+static sizes, default "150 300 600"; the first is the 150^2 row, the next two the 300^2 / 600^2
+row).
 """
 import argparse
 import json
@@ -89,11 +100,99 @@ def lammps(cells, steps, install):
             "rate": bonds * steps / pair, "version": text.splitlines()[0].strip()}, None
 
 
+def solver_rows(n, res, bw, lmp, million):
+    """The whole table of the speed issue, kernel rows from this run's res, the rest measured now."""
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import scaling as S  # noqa: E402
+    import accuracy as A  # noqa: E402
+    rows = []
+    pl, pa = res["Plate"], res["Panel"]
+    per_core = lmp["rate"] if lmp else None
+    vs = (lambda r: f" ({r / per_core:.1f}× LAMMPS per core)") if per_core else (lambda r: "")
+    rows.append(("STREAM triad", f"{bw[1] / 1e9:.1f} GB/s (1 thread), {bw[2] / 1e9:.1f} GB/s (2)", "–"))
+    rows.append((f"force kernel, flat plate {n}² points",
+                 f"{pl[1]['bond_evals/s'] / 1e6:.0f} M bond evals/s (1 thread){vs(pl[1]['bond_evals/s'])}, "
+                 f"{pl[2]['bond_evals/s'] / 1e6:.0f} M (2); {pl[1]['stream_B/bond']:.0f} B/bond streamed, "
+                 f"{pl[1]['bond_evals/s'] * pl[1]['stream_B/bond'] / bw[1]:.0%} of its memory bound",
+                 "≥ 330 M per thread (≥ 20× LAMMPS per core)"))
+    rows.append((f"force kernel, cylindrical panel {n}² points",
+                 f"{pa[1]['bond_evals/s'] / 1e6:.0f} M (1){vs(pa[1]['bond_evals/s'])}, "
+                 f"{pa[2]['bond_evals/s'] / 1e6:.0f} M (2); {pa[1]['stream_B/bond']:.0f} B/bond streamed, "
+                 f"{pa[1]['bond_evals/s'] * pa[1]['stream_B/bond'] / bw[1]:.0%} of its memory bound",
+                 "≥ 250 M per thread (≥ 15× LAMMPS), ≤ 60 B/bond streamed"))
+    rows.append(("LAMMPS peri/lps, same run",
+                 f"{lmp['rate'] / 1e6:.1f} M bond evals/s per core" if lmp else "not run (--lammps)",
+                 "(anchor)"))
+    with tempfile.TemporaryDirectory() as d:
+        (_, pts, step, setup, rss, ld), = S.explicit([n], 2, d, 15.0)
+        bonds = pl[2]["bonds"]
+        rows.append((f"explicit step, {n}² points, 2 threads",
+                     f"{step * 1e3:.0f} ms; set-up {setup:.1f} s; {rss / 1e9:.2f} GB "
+                     f"(≈ {rss / pts / 1e3:.1f} kB per point, {rss / bonds:.0f} B per bond); load {ld}",
+                     "≤ 50 ms; set-up ≤ 3 s; ≤ 60 B per bond"))
+        sizes = [int(v) for v in os.environ.get("PDSHELL_BENCH_STATIC", "150 300 600").split()]
+        st = S.static(sizes, 2, d)
+        m = re.search(r"(\d+) GMRES it\. to \S+ in ([0-9.]+) s", st[0][4])
+        rows.append((f"static §7.1 {sizes[0]}²", f"{m.group(2)} s solve ({m.group(1)} GMRES its.), "
+                     f"{st[0][2]:.2f} s wall" if m else f"{st[0][2]:.2f} s wall", "≤ 0.5 s"))
+        case = next(c for c in A.CASES if c["key"] == "flat L/h=10")
+        ref = A.read(os.path.join(ROOT, "tests", "reference", case["ref"]))
+        sets = dict((t, f) for t, _, f in A.FORMULATIONS)["corrected"](case)
+        acc = []
+        for k in (75, 100):
+            pts_k, wall = A.run(os.path.join(ROOT, "build", "app", "pdshell"), case,
+                                sets + [f"{case['n'][0]}={k}", f"{case['n'][1]}={k}"], d, f"acc{k}")
+            acc.append(f"{A.worst(A.errors(pts_k, ref, case['kind'])):.2f} % at {k}² in {wall:.2f} s")
+        rows.append(("time to accuracy, §7.1 (worst judged component against the converged S8R)",
+                     "; ".join(acc), "≤ 1 % in ≤ 2 s"))
+        big = ""
+        if million:
+            S_extra = ["solver.gmres_restart=30"]
+            (_, _, w, r, sv, _), = S.static([1000], 1, d, 2, "multigrid", extra=S_extra)
+            big = f"; 10⁶ points, pdshell_mpi 2 processes, multigrid: {w:.0f} s wall, {r / 1e9:.1f} GB " \
+                  f"per process ({sv})"
+        rows.append((f"static {sizes[1]}² / {sizes[2]}²",
+                     f"{st[1][2]:.1f} s, {st[1][3] / 1e9:.2f} GB / {st[2][2]:.1f} s, {st[2][3] / 1e9:.2f} GB "
+                     f"(wall ∝ N^{S.fit_exponent([r[1] for r in st], [r[2] for r in st]):.2f} over "
+                     f"{sizes[0]}²–{sizes[-1]}²){big}", "10⁶ points ≤ 60 s within 8 GB; wall ∝ N^≤1.1"))
+        qs = S.quasi_static([40, 80], 2, d)
+        rows.append(("quasi-static load step",
+                     f"∝ N^{S.fit_exponent([r[1] for r in qs], [r[2] for r in qs]):.2f} "
+                     f"({qs[0][2] * 1e3:.0f} ms at {qs[0][1]} points, {qs[1][2] * 1e3:.0f} ms at "
+                     f"{qs[1][1]})", "∝ N^≤1.2"))
+        if os.path.exists(S.PDSHELL_MPI):
+            its = {}
+            for pc in ("multigrid", "factor"):
+                cells = []
+                for np_ in (1, 2, 4, 8):
+                    if pc == "factor" and np_ == 1:
+                        (_, _, _, _, sv, _), = S.static([100], 1, d)
+                    else:
+                        (_, _, _, _, sv, _), = S.static([100], 1, d, np_, pc)
+                    m = re.search(r"(\d+) GMRES it\.", sv)
+                    cells.append(m.group(1) if m else "–")
+                its[pc] = " / ".join(cells)
+            rows.append(("implicit on 1 / 2 / 4 / 8 processes (§7.1 100², GMRES iterations)",
+                         f"multigrid {its['multigrid']}; factor (Schwarz) {its['factor']}",
+                         "iterations flat (±20 %) from 1 to 8 processes"))
+        else:
+            rows.append(("implicit on several processes", "not run (no build/app/pdshell_mpi)",
+                         "iterations flat (±20 %)"))
+    print(f"\n# The speed issue's table, measured in this run (load {load()} at the end)\n")
+    print("| quantity | now | target |\n|---|---|---|")
+    for q, now, target in rows:
+        print(f"| {q} | {now} | {target} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--lammps", action="store_true",
                     help="also run LAMMPS peri/lps (installs Debian's lammps if missing)")
     ap.add_argument("--min-time", default="1", help="Google Benchmark min time per case [s]")
+    ap.add_argument("--all", action="store_true",
+                    help="also the solver rows (explicit, static, accuracy, quasi-static, processes)")
+    ap.add_argument("--million", action="store_true",
+                    help="with --all: the 10^6-point static solve on 2 processes too")
     a = ap.parse_args()
     n = int(os.environ.get("PDSHELL_BENCH_N", "1000"))
     loads = [("start", load())]
@@ -149,6 +248,8 @@ def main():
     else:
         print(f"LAMMPS: skipped, {why}")
     print("load average (1 min): " + ", ".join(f"{k} {v}" for k, v in loads))
+    if a.all:
+        solver_rows(n, res, bw, lmp, a.million)
 
 
 if __name__ == "__main__":

@@ -60,14 +60,16 @@ def fit_exponent(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
 
-def static(sizes, threads, d, processes=None, preconditioner=None, case_yaml="case.yaml"):
+def static(sizes, threads, d, processes=None, preconditioner=None, case_yaml="case.yaml",
+           extra=()):
     """processes = NP: pdshell_mpi on NP processes (mpirun beyond one) with
-    solver.preconditioner = preconditioner; peak RSS is then that of the largest process."""
+    solver.preconditioner = preconditioner; peak RSS is then that of the largest process.
+    extra: further --set assignments."""
     rows = []
     case = os.path.join(ROOT, "examples", "01_flat_shell", case_yaml)
     for n in sizes:
         cmd = [PDSHELL, "run", case, "-o", os.path.join(d, f"s{n}"), "--set",
-               f"shell.geometry.nx={n}", f"shell.geometry.ny={n}", "output.plots=false"]
+               f"shell.geometry.nx={n}", f"shell.geometry.ny={n}", "output.plots=false"] + list(extra)
         if processes is not None:
             cmd[0] = PDSHELL_MPI
             cmd += ["output.vtu=false", f"solver.preconditioner={preconditioner}"]
