@@ -106,6 +106,10 @@ void add_bond_rows(const BondHessian& h, bool symmetric_drilling, Block& pp, Blo
 
 // All 6x6 blocks of point P's rows: (neighbour point, block), sorted by point, merged.
 // With `scale`, only bonds shorter than keep[part] are used, weighted by scale[owner].
+// The bonds' blocks go to a per-thread scratch buffer, and only (point, slot) pairs are sorted:
+// std::sort's permutation depends on the comparisons alone, so the merge sums the same blocks in
+// the same order as sorting the blocks themselves would (bit for bit), without moving 288-byte
+// blocks or allocating per bond.
 std::vector<std::pair<Index, Block>> point_row_blocks(const ShellModel& model, Index P,
                                                       bool symmetric_drilling,
                                                       const double* scale = nullptr,
@@ -113,25 +117,30 @@ std::vector<std::pair<Index, Block>> point_row_blocks(const ShellModel& model, I
                                                       bool preconditioner = false) {
   const auto& cloud = model.cloud();
   const auto& b = model.bonds();
-  std::vector<std::pair<Index, Block>> blocks;
-  blocks.push_back({P, Block{}});
+  thread_local std::vector<Block> raw;
+  thread_local std::vector<std::pair<Index, int>> order;
+  raw.assign(1, Block{});
+  order.assign(1, {P, 0});
   for (Index k = cloud.owner_offset[P]; k < cloud.owner_offset[P + 1]; ++k) {
     for (BondIndex i = b.offset[k]; i < b.offset[k + 1]; ++i) {
       if (!b.intact[i]) continue;
       if (keep && b.xi[i] > keep[cloud.owner_part[k]]) continue;
-      blocks.push_back({cloud.owner_point[b.nbr[i]], Block{}});
-      add_bond_rows(bond_hessian(model, k, i, scale, preconditioner), symmetric_drilling, blocks[0].second,
-                    blocks.back().second);
+      order.push_back({cloud.owner_point[b.nbr[i]], static_cast<int>(raw.size())});
+      raw.push_back(Block{});
+      add_bond_rows(bond_hessian(model, k, i, scale, preconditioner), symmetric_drilling, raw[0],
+                    raw.back());
     }
   }
-  std::sort(blocks.begin(), blocks.end(),
+  std::sort(order.begin(), order.end(),
             [](const auto& a, const auto& c) { return a.first < c.first; });
   std::vector<std::pair<Index, Block>> merged;
-  for (auto& bl : blocks) {
-    if (!merged.empty() && merged.back().first == bl.first) {
-      for (int e = 0; e < 36; ++e) merged.back().second[e] += bl.second[e];
+  merged.reserve(order.size());
+  for (const auto& [Q, slot] : order) {
+    const Block& bl = raw[static_cast<std::size_t>(slot)];
+    if (!merged.empty() && merged.back().first == Q) {
+      for (int e = 0; e < 36; ++e) merged.back().second[e] += bl[e];
     } else {
-      merged.push_back(bl);
+      merged.push_back({Q, bl});
     }
   }
   return merged;
