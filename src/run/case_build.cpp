@@ -62,9 +62,11 @@ Case build_case(CaseSpec s) {
     if (it == c.cloud.sets.end()) continue;
     const int group = static_cast<int>(c.support_names.size());
     c.support_names.push_back(name);
-    for (Index p : it->second)
-      for (int a = 0; a < kDofsPerPoint; ++a)
-        if (c.support_of[kDofsPerPoint * p + a] < 0) c.support_of[kDofsPerPoint * p + a] = group;
+    for (Index p : it->second)  // the DOFs its layers (or images) hold; constraints claim theirs
+      for (int a = 0; a < kDofsPerPoint; ++a) {
+        const std::int64_t d = std::int64_t{kDofsPerPoint} * p + a;
+        if (c.fixed[d] && c.support_of[d] < 0) c.support_of[d] = group;
+      }
   }
 
   // The entries that act on the points, in the order of loads/loads.hpp.
