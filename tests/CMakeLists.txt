@@ -104,14 +104,18 @@ set_tests_properties(resultants_fea_shear_150 PROPERTIES SKIP_RETURN_CODE 77)
 # which a crack grows unstably does not depend on where its tip sits in the lattice (N = 30,
 # tips 0.2 and 0.6 of a spacing past a mid-column: measured 1.12 / 1.14 sigma_c centre, 1.15 /
 # 1.19 edge), unlike the first tip bonds' pop-in (1.00 / 0.91, 1.03 / 0.93).
-add_test(NAME lefm_onset_positions COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/lefm_onset.py
-         --pdshell $<TARGET_FILE:pdshell> --n 30 --fracs 0.2,0.6 --check 0.03
-         --work ${CMAKE_CURRENT_BINARY_DIR}/lefm_onset_positions)
 # ... and (e) the energy books of stable growth (a double cantilever beam, displacement control):
 # every spacing of advance breaks Nc bonds and dissipates at least Gc per unit area (measured
 # 36.0 bonds and 1.62 Gc: the lattice's snaps release more than the broken bonds hold).
-add_test(NAME fracture_energy_balance COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/fracture_energy.py
-         --pdshell $<TARGET_FILE:pdshell> --check --work ${CMAKE_CURRENT_BINARY_DIR}/fracture_energy)
+# Both are numerics on the quasi-static path the Fracture.* tests already run: not in the
+# sanitizer build (./test --sanitize), where they took 89 s and about 100 s.
+if(NOT CMAKE_CXX_FLAGS MATCHES "fsanitize")
+  add_test(NAME lefm_onset_positions COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/lefm_onset.py
+           --pdshell $<TARGET_FILE:pdshell> --n 30 --fracs 0.2,0.6 --check 0.03
+           --work ${CMAKE_CURRENT_BINARY_DIR}/lefm_onset_positions)
+  add_test(NAME fracture_energy_balance COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/fracture_energy.py
+           --pdshell $<TARGET_FILE:pdshell> --check --work ${CMAKE_CURRENT_BINARY_DIR}/fracture_energy)
+endif()
 # The distributed pdshell on 1 and 2 processes (PDSHELL_ENABLE_MPI=ON; ./test turns it on).
 if(PDSHELL_ENABLE_MPI)
   set(petsc_flag "")
