@@ -14,6 +14,13 @@ namespace {
 using test::build;
 using test::plate_yaml;
 
+// The static solution with the ghosts' DOFs filled in (what resultants and reactions read).
+std::vector<double> solved_expanded(const StaticProblem& pb, const SolverSettings& settings) {
+  std::vector<double> q = solve_static(pb, settings, nullptr).q;
+  pb.expand(q.data());
+  return q;
+}
+
 constexpr double kE = 200.0e9, kNu = 0.3, kH = 0.01;
 
 double field(const Resultants& r, Index p, int f) {
@@ -134,8 +141,7 @@ TEST(Resultants, CantileverFollowsStatics) {
       "solver: {type: implicit}\n";
   const auto b = build(yaml);
   const StaticProblem pb = b.problem();
-  std::vector<double> q = solve_static(pb, b.c.solver, nullptr).q;
-  pb.expand(q.data());
+  const std::vector<double> q = solved_expanded(pb, b.c.solver);
   const Resultants r = compute_resultants(b.model, q.data());
   double worst_m = 0.0, worst_q = 0.0;
   int n = 0;
@@ -159,9 +165,7 @@ TEST(Resultants, CantileverFollowsStatics) {
 void expect_balance(const std::string& yaml, int expected_supports) {
   const auto b = build(yaml);
   const StaticProblem pb = b.problem();
-  const SolveResult res = solve_static(pb, b.c.solver, nullptr);
-  std::vector<double> q = res.q;
-  pb.expand(q.data());
+  const std::vector<double> q = solved_expanded(pb, b.c.solver);
   const std::vector<Reaction> rs = compute_reactions(pb, q.data());
   const Reaction ap = applied_loads(pb);
   EXPECT_EQ(static_cast<int>(rs.size()), expected_supports);
@@ -222,8 +226,7 @@ TEST(Reactions, SymmetricClampsShareTheLoad) {
                                   "loads:\n  - {type: pressure, value: 1.0e4}\nsolver: {type: implicit}\n",
                                   "[left, right]"));
   const StaticProblem pb = b.problem();
-  std::vector<double> q = solve_static(pb, b.c.solver, nullptr).q;
-  pb.expand(q.data());
+  const std::vector<double> q = solved_expanded(pb, b.c.solver);
   const auto rs = compute_reactions(pb, q.data());
   ASSERT_EQ(rs.size(), 2u);
   EXPECT_EQ(rs[0].name, "shell.left");
@@ -248,8 +251,7 @@ TEST(Reactions, EachFixedDofReportsToItsOwnSupport) {
       "solver: {type: implicit}\n";
   const auto b = build(yaml);
   const StaticProblem pb = b.problem();
-  std::vector<double> q = solve_static(pb, b.c.solver, nullptr).q;
-  pb.expand(q.data());
+  const std::vector<double> q = solved_expanded(pb, b.c.solver);
   const auto rs = compute_reactions(pb, q.data());
   ASSERT_EQ(rs.size(), 3u);
   // The support pulling the right edge out pushes it along +x (a reaction is the support's force
