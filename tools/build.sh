@@ -15,5 +15,12 @@ if [ -n "$mpi" ] && ! dpkg -s libopenmpi-dev >/dev/null 2>&1; then
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release ${args[@]+"${args[@]}"} >/dev/null
-cmake --build "$here/build" -j "$jobs" 2>&1 | grep -E "error|warning|Error" || true
+# A failed build fails this script (the old binaries would otherwise be run as if current).
+log="$here/build/build.log"
+if ! cmake --build "$here/build" -j "$jobs" >"$log" 2>&1; then
+  grep -E "error|Error" "$log" | head -40 >&2 || true
+  echo "pdshell: build failed (full log: $log)" >&2
+  exit 1
+fi
+grep -E "warning" "$log" || true
 test -x "$here/build/app/pdshell" || { echo "pdshell: build failed (run: cmake --build build)" >&2; exit 1; }

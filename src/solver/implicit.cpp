@@ -623,13 +623,17 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   problem.residual(res.q.data(), f0.data());  // f_int(q0) + f_ext on free DOFs
   Vec b(nf);
   for (std::int64_t a = 0; a < nf; ++a) b[a] = f0[free_dofs[a]];
-  const double bnorm = b.norm();  // the cold start's residual: the tolerance's reference
+  double bnorm = b.norm();  // the cold start's residual: the tolerance's reference
+  const double cold_norm = bnorm;
   if (guess && nf > 0 && bnorm > 0.0) {
     if (static_cast<std::int64_t>(guess->size()) != n)
       throw Error("solver", "internal: implicit warm start of the wrong size");
     for (std::int64_t a = 0; a < nf; ++a) res.q[free_dofs[a]] = (*guess)[free_dofs[a]];
     problem.residual(res.q.data(), f0.data());
     for (std::int64_t a = 0; a < nf; ++a) b[a] = f0[free_dofs[a]];
+    // |r| ≤ min(tol × cold start's residual, guess_tolerance × the warm start's).
+    if (settings.guess_tolerance > 0.0)
+      bnorm = std::min(bnorm, b.norm() * settings.guess_tolerance / tol);
   }
   if (nf == 0 || bnorm == 0.0) {
     res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -761,7 +765,11 @@ static SolveResult solve_implicit_once(const StaticProblem& problem,
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   // Very thin shells (membrane stiffness ~(Δx/h)² times the bending one) have a round-off floor
   // of the residual near 1e-8; stopping there is a converged solve, said so, not an error.
-  if (rel > tol && stagnated && rel <= std::max(100.0 * tol, 1e-6)) {
+  // A re-solve measured against its warm start (guess_tolerance) may stall at that floor far
+  // below the cold start's scale: 1e-10 of it is converged too.
+  const bool floor_reached = rel <= std::max(100.0 * tol, 1e-6) ||
+                             (settings.guess_tolerance > 0.0 && r.norm() <= 1e-10 * cold_norm);
+  if (rel > tol && stagnated && floor_reached) {
     if (progress)
       progress(fmt::format("implicit: stopped at the round-off floor, relative residual {:.3e} "
                            "(tolerance {:.1e})",

@@ -177,7 +177,12 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
                   round == 0 && lam_prev != 0.0 && problem.channels.empty() ? lam / lam_prev : 1.0;
               for (auto& v : guess) v *= scale;
             }
-            trial = solve_implicit(pb, in, nullptr, &workspace, guess.empty() ? nullptr : &guess);
+            // After bonds broke (round > 0), their out-of-balance forces set the tolerance's
+            // scale too (SolverSettings::guess_tolerance).
+            SolverSettings round_settings = in;
+            if (round > 0) round_settings.guess_tolerance = kBreakResolveTolerance;
+            trial = solve_implicit(pb, round_settings, nullptr, &workspace,
+                                   guess.empty() ? nullptr : &guess);
           } else {
             trial = solve_static(pb, in, nullptr);
           }

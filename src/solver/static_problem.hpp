@@ -94,6 +94,9 @@ constexpr double kImplicitDefaultTolerance = 1e-8;  // solver.tolerance left out
 // the cold-start residual decides the overstressed bonds as well as 1e-8 (the energy release
 // rates then agree to ~1e-5) for about half the GMRES iterations.
 constexpr double kStepDefaultTolerance = 1e-6;
+// ... and the re-solve after bonds broke reduces their out-of-balance forces by this factor
+// (SolverSettings::guess_tolerance).
+constexpr double kBreakResolveTolerance = 1e-4;
 
 // The settings every solver kind has (the `solver` section's common keys). The members'
 // initialisers are the defaults; `read` takes them from there, so a default lives in one place.
@@ -124,6 +127,13 @@ struct SolverSettings {
   std::string petsc_options;
   // Set by the quasi-static solver for its equilibrium solves (not a key).
   bool equilibrium_step = false;
+  // Set by the quasi-static solver for the re-solve after bonds broke (not a key; 0: off): the
+  // implicit solve then also reduces the warm start's residual, the broken bonds' out-of-balance
+  // forces, by this factor. The cold start's residual alone is no scale for them under
+  // displacement control: a prescribed edge displacement makes it ~stiffness × displacement,
+  // and 1e-6 of it can exceed the forces of the bonds that broke, so the re-solve would stop at
+  // once and the crack would advance without equilibrium.
+  double guess_tolerance = 0.0;
 
   // The tolerance and iteration limit that `solver` (implicit or adr) applies: the given ones,
   // or where they are 0 the defaults (ADR 1e-6 and 10⁶ iterations; implicit 1e-8, a
