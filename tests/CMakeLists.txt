@@ -113,6 +113,12 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "fsanitize")
   add_test(NAME lefm_onset_positions COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/lefm_onset.py
            --pdshell $<TARGET_FILE:pdshell> --n 30 --fracs 0.2,0.6 --check 0.03
            --work ${CMAKE_CURRENT_BINARY_DIR}/lefm_onset_positions)
+  # An inclined centre crack (45°, mixed mode) kinks: the path's first 8 spacings turn between
+  # the maximum tangential stress kink (-53°) and the direction normal to the load (-45°)
+  # (measured -46.9° at N = 30, tip 0.2 of a spacing; a straight crack would read 0°).
+  add_test(NAME lefm_inclined_kink COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/lefm_onset.py
+           --pdshell $<TARGET_FILE:pdshell> --n 30 --cases inclined --fracs 0.2 --kink-range=-63,-35
+           --work ${CMAKE_CURRENT_BINARY_DIR}/lefm_inclined_kink)
   add_test(NAME fracture_energy_balance COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/fracture_energy.py
            --pdshell $<TARGET_FILE:pdshell> --check --work ${CMAKE_CURRENT_BINARY_DIR}/fracture_energy)
 endif()

@@ -3,7 +3,8 @@
 crack tip sits in the lattice (docs/verification.md, "Fracture onset against LEFM").
 
 usage: tools/lefm_onset.py [--pdshell build/app/pdshell] [--n 60] [--m 3.015]
-                           [--cases centre,edge] [--fracs 0,0.2,0.4,0.6,0.8]
+                           [--cases centre,edge,inclined] [--angle 45] [--kink-rounds 6]
+                           [--fracs 0,0.2,0.4,0.6,0.8]
                            [--formulation corrected] [--size 0.2,0.3] [--md FILE] [--check TOL]
 
 A strip W = 1 m wide and 3 m tall (h = 0.01 m, E = 200 GPa, nu = 0.3, Gc = 1000 J/m^2), N x 3N
@@ -16,6 +17,16 @@ edges (force control), quasi-static with 100 load steps from 0.8 to 1.3 sigma_c:
           sqrt(sec(pi l / 2)), l = 2a/W;
   edge    an edge crack a near 0.3 m (a/W = 0.3; --size sets a): Tada's (Brown-Srawley) F = 1.12 - 0.231 r
           + 10.55 r^2 - 21.72 r^3 + 30.39 r^4, r = a/W (the ends free to rotate);
+  inclined  a centre crack 2a (a near 0.2 m, --size's first value) at --angle beta degrees to
+          the x axis (mixed mode): K_I = s sqrt(pi a) F cos^2 beta, K_II = s sqrt(pi a) F
+          sin beta cos beta, F the centre crack's for the projected length 2a cos beta (an
+          approximation: Tada's F is for beta = 0); onset and kink angle theta0 by the maximum
+          tangential stress criterion (Erdogan-Sih): K_I sin theta0 + K_II (3 cos theta0 - 1) = 0,
+          cos(theta0/2) [K_I cos^2(theta0/2) - 1.5 K_II sin theta0] = sqrt(E Gc). The kink is
+          measured on a second run of the same history with at most --kink-rounds rounds per
+          step (the running crack's last equilibrium then holds its first spacings): the
+          angle, from the crack's direction, of the damage-weighted centroid of the points
+          damaged ahead of each tip (within 8 spacings of it), averaged over the two tips;
 
 sigma_c = sqrt(E Gc / (pi a)) / F (plane stress). The tip is put at a fraction `frac` of a
 spacing past the middle between two point columns (a = (k + frac) dx for the edge crack; each
@@ -25,7 +36,8 @@ step with growth] / sigma_c ("pop-in": a few tip bonds may break and the crack a
 the unstable growth as the first load step whose equilibrium fails or whose crack has grown by
 more than two spacings / sigma_c (under force control LEFM's sigma_c is this instability).
 --check TOL exits 1 unless every unstable-growth load lies within TOL of its case's mean over
-the tip positions (the test `lefm_onset_positions`). The strip's elastic energy release rate is checked separately (a
+the tip positions (the test `lefm_onset_positions`); --kink-range LO,HI unless every kink angle
+lies in [LO, HI] degrees (the test `lefm_inclined_kink`). The strip's elastic energy release rate is checked separately (a
 compliance check over a in [0.25, 0.35] agrees with Tada's within 2 %), so the spread over
 `frac` is the bond-breaking criterion's, not the elastic solution's. Needs /usr/bin/python3.
 """
@@ -56,20 +68,31 @@ constraints:
 loads:
   - {{type: edge_load, edge: top, force_per_length: [0, {p}, 0]}}
   - {{type: edge_load, edge: bottom, force_per_length: [0, {mp}, 0]}}
-solver: {{type: quasi_static, steps: 100, history: [[0, 0], [1, {f0}], [2, {f1}]]}}
+solver: {{type: quasi_static, steps: {steps}, history: [[0, 0], [1, {f0}], [2, {f1}]]{rounds}}}
 output: {{plots: false, vtu: false}}
 """
 
 
-def tada(case, a):
+def tada(case, a, beta=0.0):
     if case == "edge":
         r = a / W
         return 1.12 - 0.231 * r + 10.55 * r**2 - 21.72 * r**3 + 30.39 * r**4
-    lam = 2 * a / W
+    lam = 2 * a * math.cos(beta) / W
     return (1 - 0.025 * lam**2 + 0.06 * lam**4) * math.sqrt(1 / math.cos(math.pi * lam / 2))
 
 
-def geometry(case, n, frac, size):
+def mts(beta):
+    """(kink angle theta0, K_eq / (s sqrt(pi a) F)) of the maximum tangential stress criterion for
+    a crack at beta to the x axis under a load s along y."""
+    k1, k2 = math.cos(beta) ** 2, math.sin(beta) * math.cos(beta)
+    if abs(k2) < 1e-15:
+        return 0.0, k1
+    th = 2 * math.atan((k1 - math.sqrt(k1 * k1 + 8 * k2 * k2)) / (4 * k2))
+    keq = math.cos(th / 2) * (k1 * math.cos(th / 2) ** 2 - 1.5 * k2 * math.sin(th))
+    return th, keq
+
+
+def geometry(case, n, frac, size, beta=0.0):
     """Crack length a and the crack segments for a tip `frac` of a spacing past a mid-column."""
     dx = W / n
     y = H / 2  # between two point rows (3N rows)
@@ -77,27 +100,93 @@ def geometry(case, n, frac, size):
         a = (round(size / dx) + frac) * dx
         return a, [(-0.05, y, a, y)]
     a = (round(size / dx) + frac) * dx  # the tips at 0.5 ± a: 0.5 is a mid-column for even N
-    return a, [(0.5 - a, y, 0.5 + a, y)]
+    c, s = math.cos(beta), math.sin(beta)
+    return a, [(0.5 - a * c, y - a * s, 0.5 + a * c, y + a * s)]
 
 
-def onset(pdshell, case, n, m, frac, size, formulation, work):
-    """(a, last load without growth, first load with growth, unstable growth), loads / sigma_c."""
-    a, segs = geometry(case, n, frac, size)
-    sc = math.sqrt(E * GC / (math.pi * a)) / tada(case, a)
+def sigma_c(case, a, beta):
+    """LEFM's critical remote stress (plane stress)."""
+    kic = math.sqrt(E * GC)
+    if case == "inclined":
+        return kic / (mts(beta)[1] * math.sqrt(math.pi * a) * tada(case, a, beta))
+    return kic / (math.sqrt(math.pi * a) * tada(case, a))
+
+
+def write_case(work, tag, case, n, m, frac, size, formulation, beta, f0, f1, steps=100,
+               max_rounds=None):
+    a, segs = geometry(case, n, frac, size, beta)
     cracks = "\n".join(f"  - {{from: [{x0:.10g}, {y0:.10g}, 0], to: [{x1:.10g}, {y1:.10g}, 0]}}"
                        for x0, y0, x1, y1 in segs)
     p = SIGMA0 * HT
     text = CASE.format(E=E, nu=NU, Gc=GC, formulation=formulation, m=m, W=W, H=H, nx=n, ny=3 * n,
-                       h=HT, cracks=cracks, xc=W / 2, p=p, mp=-p, f0=0.8 * sc / SIGMA0,
-                       f1=1.3 * sc / SIGMA0)
-    tag = f"{case}_{n}_{m:g}_{size:g}_{frac:g}_{formulation}"
+                       h=HT, cracks=cracks, xc=W / 2, p=p, mp=-p, f0=f0, f1=f1, steps=steps,
+                       rounds=f", max_rounds: {max_rounds}" if max_rounds else "")
     path = os.path.join(work, tag + ".yaml")
     with open(path, "w") as f:
         f.write(text)
-    out = os.path.join(work, tag)
+    return path
+
+
+def run(pdshell, path, out, tag):
     r = subprocess.run([pdshell, "run", path, "-o", out], capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(f"{tag}: pdshell failed:\n{r.stderr[-2000:]}")
+
+
+def read_points(out):
+    with open(os.path.join(out, "points.csv")) as f:
+        return [(float(r["x"]), float(r["y"]), float(r["damage"])) for r in csv.DictReader(f)]
+
+
+def kink_angle(pdshell, n, m, frac, size, formulation, beta, rounds, work):
+    """The measured kink angle (degrees, from the crack's direction; the MTS sign convention:
+    negative turns clockwise at the right tip): the onset run's load history again, at most
+    `rounds` rounds per step, so that the running crack's last equilibrium holds its first
+    spacings of growth."""
+    a, _ = geometry("inclined", n, frac, size, beta)
+    sc = sigma_c("inclined", a, beta)
+    tag = f"kink_{n}_{m:g}_{size:g}_{frac:g}_{formulation}"
+    f0, f1 = 0.8 * sc / SIGMA0, 1.3 * sc / SIGMA0
+    base = read_points_run(pdshell, work, tag + "_base", n, m, frac, size, formulation, beta,
+                           1e-3 * f0, 1e-3 * f0, 1, 1)
+    grown = read_points_run(pdshell, work, tag, n, m, frac, size, formulation, beta, f0, f1, 100,
+                            rounds)
+    dx = W / n
+    c, s = math.cos(beta), math.sin(beta)
+    angles = []
+    for sign in (1, -1):  # right tip, then left (point symmetric)
+        tx, ty = 0.5 + sign * a * c, H / 2 + sign * a * s
+        ut, un, wsum = 0.0, 0.0, 0.0
+        for (x, y, d), (_, _, d0) in zip(grown, base):
+            inc = d - d0
+            rt = sign * ((x - tx) * c + (y - ty) * s)  # ahead of the tip, along the crack
+            rn = sign * (-(x - tx) * s + (y - ty) * c)
+            if inc <= 0.02 or rt <= 0 or math.hypot(rt, rn) > 8 * dx:
+                continue
+            ut, un, wsum = ut + inc * rt, un + inc * rn, wsum + inc
+        if wsum > 0:
+            angles.append(math.degrees(math.atan2(un, ut)))
+    return sum(angles) / len(angles) if angles else float("nan")
+
+
+def read_points_run(pdshell, work, tag, n, m, frac, size, formulation, beta, f0, f1, steps,
+                    rounds):
+    path = write_case(work, tag, "inclined", n, m, frac, size, formulation, beta, f0, f1,
+                      steps=steps, max_rounds=rounds)
+    out = os.path.join(work, tag)
+    run(pdshell, path, out, tag)
+    return read_points(out)
+
+
+def onset(pdshell, case, n, m, frac, size, formulation, work, beta=0.0):
+    """(a, last load without growth, first load with growth, unstable growth), loads / sigma_c."""
+    a, _ = geometry(case, n, frac, size, beta)
+    sc = sigma_c(case, a, beta)
+    tag = f"{case}_{n}_{m:g}_{size:g}_{frac:g}_{formulation}"
+    path = write_case(work, tag, case, n, m, frac, size, formulation, beta, 0.8 * sc / SIGMA0,
+                      1.3 * sc / SIGMA0)
+    out = os.path.join(work, tag)
+    run(pdshell, path, out, tag)
     before = first = unstable = None
     with open(os.path.join(out, "history.csv")) as f:
         for row in csv.DictReader(f):
@@ -123,7 +212,11 @@ def main():
     ap.add_argument("--pdshell", default=os.path.join(ROOT, "build", "app", "pdshell"))
     ap.add_argument("--n", type=int, default=60)
     ap.add_argument("--m", type=float, default=3.015, help="horizon factor")
-    ap.add_argument("--cases", default="centre,edge")
+    ap.add_argument("--cases", default="centre,edge", help="centre, edge, inclined")
+    ap.add_argument("--angle", type=float, default=45.0, help="inclined: the crack's angle to "
+                    "the x axis (the load is along y), degrees")
+    ap.add_argument("--kink-rounds", type=int, default=4, help="inclined: the kink run's "
+                    "rounds per load step")
     ap.add_argument("--size", default="0.2,0.3", help="a of the centre crack, a of the edge crack")
     ap.add_argument("--fracs", default="0,0.2,0.4,0.6,0.8")
     ap.add_argument("--formulation", default="corrected")
@@ -131,9 +224,13 @@ def main():
     ap.add_argument("--work")
     ap.add_argument("--check", type=float, help="fail unless the unstable loads lie within this "
                     "fraction of their mean")
+    ap.add_argument("--kink-range", help="LO,HI: fail unless every measured kink angle lies in "
+                    "[LO, HI] degrees (the test `lefm_inclined_kink`)")
     a = ap.parse_args()
     fracs = [float(v) for v in a.fracs.split(",")]
     sizes = dict(zip(("centre", "edge"), (float(v) for v in a.size.split(","))))
+    sizes["inclined"] = sizes["centre"]
+    beta = math.radians(a.angle)
     work = a.work or tempfile.mkdtemp(prefix="pdshell_lefm_")
     os.makedirs(work, exist_ok=True)
     lines = [f"N = {a.n} (Δx = {W / a.n:.4g} m), m = {a.m:g}, formulation `{a.formulation}`; "
@@ -142,28 +239,52 @@ def main():
              "| case | a/Δx | " + " | ".join(f"frac {f:g}" for f in fracs) +
              " | unstable: mean | spread |",
              "|---|---|" + "---|" * (len(fracs) + 2)]
-    failed = []
+    failed, kinks = [], []
     for case in a.cases.split(","):
+        if case not in sizes:
+            ap.error(f"--cases: unknown case '{case}' (centre, edge, inclined)")
+        b = beta if case == "inclined" else 0.0
         cells, runs = [], []
         for fr in fracs:
-            length, lo, hi, run = onset(a.pdshell, case, a.n, a.m, fr, sizes[case],
-                                        a.formulation, work)
+            length, lo, hi, run_ = onset(a.pdshell, case, a.n, a.m, fr, sizes[case],
+                                         a.formulation, work, b)
             print(f"{case} N={a.n} m={a.m:g} frac={fr:g} a={length:.5g}: first growth "
-                  f"{lo:.3f}-{hi:.3f} σc, unstable {run:.3f} σc", file=sys.stderr, flush=True)
-            cells.append(f"{lo:.3f}–{hi:.3f} / **{run:.3f}**")
-            runs.append(run)
+                  f"{lo:.3f}-{hi:.3f} σc, unstable {run_:.3f} σc", file=sys.stderr, flush=True)
+            cells.append(f"{lo:.3f}–{hi:.3f} / **{run_:.3f}**")
+            runs.append(run_)
+            if case == "inclined" and math.isfinite(run_):
+                th = kink_angle(a.pdshell, a.n, a.m, fr, sizes[case], a.formulation, b,
+                                a.kink_rounds, work)
+                kinks.append((fr, th))
+                print(f"  kink angle {th:.1f}° (MTS {math.degrees(mts(b)[0]):.1f}°)",
+                      file=sys.stderr, flush=True)
         mean = sum(runs) / len(runs)
         ratio = round(sizes[case] * a.n)
-        lines.append(f"| {case} | {ratio} | " + " | ".join(cells) +
+        name = f"inclined {a.angle:g}°" if case == "inclined" else case
+        lines.append(f"| {name} | {ratio} | " + " | ".join(cells) +
                      f" | {mean:.3f} | {min(runs):.3f}–{max(runs):.3f} |")
         if a.check is not None and not all(abs(r / mean - 1) <= a.check for r in runs):
             failed.append(f"{case}: unstable growth {min(runs):.3f}–{max(runs):.3f} σc, "
                           f"beyond ±{a.check:g} of the mean {mean:.3f}")
+    if kinks:
+        lines += ["", f"Inclined crack at {a.angle:g}°: kink angle after {a.kink_rounds} rounds at "
+                  f"the unstable load, per tip position: " +
+                  ", ".join(f"frac {fr:g}: {th:.1f}°" for fr, th in kinks) +
+                  f"; the maximum tangential stress criterion: {math.degrees(mts(beta)[0]):.1f}°"
+                  f" (σc there {1 / mts(beta)[1]:.3f} × the mode I σc of the same crack)."]
     text = "\n".join(lines) + "\n"
     print(text)
     if a.md:
         with open(a.md, "w") as f:
             f.write(text)
+    if a.kink_range:
+        lo, hi = (float(v) for v in a.kink_range.split(","))
+        for fr, th in kinks:
+            if not lo <= th <= hi:
+                failed.append(f"inclined: kink angle {th:.1f}° at frac {fr:g} outside "
+                              f"[{lo:g}, {hi:g}]°")
+        if "inclined" in a.cases.split(",") and not kinks:
+            failed.append("inclined: no kink angle measured")
     for line in failed:
         print("FAILED " + line, file=sys.stderr)
     return 1 if failed else 0

@@ -208,6 +208,15 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
         new_broken += nb;
         rounds = round + 1;
         if (nb == 0) break;
+        // A running crack can take many rounds in one step: say how it goes.
+        const auto now = std::chrono::steady_clock::now();
+        if (progress && std::chrono::duration<double>(now - last_report).count() >= 2.0) {
+          last_report = now;
+          progress(fmt::format("quasi-static step {:>4}/{}  factor {:.4g}  round {}: broken bonds "
+                               "{} (+{} in this step)  {} iterations so far",
+                               step, qs.steps, lam, rounds, broken + new_broken, new_broken,
+                               iterations));
+        }
         if (round + 1 == qs.max_rounds && progress)
           progress(fmt::format("quasi-static: step {} still breaking after {} rounds", step,
                                qs.max_rounds));
