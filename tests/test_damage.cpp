@@ -278,5 +278,43 @@ TEST(QuasiStatic, EveryStepEndsInEquilibriumOfItsBrokenBonds) {
   EXPECT_LT(worst, 5e-5);
 }
 
+// A pre-crack box around one point leaves it three collinear bonds through a gap: nothing resists
+// its twist about that line, the stiffness is singular (the implicit solve said "not sufficiently
+// constrained"; a quasi-static run after breaking said "come apart"). Its bonds are cut, and the
+// quasi-static run solves; no other bond is touched.
+TEST(QuasiStatic, PointsAttachedOnOneLineAreCutLoose) {
+  const std::string text =
+      "material: {E: 200.0e9, nu: 0.3, Gc: 1.0e9}\n"
+      "shell:\n  geometry: {type: plate, length: 1.0, width: 1.0, nx: 20, ny: 20}\n"
+      "  thickness: 0.01\n  clamped: [left]\n"
+      "cracks:\n"
+      "  - {from: [0.5, 0.5, 0], to: [0.55, 0.5, 0]}\n"
+      "  - {from: [0.5, 0.55, 0], to: [0.55, 0.55, 0]}\n"
+      "  - {from: [0.5, 0.5, 0], to: [0.5, 0.55, 0]}\n"
+      "  - {from: [0.55, 0.5, 0], to: [0.55, 0.52, 0]}\n"
+      "  - {from: [0.55, 0.53, 0], to: [0.55, 0.55, 0]}\n"
+      "loads:\n  - {type: edge_load, edge: right, force_per_length: [0, 0, -100.0]}\n"
+      "solver: {type: quasi_static, steps: 2, history: [[0, 0], [1, 1]]}\n";
+  {
+    auto b = test::build(text);
+    std::int64_t intact = 0;
+    for (auto v : b.model.bonds().intact) intact += v;
+    EXPECT_EQ(b.model.detach_line_attached_points(), 6);  // 3 bonds, both directions
+    std::int64_t after = 0;
+    for (auto v : b.model.bonds().intact) after += v;
+    EXPECT_EQ(intact - after, 6);
+    EXPECT_EQ(b.model.detach_line_attached_points(), 0) << "a second pass finds nothing";
+  }
+  auto b = test::build(text);
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  std::vector<HistoryRow> rows;
+  const StaticProblem pb = b.problem();
+  EXPECT_NO_THROW(solve_quasi_static(pb, b.model, s, b.c.quasi_static, nullptr, &rows));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_TRUE(rows.back().equilibrium);
+  EXPECT_EQ(rows.back().new_broken, 0);
+}
+
 }  // namespace
 }  // namespace pdshell

@@ -770,6 +770,49 @@ std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const
   return g;
 }
 
+BondIndex ShellModel::detach_line_attached_points() {
+  const Index n_pts = cloud_.n_points();
+  BondIndex broken = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Index p = 0; p < n_pts; ++p) {
+      if (cloud_.fictitious[p]) continue;
+      const double* t0 = nullptr;
+      bool on_line = true;
+      for (Index k = cloud_.owner_offset[p]; k < cloud_.owner_offset[p + 1] && on_line; ++k)
+        for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+          if (!bonds_.intact[i]) continue;
+          const double* t = &bonds_.t[3 * i];
+          if (!t0) {
+            t0 = t;
+            continue;
+          }
+          const double c[3] = {t[1] * t0[2] - t[2] * t0[1], t[2] * t0[0] - t[0] * t0[2],
+                               t[0] * t0[1] - t[1] * t0[0]};
+          if (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 1e-18) {
+            on_line = false;
+            break;
+          }
+        }
+      if (!t0 || !on_line) continue;  // no bonds left (held as it is), or bonds in two directions
+      for (Index k = cloud_.owner_offset[p]; k < cloud_.owner_offset[p + 1]; ++k)
+        for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+          if (!bonds_.intact[i]) continue;
+          const Index j = bonds_.nbr[i];
+          bonds_.intact[i] = 0;
+          ++broken;
+          for (BondIndex r = bonds_.offset[j]; r < bonds_.offset[j + 1]; ++r)
+            if (bonds_.nbr[r] == k && bonds_.intact[r]) {
+              bonds_.intact[r] = 0;
+              ++broken;
+            }
+        }
+      changed = true;
+    }
+  }
+  return broken;
+}
+
 BondIndex ShellModel::break_overstressed_bonds(const double* q) {
   std::vector<double> nc;  // per part
   for (const auto& part : cloud_.parts) nc.push_back(crack_interaction_count(part.horizon_factor));

@@ -206,6 +206,11 @@ class ShellModel {
   // e − α T_kj + (h/2)|e_b| > 0, h the thinner end's thickness.
   // Returns the number of directed bonds broken.
   BondIndex break_overstressed_bonds(const double* q);
+  // A material point whose intact bonds all lie on one line (a crack flank's last bonds) is a
+  // mechanism: no bond resists its twist about that line, and the stiffness is singular. Its
+  // remaining bonds break (both directions), repeated until no such point is left; the
+  // quasi-static driver then holds the detached point. Returns the directed bonds broken.
+  BondIndex detach_line_attached_points();
 
   // Local damage φ per point: 1 − Σ μ V_j / Σ V_j over all its families (docs/model.md §8, Eq. 51).
   std::vector<double> damage() const;

@@ -116,6 +116,11 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
   in.equilibrium_step = true;  // its default tolerance (SolverSettings::tolerance_for)
   const double ta = qs.history.front().first, tb = qs.history.back().first;
   SolveResult res;
+  // Pre-cracks can leave a point held by bonds on one line only (a mechanism): cut it loose,
+  // and hold_free_pieces holds it.
+  if (const BondIndex cut = model.detach_line_attached_points(); cut > 0 && progress)
+    progress(fmt::format("quasi-static: {} bonds of points the pre-cracks leave attached on one "
+                         "line only are cut (mechanisms)", cut));
   std::int64_t broken = 0;
   for (auto s : model.bonds().intact) broken += s == 0;
   const std::int64_t broken0 = broken;
@@ -162,6 +167,7 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
       iterations = qs.iterations_per_step;
       total_iterations += iterations;
       new_broken = model.break_overstressed_bonds(res.q.data());
+      if (new_broken > 0) new_broken += model.detach_line_attached_points();
       rounds = 1;
     } else {  // equilibrium, then breaking, repeated until no bond breaks (or max_rounds)
       for (int round = 0; round < qs.max_rounds; ++round) {
@@ -204,7 +210,8 @@ SolveResult solve_quasi_static(const StaticProblem& problem, ShellModel& model,
         res = std::move(trial);
         iterations += res.iterations;
         total_iterations += res.iterations;
-        const std::int64_t nb = model.break_overstressed_bonds(res.q.data());
+        std::int64_t nb = model.break_overstressed_bonds(res.q.data());
+        if (nb > 0) nb += model.detach_line_attached_points();  // mechanisms of the crack flanks
         new_broken += nb;
         rounds = round + 1;
         if (nb == 0) break;
