@@ -201,6 +201,17 @@ TEST(Damage, ThermalStrainInTheCriterion) {
 namespace pdshell {
 namespace {
 
+// The history rows of a quasi-static run of `pb` (the implicit inner solver, no progress output).
+std::vector<HistoryRow> quasi_static_rows(const StaticProblem& pb, ShellModel& model,
+                                          const QuasiStaticSettings& qs,
+                                          const StepFn& on_step = nullptr) {
+  SolverSettings s;
+  s.progress_interval_s = 0;
+  std::vector<HistoryRow> rows;
+  solve_quasi_static(pb, model, s, qs, nullptr, &rows, on_step);
+  return rows;
+}
+
 // Quasi-static displacement-controlled loading of a centre-cracked plate: no bond breaks at low
 // load, bonds break once the tip energy release rate exceeds Gc/Nc, and on unloading nothing
 // heals or breaks (damage is irreversible and survives a load decrease).
@@ -213,11 +224,7 @@ TEST(QuasiStatic, CrackGrowsThenDamageSurvivesUnloading) {
       "constraints:\n  - {set: all, dofs: [uz, rx, ry]}\n"
       "  - {set: top, dofs: [uy], value: 1.2e-4}\n  - {set: top, dofs: [ux]}\n"
       "solver: {type: quasi_static, steps: 8, history: [[0, 0], [1, 1], [1.5, 0.3]]}\n");
-  SolverSettings s;
-  s.progress_interval_s = 0;
-  std::vector<HistoryRow> rows;
-  const StaticProblem pb = b.problem();
-  solve_quasi_static(pb, b.model, s, b.c.quasi_static, nullptr, &rows);
+  const std::vector<HistoryRow> rows = quasi_static_rows(b.problem(), b.model, b.c.quasi_static);
   ASSERT_EQ(rows.size(), 8u);
   const std::int64_t initial = 16 * 36;  // at least the pre-crack (Damage test above)
   EXPECT_EQ(rows[0].new_broken, 0) << "breaking at 1/5 of the peak displacement";
@@ -240,7 +247,7 @@ TEST(QuasiStatic, CrackGrowsThenDamageSurvivesUnloading) {
 // Under displacement control the cold start's residual is ~stiffness × the grip displacement,
 // far above the forces of the bonds a round breaks. Every step must still end in equilibrium
 // of its final bond set: the re-solve after breaking is measured against its own out-of-balance
-// forces (SolverSettings::relative_to_guess). Before, 1e-6 of the cold start's residual let it
+// forces (SolverSettings::guess_tolerance). Before, 1e-6 of the cold start's residual let it
 // stop at once (0 iterations): the crack advanced on an unrelaxed state.
 TEST(QuasiStatic, EveryStepEndsInEquilibriumOfItsBrokenBonds) {
   auto b = test::build(
@@ -252,9 +259,6 @@ TEST(QuasiStatic, EveryStepEndsInEquilibriumOfItsBrokenBonds) {
       "cracks:\n  - {from: [0.4, 0.27, 0], to: [0.4, 0.33, 0]}\n"
       "constraints:\n  - {set: right, dofs: [uz], value: 1.0}\n"
       "solver: {type: quasi_static, steps: 18, history: [[0, 0], [1, 0.108]]}\n");
-  SolverSettings s;
-  s.progress_interval_s = 0;
-  std::vector<HistoryRow> rows;
   const StaticProblem pb = b.problem();
   int checked = 0;
   double worst = 0.0;
@@ -271,7 +275,7 @@ TEST(QuasiStatic, EveryStepEndsInEquilibriumOfItsBrokenBonds) {
     worst = std::max(worst, ratio);
     ++checked;
   };
-  solve_quasi_static(pb, b.model, s, b.c.quasi_static, nullptr, &rows, on_step);
+  quasi_static_rows(pb, b.model, b.c.quasi_static, on_step);
   ASSERT_GE(checked, 2) << "too few steps with breaking to check";
   // Measured: 5.1e-6; 4.4e-4 with the cold start as the only scale (the imbalance the broken
   // bonds leave is about 5e-2 of the supports' forces).
@@ -306,11 +310,8 @@ TEST(QuasiStatic, PointsAttachedOnOneLineAreCutLoose) {
     EXPECT_EQ(b.model.detach_line_attached_points(), 0) << "a second pass finds nothing";
   }
   auto b = test::build(text);
-  SolverSettings s;
-  s.progress_interval_s = 0;
   std::vector<HistoryRow> rows;
-  const StaticProblem pb = b.problem();
-  EXPECT_NO_THROW(solve_quasi_static(pb, b.model, s, b.c.quasi_static, nullptr, &rows));
+  EXPECT_NO_THROW(rows = quasi_static_rows(b.problem(), b.model, b.c.quasi_static));
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_TRUE(rows.back().equilibrium);
   EXPECT_EQ(rows.back().new_broken, 0);

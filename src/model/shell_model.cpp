@@ -418,20 +418,22 @@ void ShellModel::copy_corrections(const CorrectionSource& source) {
 
 namespace {
 
-// The reverse of each bond (its index in j's family), -1 where j's family lacks k.
+// The reverse of owner k's bond i (its index in j's family), -1 where j's family lacks k.
+BondIndex reverse_bond(const Bonds& bonds, Index k, BondIndex i) {
+  const Index j = bonds.nbr[i];
+  for (BondIndex r = bonds.offset[j]; r < bonds.offset[j + 1]; ++r)
+    if (bonds.nbr[r] == k) return r;
+  return -1;
+}
+
+// The reverse of each bond.
 std::vector<BondIndex> reverse_bonds(const Bonds& bonds) {
   const Index n_own = static_cast<Index>(bonds.offset.size()) - 1;
   std::vector<BondIndex> rev(bonds.nbr.size(), -1);
 #pragma omp parallel for schedule(static)
   for (Index k = 0; k < n_own; ++k)
-    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i) {
-      const Index j = bonds.nbr[i];
-      for (BondIndex r = bonds.offset[j]; r < bonds.offset[j + 1]; ++r)
-        if (bonds.nbr[r] == k) {
-          rev[i] = r;
-          break;
-        }
-    }
+    for (BondIndex i = bonds.offset[k]; i < bonds.offset[k + 1]; ++i)
+      rev[i] = reverse_bond(bonds, k, i);
   return rev;
 }
 
@@ -771,41 +773,32 @@ std::vector<double> ShellModel::bond_energy_release_rates(const double* q) const
 }
 
 BondIndex ShellModel::detach_line_attached_points() {
-  const Index n_pts = cloud_.n_points();
+  // Whether point p has intact bonds, all parallel to one direction.
+  auto on_one_line = [&](Index p) {
+    const double* t0 = nullptr;
+    for (Index k = cloud_.owner_offset[p]; k < cloud_.owner_offset[p + 1]; ++k)
+      for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
+        if (!bonds_.intact[i]) continue;
+        const Vec3 t(&bonds_.t[3 * i]);
+        if (!t0)
+          t0 = &bonds_.t[3 * i];
+        else if (t.cross(Vec3(t0)).squaredNorm() > 1e-18)
+          return false;
+      }
+    return t0 != nullptr;  // no bonds left: held as it is
+  };
   BondIndex broken = 0;
   for (bool changed = true; changed;) {
     changed = false;
-    for (Index p = 0; p < n_pts; ++p) {
-      if (cloud_.fictitious[p]) continue;
-      const double* t0 = nullptr;
-      bool on_line = true;
-      for (Index k = cloud_.owner_offset[p]; k < cloud_.owner_offset[p + 1] && on_line; ++k)
-        for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
-          if (!bonds_.intact[i]) continue;
-          const double* t = &bonds_.t[3 * i];
-          if (!t0) {
-            t0 = t;
-            continue;
-          }
-          const double c[3] = {t[1] * t0[2] - t[2] * t0[1], t[2] * t0[0] - t[0] * t0[2],
-                               t[0] * t0[1] - t[1] * t0[0]};
-          if (c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 1e-18) {
-            on_line = false;
-            break;
-          }
-        }
-      if (!t0 || !on_line) continue;  // no bonds left (held as it is), or bonds in two directions
+    for (Index p = 0; p < cloud_.n_points(); ++p) {
+      if (cloud_.fictitious[p] || !on_one_line(p)) continue;
       for (Index k = cloud_.owner_offset[p]; k < cloud_.owner_offset[p + 1]; ++k)
         for (BondIndex i = bonds_.offset[k]; i < bonds_.offset[k + 1]; ++i) {
           if (!bonds_.intact[i]) continue;
-          const Index j = bonds_.nbr[i];
           bonds_.intact[i] = 0;
           ++broken;
-          for (BondIndex r = bonds_.offset[j]; r < bonds_.offset[j + 1]; ++r)
-            if (bonds_.nbr[r] == k && bonds_.intact[r]) {
-              bonds_.intact[r] = 0;
-              ++broken;
-            }
+          const BondIndex r = reverse_bond(bonds_, k, i);
+          if (r >= 0 && bonds_.intact[r]) bonds_.intact[r] = 0, ++broken;
         }
       changed = true;
     }
